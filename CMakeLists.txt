@@ -1,0 +1,83 @@
+cmake_minimum_required(VERSION 3.16)
+project(lieslam VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(LIESLAM_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+include(GNUInstallDirs)
+
+find_package(Ceres 2.1 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(gflags REQUIRED)
+find_package(glog REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+
+# Layer 1: Lie groups and Ceres manifolds, header-only.
+add_library(lieslam_lie INTERFACE)
+target_include_directories(lieslam_lie INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(lieslam_lie INTERFACE Eigen3::Eigen Ceres::ceres)
+
+# Layer 2: cost functions, one per file in factors/ (included as
+# "factors/NAME.h").
+file(GLOB LIESLAM_FACTOR_SOURCES CONFIGURE_DEPENDS factors/*.cc)
+file(GLOB LIESLAM_FACTOR_HEADERS CONFIGURE_DEPENDS factors/*.h)
+add_library(lieslam_factors STATIC ${LIESLAM_FACTOR_SOURCES})
+target_include_directories(lieslam_factors PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lieslam>)
+target_link_libraries(lieslam_factors PUBLIC lieslam_lie)
+
+# Layer 3: problems, I/O, simulation, solvers.
+file(GLOB LIESLAM_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
+add_library(lieslam_core STATIC ${LIESLAM_CORE_SOURCES})
+target_link_libraries(lieslam_core PUBLIC lieslam_factors glog::glog)
+target_compile_definitions(lieslam_core PRIVATE
+  LIESLAM_VERSION="${PROJECT_VERSION}")
+
+add_library(lieslam INTERFACE)
+target_link_libraries(lieslam INTERFACE lieslam_core)
+add_library(lieslam::lieslam ALIAS lieslam)
+
+# The command-line tool.
+file(GLOB LIESLAM_APP_SOURCES CONFIGURE_DEPENDS apps/*.cc)
+add_executable(lieslam_cli ${LIESLAM_APP_SOURCES})
+set_target_properties(lieslam_cli PROPERTIES OUTPUT_NAME lieslam)
+target_include_directories(lieslam_cli PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(lieslam_cli PRIVATE lieslam_core gflags)
+
+if(LIESLAM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Installation and the CMake package config (find_package(lieslam)).
+install(DIRECTORY include/lieslam DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${LIESLAM_FACTOR_HEADERS}
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lieslam/factors)
+install(TARGETS lieslam lieslam_lie lieslam_factors lieslam_core
+  EXPORT lieslamTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS lieslam_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT lieslamTargets NAMESPACE lieslam::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lieslam)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/lieslamConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/lieslamConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lieslam)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/lieslamConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/lieslamConfig.cmake
+  ${PROJECT_BINARY_DIR}/lieslamConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lieslam)

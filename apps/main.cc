@@ -1,0 +1,99 @@
+// lieslam: batch SLAM on matrix Lie groups. Dispatches to the subcommands
+// registered in apps/*_command.cc.
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include <algorithm>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "apps/command.h"
+#include "lieslam/version.h"
+
+namespace lieslam::app {
+
+std::vector<Command>& Commands() {
+  static std::vector<Command> commands;
+  return commands;
+}
+
+namespace {
+
+void PrintUsage() {
+  std::cout << "Usage: lieslam COMMAND [--flags]\n"
+               "       lieslam COMMAND --help   flags of one command\n"
+               "       lieslam --version\n\nCommands:\n";
+  std::vector<Command> commands = Commands();
+  std::sort(commands.begin(), commands.end(),
+            [](const Command& a, const Command& b) { return a.name < b.name; });
+  for (const Command& c : commands) {
+    std::cout << "  " << c.name << std::string(16 - std::min<size_t>(15, c.name.size()), ' ')
+              << c.summary << "\n";
+  }
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void PrintCommandHelp(const Command& command) {
+  std::cout << "Usage: lieslam " << command.name << " [--flags]\n"
+            << command.summary << "\n\nFlags:\n";
+  std::vector<gflags::CommandLineFlagInfo> flags;
+  gflags::GetAllFlags(&flags);
+  for (const gflags::CommandLineFlagInfo& flag : flags) {
+    const bool own = EndsWith(command.flags_file, flag.filename) ||
+                     EndsWith(flag.filename, command.flags_file);
+    const bool common = EndsWith(flag.filename, "apps/common_flags.cc");
+    if (!own && !common) continue;
+    std::cout << "  --" << flag.name << " (" << flag.description
+              << ") default: " << (flag.type == "string" ? "\"" : "")
+              << flag.default_value << (flag.type == "string" ? "\"" : "")
+              << "\n";
+  }
+}
+
+}  // namespace
+}  // namespace lieslam::app
+
+int main(int argc, char** argv) {
+  using lieslam::app::Command;
+  using lieslam::app::Commands;
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 ||
+      std::strcmp(argv[1], "-h") == 0 || std::strcmp(argv[1], "help") == 0) {
+    lieslam::app::PrintUsage();
+    return argc < 2 ? 1 : 0;
+  }
+  if (std::strcmp(argv[1], "--version") == 0) {
+    std::cout << lieslam::VersionString() << "\n";
+    return 0;
+  }
+  const std::string name = argv[1];
+  const auto it = std::find_if(Commands().begin(), Commands().end(),
+                               [&](const Command& c) { return c.name == name; });
+  if (it == Commands().end()) {
+    std::cerr << "lieslam: unknown command '" << name
+              << "' (see lieslam --help)\n";
+    return 2;
+  }
+  for (int i = 2; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+      lieslam::app::PrintCommandHelp(*it);
+      return 0;
+    }
+  }
+  // The command sees "lieslam-CMD" as its program name and its own flags.
+  std::string program = "lieslam " + name;
+  std::vector<char*> args = {program.data()};
+  for (int i = 2; i < argc; ++i) args.push_back(argv[i]);
+  int command_argc = static_cast<int>(args.size());
+  char** command_argv = args.data();
+  gflags::SetVersionString(lieslam::VersionString());
+  gflags::ParseCommandLineFlags(&command_argc, &command_argv, true);
+  FLAGS_logtostderr = true;
+  google::InitGoogleLogging(argv[0]);
+  return it->run(command_argc, command_argv);
+}

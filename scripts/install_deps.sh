@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs lieslam's build and test dependencies from Debian 12 packages.
+# The one list of packages, used by the README's set-up command and by CI.
+set -euo pipefail
+packages=(
+  cmake g++ make
+  libceres-dev libeigen3-dev libsuitesparse-dev libgoogle-glog-dev
+  libgflags-dev libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-numpy python3-scipy python3-matplotlib
+)
+as_root=()
+if [ "$(id -u)" -ne 0 ]; then as_root=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${as_root[@]}" apt-get update -q
+"${as_root[@]}" apt-get install -y -q --no-install-recommends "${packages[@]}"
