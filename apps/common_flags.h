@@ -1,0 +1,19 @@
+// Flags shared by several commands; each is defined once in common_flags.cc
+// (gflags aborts on a second definition). Command-specific flags live in the
+// command's own file.
+#ifndef LIESLAM_APPS_COMMON_FLAGS_H_
+#define LIESLAM_APPS_COMMON_FLAGS_H_
+
+#include <gflags/gflags.h>
+
+DECLARE_string(output);
+DECLARE_string(perturbation);
+DECLARE_string(solver);
+DECLARE_int32(max_iterations);
+DECLARE_int32(threads);
+DECLARE_string(robust);
+DECLARE_double(robust_width);
+DECLARE_uint64(seed);
+DECLARE_string(data);
+
+#endif  // LIESLAM_APPS_COMMON_FLAGS_H_
