@@ -44,15 +44,20 @@ void PrintCommandHelp(const Command& command) {
             << command.summary << "\n\nFlags:\n";
   std::vector<gflags::CommandLineFlagInfo> flags;
   gflags::GetAllFlags(&flags);
-  for (const gflags::CommandLineFlagInfo& flag : flags) {
-    const bool own = EndsWith(command.flags_file, flag.filename) ||
-                     EndsWith(flag.filename, command.flags_file);
-    const bool common = EndsWith(flag.filename, "apps/common_flags.cc");
-    if (!own && !common) continue;
+  const auto print = [](const gflags::CommandLineFlagInfo& flag) {
+    const char* quote = flag.type == "string" ? "\"" : "";
     std::cout << "  --" << flag.name << " (" << flag.description
-              << ") default: " << (flag.type == "string" ? "\"" : "")
-              << flag.default_value << (flag.type == "string" ? "\"" : "")
-              << "\n";
+              << ") default: " << quote << flag.default_value << quote << "\n";
+  };
+  for (const gflags::CommandLineFlagInfo& flag : flags) {
+    if (EndsWith(command.flags_file, flag.filename) ||
+        EndsWith(flag.filename, command.flags_file)) {
+      print(flag);
+    }
+  }
+  std::cout << "\nShared flags (used where they apply):\n";
+  for (const gflags::CommandLineFlagInfo& flag : flags) {
+    if (EndsWith(flag.filename, "apps/common_flags.cc")) print(flag);
   }
 }
 

@@ -1,0 +1,73 @@
+// Exp, Log, Ad, Jl, Jr and the manifold Jacobians allocate nothing on the
+// heap (fixed-size Eigen types only): this binary counts calls to the global
+// operator new while they run.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "lieslam/lie/extended_pose_bias.h"
+#include "lieslam/lie/manifold.h"
+#include "lieslam/lie/se2.h"
+#include "lieslam/lie/se23.h"
+#include "lieslam/lie/se3.h"
+#include "lieslam/lie/so2.h"
+#include "lieslam/lie/so3.h"
+#include "testing/random_states.h"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  ++g_allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace lieslam {
+namespace {
+
+template <class G>
+class NoAllocationTest : public ::testing::Test {};
+using Groups = ::testing::Types<SO2d, SE2d, SO3d, SE3d, SE23d,
+                                ExtendedPoseBiasd>;
+TYPED_TEST_SUITE(NoAllocationTest, Groups);
+
+TYPED_TEST(NoAllocationTest, GroupOperationsDoNotAllocate) {
+  using G = TypeParam;
+  std::mt19937 rng(41);
+  const typename G::Tangent xi =
+      testing::RandomTangent<G>(rng, testing::AngleRegime::kRandom);
+  double ambient[G::kNumParameters];
+  double tangent_jacobian[G::kDof * G::kDof];
+  double ambient_jacobian[G::kDof * G::kNumParameters];
+  const RightPerturbation<G> right;
+  const LeftPerturbation<G> left;
+
+  const long before = g_allocations.load();
+  const G x = G::Exp(xi);
+  typename G::Tangent sum = x.Log();
+  typename G::Jacobian product = x.Adjoint() * G::Jl(xi) * G::Jr(xi) *
+                                 G::JlInv(xi) * G::JrInv(xi) * G::ad(xi);
+  x.ToArray(ambient);
+  right.Plus(ambient, xi.data(), ambient);
+  left.Plus(ambient, xi.data(), ambient);
+  right.PlusJacobian(ambient, ambient_jacobian);
+  left.MinusJacobian(ambient, ambient_jacobian);
+  right.Minus(ambient, ambient, tangent_jacobian);
+  RightPerturbation<G>::template TangentToAmbient<G::kDof>(x, product,
+                                                           ambient_jacobian);
+  const long after = g_allocations.load();
+
+  EXPECT_EQ(after - before, 0);
+  // Keep the results observable so that nothing is optimized away.
+  EXPECT_TRUE(std::isfinite(sum.sum() + product.sum() + ambient_jacobian[0]));
+}
+
+}  // namespace
+}  // namespace lieslam
