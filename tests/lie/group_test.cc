@@ -7,12 +7,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "lieslam/lie/extended_pose_bias.h"
-#include "lieslam/lie/se2.h"
-#include "lieslam/lie/se23.h"
-#include "lieslam/lie/se3.h"
-#include "lieslam/lie/so2.h"
-#include "lieslam/lie/so3.h"
+#include "testing/groups.h"
 #include "testing/random_states.h"
 
 namespace lieslam {
@@ -46,9 +41,7 @@ double Scale(const A& a) {
 template <class G>
 class GroupTest : public ::testing::Test {};
 
-using Groups = ::testing::Types<SO2d, SE2d, SO3d, SE3d, SE23d,
-                                ExtendedPoseBiasd>;
-TYPED_TEST_SUITE(GroupTest, Groups);
+TYPED_TEST_SUITE(GroupTest, testing::AllGroups);
 
 TYPED_TEST(GroupTest, LogOfExpIsIdentity) {
   using G = TypeParam;

@@ -8,13 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "lieslam/lie/extended_pose_bias.h"
 #include "lieslam/lie/manifold.h"
-#include "lieslam/lie/se2.h"
-#include "lieslam/lie/se23.h"
-#include "lieslam/lie/se3.h"
-#include "lieslam/lie/so2.h"
-#include "lieslam/lie/so3.h"
+#include "testing/groups.h"
 #include "testing/random_states.h"
 
 namespace {
@@ -34,9 +29,7 @@ namespace {
 
 template <class G>
 class NoAllocationTest : public ::testing::Test {};
-using Groups = ::testing::Types<SO2d, SE2d, SO3d, SE3d, SE23d,
-                                ExtendedPoseBiasd>;
-TYPED_TEST_SUITE(NoAllocationTest, Groups);
+TYPED_TEST_SUITE(NoAllocationTest, testing::AllGroups);
 
 TYPED_TEST(NoAllocationTest, GroupOperationsDoNotAllocate) {
   using G = TypeParam;
