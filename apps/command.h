@@ -27,8 +27,8 @@ struct CommandRegistration {
 
 }  // namespace lieslam::app
 
-#define LIESLAM_REGISTER_COMMAND(identifier, name, summary, run)  \
-  static const ::lieslam::app::CommandRegistration identifier( \
+#define LIESLAM_REGISTER_COMMAND(identifier, name, summary, run) \
+  static const ::lieslam::app::CommandRegistration identifier(   \
       ::lieslam::app::Command{name, summary, __FILE__, run})
 
 #endif  // LIESLAM_APPS_COMMAND_H_

@@ -1,6 +1,7 @@
 #include "apps/common_flags.h"
 
-DEFINE_string(output, "", "output file (written atomically: temporary + rename)");
+DEFINE_string(output, "",
+              "output file (written atomically: temporary + rename)");
 DEFINE_string(perturbation, "right", "manifold perturbation: left | right");
 DEFINE_string(solver, "lm",
               "lm | dogleg | gauss_newton (Levenberg-Marquardt with an "

@@ -29,7 +29,8 @@ void PrintUsage() {
   std::sort(commands.begin(), commands.end(),
             [](const Command& a, const Command& b) { return a.name < b.name; });
   for (const Command& c : commands) {
-    std::cout << "  " << c.name << std::string(16 - std::min<size_t>(15, c.name.size()), ' ')
+    std::cout << "  " << c.name
+              << std::string(16 - std::min<size_t>(15, c.name.size()), ' ')
               << c.summary << "\n";
   }
 }
@@ -77,15 +78,17 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::string name = argv[1];
-  const auto it = std::find_if(Commands().begin(), Commands().end(),
-                               [&](const Command& c) { return c.name == name; });
+  const auto it =
+      std::find_if(Commands().begin(), Commands().end(),
+                   [&](const Command& c) { return c.name == name; });
   if (it == Commands().end()) {
     std::cerr << "lieslam: unknown command '" << name
               << "' (see lieslam --help)\n";
     return 2;
   }
   for (int i = 2; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
+    if (std::strcmp(argv[i], "--help") == 0 ||
+        std::strcmp(argv[i], "-h") == 0) {
       lieslam::app::PrintCommandHelp(*it);
       return 0;
     }

@@ -14,8 +14,9 @@ namespace {
 int RunSelfCheckCommand(int /*argc*/, char** /*argv*/) {
   bool all_passed = true;
   for (const SelfCheckLine& line : RunSelfCheck(FLAGS_selfcheck_seed)) {
-    std::printf("%-24s max error %.2e (tolerance %.0e)  %s\n", line.name.c_str(),
-                line.max_error, line.tolerance, line.passed ? "ok" : "FAILED");
+    std::printf("%-24s max error %.2e (tolerance %.0e)  %s\n",
+                line.name.c_str(), line.max_error, line.tolerance,
+                line.passed ? "ok" : "FAILED");
     all_passed = all_passed && line.passed;
   }
   std::printf("selfcheck: %s\n", all_passed ? "all groups ok" : "FAILED");

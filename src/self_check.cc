@@ -1,9 +1,9 @@
 #include "lieslam/self_check.h"
 
+#include <ceres/ceres.h>
+
 #include <algorithm>
 #include <random>
-
-#include <ceres/ceres.h>
 
 #include "factors/prior_factor.h"
 #include "lieslam/lie/extended_pose_bias.h"
@@ -45,9 +45,9 @@ double GroupError(std::mt19937& rng) {
     for (int k = 0; k < G::kDof; ++k) {
       typename G::Tangent h = G::Tangent::Zero();
       h(k) = kStep;
-      numeric.col(k) = ((G::Exp(xi + h) * x_inv).Log() -
-                        (G::Exp(xi - h) * x_inv).Log()) /
-                       (2 * kStep);
+      numeric.col(k) =
+          ((G::Exp(xi + h) * x_inv).Log() - (G::Exp(xi - h) * x_inv).Log()) /
+          (2 * kStep);
     }
     worst = std::max(worst, (numeric - G::Jl(xi)).cwiseAbs().maxCoeff());
   }
@@ -64,8 +64,8 @@ double SolveError(std::mt19937& rng) {
   M::PlusOf(prior, RandomTangent<G>(rng).normalized()).ToArray(state);
   ceres::Problem problem;
   problem.AddResidualBlock(
-      new PriorFactor<G, kSide>(prior, Eigen::Matrix<double, G::kDof,
-                                                     G::kDof>::Identity()),
+      new PriorFactor<G, kSide>(
+          prior, Eigen::Matrix<double, G::kDof, G::kDof>::Identity()),
       nullptr, state);
   problem.SetManifold(state, new M);
   ceres::Solver::Options options;
@@ -81,8 +81,7 @@ double SolveError(std::mt19937& rng) {
 template <class G, Perturbation kSide>
 void CheckGroup(const char* name, std::mt19937& rng,
                 std::vector<SelfCheckLine>* lines) {
-  const double error =
-      std::max(GroupError<G>(rng), SolveError<G, kSide>(rng));
+  const double error = std::max(GroupError<G>(rng), SolveError<G, kSide>(rng));
   lines->push_back({std::string(name) + " " + PerturbationName(kSide), error,
                     kTolerance, error <= kTolerance});
 }

@@ -11,8 +11,8 @@
 namespace lieslam {
 
 struct SelfCheckLine {
-  std::string name;    // e.g. "SE3 right"
-  double max_error;    // worst error of the checks on this line
+  std::string name;  // e.g. "SE3 right"
+  double max_error;  // worst error of the checks on this line
   double tolerance;
   bool passed;
 };

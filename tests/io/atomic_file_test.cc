@@ -1,12 +1,11 @@
 #include "lieslam/io/atomic_file.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace lieslam {
 namespace {

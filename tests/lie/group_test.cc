@@ -1,10 +1,9 @@
 // Group identities for every lieslam group (THEORY.md Section 1), at random
 // points, near zero angle and near pi.
-#include <random>
-
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <random>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "testing/groups.h"
@@ -90,8 +89,7 @@ TYPED_TEST(GroupTest, InverseAndComposeMatchMatrices) {
     const G b = RandomElement<G>(rng, AngleRegime::kRandom);
     EXPECT_LE(MaxAbsDiff((a * b).Matrix(), a.Matrix() * b.Matrix()),
               kExactTolerance * Scale(a.Matrix()) * Scale(b.Matrix()));
-    EXPECT_LE(MaxAbsDiff((a * a.Inverse()).Matrix(),
-                         G::MatrixType::Identity()),
+    EXPECT_LE(MaxAbsDiff((a * a.Inverse()).Matrix(), G::MatrixType::Identity()),
               kExactTolerance * Scale(a.Matrix()));
   }
 }
@@ -153,7 +151,8 @@ TYPED_TEST(GroupTest, JacobiansMatchCentralDifferences) {
       }
       EXPECT_LE(MaxAbsDiff(G::Jl(xi), left_numeric),
                 kNumericTolerance * Scale(left_numeric))
-          << testing::AngleRegimeName(regime) << "\n" << G::Jl(xi) << "\n"
+          << testing::AngleRegimeName(regime) << "\n"
+          << G::Jl(xi) << "\n"
           << left_numeric;
       EXPECT_LE(MaxAbsDiff(G::Jr(xi), right_numeric),
                 kNumericTolerance * Scale(right_numeric))
@@ -226,7 +225,8 @@ TEST(SE2Test, ActIsTheHomogeneousProduct) {
 }
 
 TEST(ConstructionTest, QuaternionFromOutsideDataIsRenormalized) {
-  const SE3d x(Eigen::Quaterniond(2.0, 0.0, 0.0, 0.0), Eigen::Vector3d(1, 2, 3));
+  const SE3d x(Eigen::Quaterniond(2.0, 0.0, 0.0, 0.0),
+               Eigen::Vector3d(1, 2, 3));
   EXPECT_DOUBLE_EQ(x.quaternion().norm(), 1.0);
   const SE2d y = SE2d::FromComplexAndVectors(Eigen::Vector2d(0.0, 3.0),
                                              Eigen::Vector2d(1, 2));

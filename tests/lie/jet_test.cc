@@ -2,10 +2,10 @@
 // r = Log(A^{-1} B) matches the analytic tangent Jacobians
 // dr/dB = J_r^{-1}(r) (right perturbation of B) and
 // dr/dA = -J_l^{-1}(r) (right perturbation of A).
-#include <random>
-
 #include <ceres/autodiff_cost_function.h>
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "lieslam/lie/extended_pose_bias.h"
 #include "lieslam/lie/manifold.h"

@@ -2,16 +2,17 @@
 // every group, and the factor-side mechanism (tangent Jacobian times
 // MinusJacobian) checked with ceres::GradientChecker and with central
 // differences through Plus.
-#include <random>
+#include "lieslam/lie/manifold.h"
 
 #include <ceres/gradient_checker.h>
 #include <ceres/manifold_test_utils.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "factors/prior_factor.h"
 #include "lieslam/lie/extended_pose_bias.h"
-#include "lieslam/lie/manifold.h"
 #include "lieslam/lie/se2.h"
 #include "lieslam/lie/se23.h"
 #include "lieslam/lie/se3.h"
@@ -54,11 +55,13 @@ template <class M>
 void CheckInvariantsAt(const Eigen::VectorXd& x, std::mt19937& rng) {
   using G = typename M::GroupType;
   const M manifold;
-  const Eigen::VectorXd delta = RandomTangent<G>(rng, AngleRegime::kRandom, 0.5);
+  const Eigen::VectorXd delta =
+      RandomTangent<G>(rng, AngleRegime::kRandom, 0.5);
   // y = Plus(x, small step), so that Plus(x, Minus(y, x)) returns y with the
   // same quaternion sign.
   Eigen::VectorXd y(M::kAmbient);
-  const Eigen::VectorXd step = RandomTangent<G>(rng, AngleRegime::kRandom, 0.3) * 0.3;
+  const Eigen::VectorXd step =
+      RandomTangent<G>(rng, AngleRegime::kRandom, 0.3) * 0.3;
   manifold.Plus(x.data(), step.data(), y.data());
   // The macro names its matchers and ceres::Vector unqualified.
   using namespace ceres;  // NOLINT(build/namespaces)
@@ -92,7 +95,8 @@ TYPED_TEST(ManifoldTest, TangentJacobiansReachCeresExactly) {
   for (AngleRegime regime : testing::kAllRegimes) {
     const G prior = RandomElement<G>(rng, regime);
     // A state 0.3 away from the prior: non-zero residual.
-    const G x = M::PlusOf(prior, RandomTangent<G>(rng, AngleRegime::kRandom, 0.3) * 0.3);
+    const G x = M::PlusOf(
+        prior, RandomTangent<G>(rng, AngleRegime::kRandom, 0.3) * 0.3);
     const Eigen::Matrix<double, G::kDof, G::kDof> sqrt_information =
         testing::RandomInformation<G::kDof>(rng).llt().matrixU();
     const PriorFactor<G, M::kPerturbation> factor(prior, sqrt_information);
@@ -100,8 +104,8 @@ TYPED_TEST(ManifoldTest, TangentJacobiansReachCeresExactly) {
     const M manifold;
 
     std::vector<double*> parameters = {state.data()};
-    EXPECT_TRUE(testing::TangentJacobiansMatchNumeric(factor, parameters,
-                                                      {&manifold}));
+    EXPECT_TRUE(
+        testing::TangentJacobiansMatchNumeric(factor, parameters, {&manifold}));
 
     ceres::NumericDiffOptions numeric_options;
     numeric_options.relative_step_size = 1e-7;

@@ -1,12 +1,12 @@
 // Exp, Log, Ad, Jl, Jr and the manifold Jacobians allocate nothing on the
 // heap (fixed-size Eigen types only): this binary counts calls to the global
 // operator new while they run.
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <cstdlib>
 #include <new>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "lieslam/lie/manifold.h"
 #include "testing/groups.h"

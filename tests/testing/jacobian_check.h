@@ -5,15 +5,14 @@
 #ifndef LIESLAM_TESTS_TESTING_JACOBIAN_CHECK_H_
 #define LIESLAM_TESTS_TESTING_JACOBIAN_CHECK_H_
 
-#include <algorithm>
-#include <sstream>
-#include <vector>
-
 #include <ceres/cost_function.h>
 #include <ceres/manifold.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <sstream>
+#include <vector>
 
 namespace lieslam::testing {
 
@@ -44,7 +43,8 @@ inline ::testing::AssertionResult TangentJacobiansMatchNumeric(
     jacobian_ptrs[i] = ambient[i].data();
   }
   Eigen::VectorXd residual(num_residuals);
-  if (!cost.Evaluate(parameters.data(), residual.data(), jacobian_ptrs.data())) {
+  if (!cost.Evaluate(parameters.data(), residual.data(),
+                     jacobian_ptrs.data())) {
     return ::testing::AssertionFailure() << "Evaluate returned false";
   }
   std::ostringstream report;

@@ -4,10 +4,9 @@
 #ifndef LIESLAM_TESTS_TESTING_RANDOM_STATES_H_
 #define LIESLAM_TESTS_TESTING_RANDOM_STATES_H_
 
+#include <Eigen/Core>
 #include <cmath>
 #include <random>
-
-#include <Eigen/Core>
 
 namespace lieslam::testing {
 
@@ -25,9 +24,8 @@ inline const char* AngleRegimeName(AngleRegime r) {
   return "";
 }
 
-constexpr AngleRegime kAllRegimes[] = {AngleRegime::kRandom,
-                                       AngleRegime::kNearZero,
-                                       AngleRegime::kNearPi};
+constexpr AngleRegime kAllRegimes[] = {
+    AngleRegime::kRandom, AngleRegime::kNearZero, AngleRegime::kNearPi};
 
 inline double AngleFor(AngleRegime regime, std::mt19937& rng) {
   switch (regime) {
@@ -57,8 +55,7 @@ typename Group::Tangent RandomTangent(std::mt19937& rng, AngleRegime regime,
 }
 
 template <class Group>
-Group RandomElement(std::mt19937& rng, AngleRegime regime,
-                    double scale = 1.0) {
+Group RandomElement(std::mt19937& rng, AngleRegime regime, double scale = 1.0) {
   return Group::Exp(RandomTangent<Group>(rng, regime, scale));
 }
 

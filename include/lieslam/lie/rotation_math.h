@@ -10,10 +10,9 @@
 #ifndef LIESLAM_LIE_ROTATION_MATH_H_
 #define LIESLAM_LIE_ROTATION_MATH_H_
 
-#include <cmath>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace lieslam {
 
@@ -148,8 +147,9 @@ Matrix3<Scalar> LeftJacobianInverse(const Vector3<Scalar>& phi) {
                   theta2 * theta2 * theta2 / Scalar(1209600.0);
   } else {
     const Scalar theta = sqrt(theta2);
-    coefficient = Scalar(1.0) / theta2 -
-                  Scalar(1.0) / (Scalar(2.0) * theta * tan(theta / Scalar(2.0)));
+    coefficient =
+        Scalar(1.0) / theta2 -
+        Scalar(1.0) / (Scalar(2.0) * theta * tan(theta / Scalar(2.0)));
   }
   const Matrix3<Scalar> phi_hat = Skew(phi);
   return Matrix3<Scalar>::Identity() - Scalar(0.5) * phi_hat +

@@ -14,10 +14,9 @@
 #ifndef LIESLAM_LIE_SEK2_H_
 #define LIESLAM_LIE_SEK2_H_
 
+#include <Eigen/Core>
 #include <cmath>
 #include <type_traits>
-
-#include <Eigen/Core>
 
 #include "lieslam/lie/rotation_math.h"
 #include "lieslam/lie/storage.h"
@@ -56,8 +55,8 @@ class SEK2 {
   using Matrix2Type = Matrix2<Scalar>;
   // Row-major, as Ceres wants.
   using PlusJacobianType = RowMajorMatrix<Scalar, kNumParameters, kDof>;
-  using MinusJacobianType = Eigen::Matrix<Scalar, kDof, kNumParameters,
-                                          Eigen::RowMajor>;
+  using MinusJacobianType =
+      Eigen::Matrix<Scalar, kDof, kNumParameters, Eigen::RowMajor>;
 
   template <class A = Access,
             std::enable_if_t<std::is_same<A, Owned>::value, int> = 0>
@@ -65,9 +64,8 @@ class SEK2 {
 
   // From an angle (and a translation for SE(2)).
   template <class... Vs, class A = Access,
-            std::enable_if_t<std::is_same<A, Owned>::value &&
-                                 sizeof...(Vs) == K,
-                             int> = 0>
+            std::enable_if_t<
+                std::is_same<A, Owned>::value && sizeof...(Vs) == K, int> = 0>
   explicit SEK2(const Scalar& theta, const Vs&... translation) {
     using std::cos;
     using std::sin;
@@ -85,7 +83,7 @@ class SEK2 {
                                  !std::is_same<A2, Owned>::value,
                              int> = 0>
   SEK2(const SEK2<Scalar, K, A2>& other)  // NOLINT: implicit, like Eigen
-      : complex_(other.complex()), vectors_(other.vectors()) {}
+  : complex_(other.complex()), vectors_(other.vectors()) {}
 
   SEK2(const SEK2& other) = default;
   SEK2& operator=(const SEK2& other) {
@@ -252,7 +250,8 @@ class SEK2 {
     if constexpr (K == 1) {
       const Scalar phi = xi(0);
       const Matrix2Type v_inv = VInverse(phi);
-      m.template block<2, 1>(1, 0) = v_inv * W(phi) * S() * xi.template tail<2>();
+      m.template block<2, 1>(1, 0) =
+          v_inv * W(phi) * S() * xi.template tail<2>();
       m.template block<2, 2>(1, 1) = v_inv;
     }
     return m;
@@ -318,13 +317,15 @@ class SEK2 {
   }
 
   static Complex Multiply(const Complex& a, const Complex& b) {
-    return Complex(a.x() * b.x() - a.y() * b.y(), a.y() * b.x() + a.x() * b.y());
+    return Complex(a.x() * b.x() - a.y() * b.y(),
+                   a.y() * b.x() + a.x() * b.y());
   }
 
   // V = (sin phi / phi) I + ((1 - cos phi) / phi) S.
   static Matrix2Type V(const Scalar& phi) {
     const Scalar phi2 = phi * phi;
-    const Scalar sinc = Scalar(1) - phi2 * rotation::ThetaMinusSinOverTheta3(phi2);
+    const Scalar sinc =
+        Scalar(1) - phi2 * rotation::ThetaMinusSinOverTheta3(phi2);
     const Scalar cosc = phi * rotation::OneMinusCosOverTheta2(phi2);
     return sinc * Matrix2Type::Identity() + cosc * S();
   }

@@ -20,10 +20,9 @@
 #ifndef LIESLAM_LIE_SEK3_H_
 #define LIESLAM_LIE_SEK3_H_
 
-#include <type_traits>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <type_traits>
 
 #include "lieslam/lie/rotation_math.h"
 #include "lieslam/lie/storage.h"
@@ -62,8 +61,8 @@ class SEK3 {
   // and of Minus with respect to its first argument (tangent x ambient).
   using PlusJacobianType =
       Eigen::Matrix<Scalar, kNumParameters, kDof, Eigen::RowMajor>;
-  using MinusJacobianType = Eigen::Matrix<Scalar, kDof, kNumParameters,
-                                          Eigen::RowMajor>;
+  using MinusJacobianType =
+      Eigen::Matrix<Scalar, kDof, kNumParameters, Eigen::RowMajor>;
 
   // Identity (owned storage only).
   template <class A = Access,
@@ -72,10 +71,10 @@ class SEK3 {
 
   // From outside data: the quaternion is renormalized. Takes the attitude and
   // then exactly K + B 3-vectors, in storage order.
-  template <class... Vs, class A = Access,
-            std::enable_if_t<std::is_same<A, Owned>::value &&
-                                 sizeof...(Vs) == K + B,
-                             int> = 0>
+  template <
+      class... Vs, class A = Access,
+      std::enable_if_t<std::is_same<A, Owned>::value && sizeof...(Vs) == K + B,
+                       int> = 0>
   explicit SEK3(const Quaternion& q, const Vs&... vectors)
       : quaternion_(q.normalized()) {
     int i = 0;
@@ -94,7 +93,7 @@ class SEK3 {
                                  !std::is_same<A2, Owned>::value,
                              int> = 0>
   SEK3(const SEK3<Scalar, K, B, A2>& other)  // NOLINT: implicit, like Eigen
-      : quaternion_(other.quaternion()), vectors_(other.vectors()) {}
+  : quaternion_(other.quaternion()), vectors_(other.vectors()) {}
 
   SEK3(const SEK3& other) = default;
 
@@ -157,12 +156,14 @@ class SEK3 {
     const Quaternion q_inv = quaternion_.conjugate();
     const Matrix3Type Ct = q_inv.toRotationMatrix();
     Vectors v;
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      v.template segment<3>(3 * i) = -(Ct * vector(i));
-    }
-    if constexpr (B > 0) for (int j = 0; j < B; ++j) {
-      v.template segment<3>(3 * (K + j)) = -bias(j);
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        v.template segment<3>(3 * i) = -(Ct * vector(i));
+      }
+    if constexpr (B > 0)
+      for (int j = 0; j < B; ++j) {
+        v.template segment<3>(3 * (K + j)) = -bias(j);
+      }
     return FromUnitQuaternionAndVectors(q_inv, v);
   }
 
@@ -170,12 +171,14 @@ class SEK3 {
   Plain operator*(const SEK3<Scalar, K, B, A2>& other) const {
     const Matrix3Type C = rotation();
     Vectors v;
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      v.template segment<3>(3 * i) = vector(i) + C * other.vector(i);
-    }
-    if constexpr (B > 0) for (int j = 0; j < B; ++j) {
-      v.template segment<3>(3 * (K + j)) = bias(j) + other.bias(j);
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        v.template segment<3>(3 * i) = vector(i) + C * other.vector(i);
+      }
+    if constexpr (B > 0)
+      for (int j = 0; j < B; ++j) {
+        v.template segment<3>(3 * (K + j)) = bias(j) + other.bias(j);
+      }
     return FromUnitQuaternionAndVectors(quaternion_ * other.quaternion(), v);
   }
 
@@ -192,13 +195,15 @@ class SEK3 {
     const Vector3Type phi = xi.template head<3>();
     const Matrix3Type J = rotation::LeftJacobian(phi);
     Vectors v;
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      v.template segment<3>(3 * i) = J * xi.template segment<3>(3 + 3 * i);
-    }
-    if constexpr (B > 0) for (int j = 0; j < B; ++j) {
-      v.template segment<3>(3 * (K + j)) =
-          xi.template segment<3>(BiasOffset(j));
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        v.template segment<3>(3 * i) = J * xi.template segment<3>(3 + 3 * i);
+      }
+    if constexpr (B > 0)
+      for (int j = 0; j < B; ++j) {
+        v.template segment<3>(3 * (K + j)) =
+            xi.template segment<3>(BiasOffset(j));
+      }
     return FromUnitQuaternionAndVectors(rotation::ExpQuaternion(phi), v);
   }
 
@@ -208,26 +213,33 @@ class SEK3 {
     xi.template head<3>() = phi;
     if constexpr (K > 0) {
       const Matrix3Type J_inv = rotation::LeftJacobianInverse(phi);
-      if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-        xi.template segment<3>(VectorOffset(i)) = J_inv * vector(i);
+      if constexpr (K > 0)
+        for (int i = 0; i < K; ++i) {
+          xi.template segment<3>(VectorOffset(i)) = J_inv * vector(i);
+        }
+    }
+    if constexpr (B > 0)
+      for (int j = 0; j < B; ++j) {
+        xi.template segment<3>(BiasOffset(j)) = bias(j);
       }
-    }
-    if constexpr (B > 0) for (int j = 0; j < B; ++j) {
-      xi.template segment<3>(BiasOffset(j)) = bias(j);
-    }
     return xi;
   }
 
   static MatrixType Hat(const Tangent& xi) {
     MatrixType m = MatrixType::Zero();
-    m.template block<3, 3>(0, 0) = rotation::Skew<Scalar>(xi.template head<3>());
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      m.template block<3, 1>(0, 3 + i) = xi.template segment<3>(VectorOffset(i));
-    }
-    if constexpr (B > 0) for (int j = 0; j < B; ++j) {
-      const int o = 3 + K + 4 * j;
-      m.template block<3, 1>(o, o + 3) = xi.template segment<3>(BiasOffset(j));
-    }
+    m.template block<3, 3>(0, 0) =
+        rotation::Skew<Scalar>(xi.template head<3>());
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        m.template block<3, 1>(0, 3 + i) =
+            xi.template segment<3>(VectorOffset(i));
+      }
+    if constexpr (B > 0)
+      for (int j = 0; j < B; ++j) {
+        const int o = 3 + K + 4 * j;
+        m.template block<3, 1>(o, o + 3) =
+            xi.template segment<3>(BiasOffset(j));
+      }
     return m;
   }
 
@@ -235,26 +247,32 @@ class SEK3 {
     Tangent xi;
     xi.template head<3>() =
         rotation::Unskew<Scalar>(m.template block<3, 3>(0, 0));
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      xi.template segment<3>(VectorOffset(i)) = m.template block<3, 1>(0, 3 + i);
-    }
-    if constexpr (B > 0) for (int j = 0; j < B; ++j) {
-      const int o = 3 + K + 4 * j;
-      xi.template segment<3>(BiasOffset(j)) = m.template block<3, 1>(o, o + 3);
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        xi.template segment<3>(VectorOffset(i)) =
+            m.template block<3, 1>(0, 3 + i);
+      }
+    if constexpr (B > 0)
+      for (int j = 0; j < B; ++j) {
+        const int o = 3 + K + 4 * j;
+        xi.template segment<3>(BiasOffset(j)) =
+            m.template block<3, 1>(o, o + 3);
+      }
     return xi;
   }
 
   MatrixType Matrix() const {
     MatrixType m = MatrixType::Identity();
     m.template block<3, 3>(0, 0) = rotation();
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      m.template block<3, 1>(0, 3 + i) = vector(i);
-    }
-    if constexpr (B > 0) for (int j = 0; j < B; ++j) {
-      const int o = 3 + K + 4 * j;
-      m.template block<3, 1>(o, o + 3) = bias(j);
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        m.template block<3, 1>(0, 3 + i) = vector(i);
+      }
+    if constexpr (B > 0)
+      for (int j = 0; j < B; ++j) {
+        const int o = 3 + K + 4 * j;
+        m.template block<3, 1>(o, o + 3) = bias(j);
+      }
     return m;
   }
 
@@ -262,11 +280,12 @@ class SEK3 {
     Jacobian ad = Jacobian::Identity();
     const Matrix3Type C = rotation();
     ad.template block<3, 3>(0, 0) = C;
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      const int o = VectorOffset(i);
-      ad.template block<3, 3>(o, o) = C;
-      ad.template block<3, 3>(o, 0) = rotation::Skew<Scalar>(vector(i)) * C;
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        const int o = VectorOffset(i);
+        ad.template block<3, 3>(o, o) = C;
+        ad.template block<3, 3>(o, 0) = rotation::Skew<Scalar>(vector(i)) * C;
+      }
     return ad;
   }
 
@@ -274,12 +293,13 @@ class SEK3 {
     Jacobian m = Jacobian::Zero();
     const Matrix3Type phi_hat = rotation::Skew<Scalar>(xi.template head<3>());
     m.template block<3, 3>(0, 0) = phi_hat;
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      const int o = VectorOffset(i);
-      m.template block<3, 3>(o, o) = phi_hat;
-      m.template block<3, 3>(o, 0) =
-          rotation::Skew<Scalar>(xi.template segment<3>(o));
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        const int o = VectorOffset(i);
+        m.template block<3, 3>(o, o) = phi_hat;
+        m.template block<3, 3>(o, 0) =
+            rotation::Skew<Scalar>(xi.template segment<3>(o));
+      }
     return m;
   }
 
@@ -288,12 +308,13 @@ class SEK3 {
     const Matrix3Type J = rotation::LeftJacobian(phi);
     Jacobian m = Jacobian::Identity();
     m.template block<3, 3>(0, 0) = J;
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      const int o = VectorOffset(i);
-      m.template block<3, 3>(o, o) = J;
-      m.template block<3, 3>(o, 0) =
-          rotation::QBlock<Scalar>(phi, xi.template segment<3>(o));
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        const int o = VectorOffset(i);
+        m.template block<3, 3>(o, o) = J;
+        m.template block<3, 3>(o, 0) =
+            rotation::QBlock<Scalar>(phi, xi.template segment<3>(o));
+      }
     return m;
   }
 
@@ -302,13 +323,14 @@ class SEK3 {
     const Matrix3Type J_inv = rotation::LeftJacobianInverse(phi);
     Jacobian m = Jacobian::Identity();
     m.template block<3, 3>(0, 0) = J_inv;
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      const int o = VectorOffset(i);
-      m.template block<3, 3>(o, o) = J_inv;
-      m.template block<3, 3>(o, 0) =
-          -J_inv * rotation::QBlock<Scalar>(phi, xi.template segment<3>(o)) *
-          J_inv;
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        const int o = VectorOffset(i);
+        m.template block<3, 3>(o, o) = J_inv;
+        m.template block<3, 3>(o, 0) =
+            -J_inv * rotation::QBlock<Scalar>(phi, xi.template segment<3>(o)) *
+            J_inv;
+      }
     return m;
   }
 
@@ -322,9 +344,10 @@ class SEK3 {
     PlusJacobianType jac = PlusJacobianType::Zero();
     jac.template block<4, 3>(0, 0) = QuaternionPlusJacobian(Scalar(1));
     const Matrix3Type C = rotation();
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      jac.template block<3, 3>(4 + 3 * i, VectorOffset(i)) = C;
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        jac.template block<3, 3>(4 + 3 * i, VectorOffset(i)) = C;
+      }
     SetBiasIdentity(jac);
     return jac;
   }
@@ -334,11 +357,12 @@ class SEK3 {
   PlusJacobianType LeftPlusJacobian() const {
     PlusJacobianType jac = PlusJacobianType::Zero();
     jac.template block<4, 3>(0, 0) = QuaternionPlusJacobian(Scalar(-1));
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      jac.template block<3, 3>(4 + 3 * i, 0) =
-          -rotation::Skew<Scalar>(vector(i));
-      jac.template block<3, 3>(4 + 3 * i, VectorOffset(i)).setIdentity();
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        jac.template block<3, 3>(4 + 3 * i, 0) =
+            -rotation::Skew<Scalar>(vector(i));
+        jac.template block<3, 3>(4 + 3 * i, VectorOffset(i)).setIdentity();
+      }
     SetBiasIdentity(jac);
     return jac;
   }
@@ -350,9 +374,10 @@ class SEK3 {
     MinusJacobianType jac = MinusJacobianType::Zero();
     jac.template block<3, 4>(0, 0) = QuaternionMinusJacobian(Scalar(-1));
     const Matrix3Type Ct = rotation().transpose();
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      jac.template block<3, 3>(VectorOffset(i), 4 + 3 * i) = Ct;
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        jac.template block<3, 3>(VectorOffset(i), 4 + 3 * i) = Ct;
+      }
     SetBiasIdentity(jac);
     return jac;
   }
@@ -363,11 +388,12 @@ class SEK3 {
     MinusJacobianType jac = MinusJacobianType::Zero();
     const Eigen::Matrix<Scalar, 3, 4> M = QuaternionMinusJacobian(Scalar(1));
     jac.template block<3, 4>(0, 0) = M;
-    if constexpr (K > 0) for (int i = 0; i < K; ++i) {
-      jac.template block<3, 4>(VectorOffset(i), 0) =
-          rotation::Skew<Scalar>(vector(i)) * M;
-      jac.template block<3, 3>(VectorOffset(i), 4 + 3 * i).setIdentity();
-    }
+    if constexpr (K > 0)
+      for (int i = 0; i < K; ++i) {
+        jac.template block<3, 4>(VectorOffset(i), 0) =
+            rotation::Skew<Scalar>(vector(i)) * M;
+        jac.template block<3, 3>(VectorOffset(i), 4 + 3 * i).setIdentity();
+      }
     SetBiasIdentity(jac);
     return jac;
   }
@@ -377,34 +403,38 @@ class SEK3 {
   Eigen::Matrix<Scalar, 4, 3> QuaternionPlusJacobian(const Scalar& sign) const {
     Eigen::Matrix<Scalar, 4, 3> j;
     const Vector3Type v = quaternion_.vec();
-    j.template topRows<3>() = Scalar(0.5) * (quaternion_.w() * Matrix3Type::Identity() +
-                                             sign * rotation::Skew(v));
+    j.template topRows<3>() =
+        Scalar(0.5) *
+        (quaternion_.w() * Matrix3Type::Identity() + sign * rotation::Skew(v));
     j.template bottomRows<1>() = Scalar(-0.5) * v.transpose();
     return j;
   }
 
   // 2 [w I + sign v^, -v]: sign -1 for vec(q_x^* (x) q_y), +1 for
   // vec(q_y (x) q_x^*).
-  Eigen::Matrix<Scalar, 3, 4> QuaternionMinusJacobian(const Scalar& sign) const {
+  Eigen::Matrix<Scalar, 3, 4> QuaternionMinusJacobian(
+      const Scalar& sign) const {
     Eigen::Matrix<Scalar, 3, 4> j;
     const Vector3Type v = quaternion_.vec();
-    j.template leftCols<3>() = Scalar(2.0) * (quaternion_.w() * Matrix3Type::Identity() +
-                                              sign * rotation::Skew(v));
+    j.template leftCols<3>() =
+        Scalar(2.0) *
+        (quaternion_.w() * Matrix3Type::Identity() + sign * rotation::Skew(v));
     j.template rightCols<1>() = Scalar(-2.0) * v;
     return j;
   }
 
   template <class M>
   static void SetBiasIdentity(M& jac) {
-    if constexpr (B > 0) for (int j = 0; j < B; ++j) {
-      const int ambient = 4 + 3 * (K + j);
-      const int tangent = BiasOffset(j);
-      if constexpr (M::RowsAtCompileTime == kNumParameters) {
-        jac.template block<3, 3>(ambient, tangent).setIdentity();
-      } else {
-        jac.template block<3, 3>(tangent, ambient).setIdentity();
+    if constexpr (B > 0)
+      for (int j = 0; j < B; ++j) {
+        const int ambient = 4 + 3 * (K + j);
+        const int tangent = BiasOffset(j);
+        if constexpr (M::RowsAtCompileTime == kNumParameters) {
+          jac.template block<3, 3>(ambient, tangent).setIdentity();
+        } else {
+          jac.template block<3, 3>(tangent, ambient).setIdentity();
+        }
       }
-    }
   }
 
   typename internal::StorageOf<Quaternion, Access>::type quaternion_;

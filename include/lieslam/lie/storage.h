@@ -5,9 +5,8 @@
 #ifndef LIESLAM_LIE_STORAGE_H_
 #define LIESLAM_LIE_STORAGE_H_
 
-#include <type_traits>
-
 #include <Eigen/Core>
+#include <type_traits>
 
 namespace lieslam {
 
@@ -33,9 +32,8 @@ struct StorageOf<Plain, ConstMap> {
 };
 
 template <class Scalar, class Access>
-using PointerOf =
-    std::conditional_t<std::is_same<Access, ConstMap>::value, const Scalar*,
-                       Scalar*>;
+using PointerOf = std::conditional_t<std::is_same<Access, ConstMap>::value,
+                                     const Scalar*, Scalar*>;
 
 }  // namespace internal
 
