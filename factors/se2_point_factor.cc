@@ -1,0 +1,8 @@
+#include "factors/se2_point_factor.h"
+
+namespace lieslam {
+
+template class SE2PointFactor<Perturbation::kLeft>;
+template class SE2PointFactor<Perturbation::kRight>;
+
+}  // namespace lieslam
