@@ -1,0 +1,111 @@
+// Pose-graph optimization of g2o files (2D and 3D poses, priors and point
+// landmarks) on Ceres, with analytic relative-pose factors for left or right
+// perturbation (factors/relative_pose_factor.h) or their autodiff twins.
+//
+// The g2o information is converted once, here, to lieslam's tangent order
+// and residual (docs/CONVENTIONS.md "g2o information"). The gauge is the FIX
+// vertices; without FIX lines the lowest-id pose is held constant (unless
+// priors anchor its component). Every component of the graph must be
+// anchored, or fix_each_component holds the lowest-id pose of each constant.
+#ifndef LIESLAM_POSE_GRAPH_H_
+#define LIESLAM_POSE_GRAPH_H_
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "factors/relative_pose_factor.h"
+#include "lieslam/io/g2o.h"
+#include "lieslam/lie/manifold.h"
+
+namespace lieslam {
+
+enum class SolverType { kLevenbergMarquardt, kDogleg, kGaussNewton };
+enum class RobustLoss { kNone, kHuber, kCauchy };
+enum class Initialization { kFile, kSpanningTree };
+// kG2o: g2o's cost to second order (the default); kLie: the file's matrix
+// applied to lieslam's error with blocks reordered (GTSAM, Ceres's example).
+enum class InformationSemantics { kG2o, kLie };
+enum class TrajectoryFormat { kTum, kKitti };
+
+struct PoseGraphOptions {
+  Perturbation perturbation = Perturbation::kRight;
+  ErrorSide error_side = ErrorSide::kRight;
+  SolverType solver = SolverType::kLevenbergMarquardt;
+  // 0: only evaluate the cost at the initial estimate.
+  int max_iterations = 100;
+  int threads = 1;
+  RobustLoss robust = RobustLoss::kNone;
+  double robust_width = 1.0;
+  Initialization initialization = Initialization::kFile;
+  InformationSemantics information = InformationSemantics::kG2o;
+  bool autodiff = false;
+  bool fix_each_component = false;
+  // One line per solver iteration on stdout.
+  bool progress = false;
+  G2oReadOptions read;
+};
+
+struct PoseGraphSummary {
+  // (tag, count) in order of first appearance.
+  std::vector<std::pair<std::string, int>> vertex_counts;
+  std::vector<std::pair<std::string, int>> edge_counts;
+  int num_vertices = 0;
+  int num_edges = 0;
+  int num_landmarks = 0;
+  // Gauge, initialization and reader warnings, one line each.
+  std::vector<std::string> notes;
+  // Ceres's cost 0.5 * sum r^2 (robustified if a loss is set); chi2 = 2 cost.
+  double initial_cost = 0;
+  double final_cost = 0;
+  int iterations = 0;
+  std::string termination;
+  double total_seconds = 0;
+  // Residual and Jacobian evaluation, and linear solves.
+  double evaluation_seconds = 0;
+  double linear_solver_seconds = 0;
+};
+
+// A g2o graph turned into a Ceres problem; Optimize() writes the estimates
+// back into graph().
+class PoseGraph {
+ public:
+  // Throws InputError for a graph that is not connected to the gauge or
+  // whose information cannot be converted.
+  PoseGraph(G2oGraph graph, const PoseGraphOptions& options);
+  ~PoseGraph();
+  PoseGraph(const PoseGraph&) = delete;
+  PoseGraph& operator=(const PoseGraph&) = delete;
+
+  PoseGraphSummary Optimize();
+  const G2oGraph& graph() const { return graph_; }
+
+ private:
+  struct Impl;
+  G2oGraph graph_;
+  PoseGraphOptions options_;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::string> notes_;
+};
+
+// Reads `path`, optimizes, and returns the summary; the optimized graph is
+// stored in *optimized.
+PoseGraphSummary OptimizeG2o(const std::string& path,
+                             const PoseGraphOptions& options,
+                             G2oGraph* optimized);
+
+// The summary as printed by `lieslam pgo`, one line per item.
+std::vector<std::string> SummaryLines(const PoseGraphSummary& summary);
+
+// Atomic writers (temporary file + rename).
+void WriteG2oFile(const G2oGraph& graph, const std::string& path);
+// TUM: "id x y z qx qy qz qw" (the vertex id stands in for the time stamp);
+// KITTI: the 3x4 matrix [C t] row-major. Poses sorted by id; 2D poses get
+// z = 0 and a rotation about z.
+void WriteTrajectory(const G2oGraph& graph, const std::string& path,
+                     TrajectoryFormat format);
+
+}  // namespace lieslam
+
+#endif  // LIESLAM_POSE_GRAPH_H_

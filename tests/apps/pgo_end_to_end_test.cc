@@ -1,0 +1,213 @@
+// lieslam pgo end to end on small bundled files: left and right perturbation
+// and analytic and autodiff factors reach the same final cost; the reported
+// final cost equals a re-evaluation of the written file; the written file
+// parses back to the same graph; trajectory formats. And the information
+// semantics: the default reproduces g2o's cost to second order.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "lieslam/io/g2o.h"
+#include "lieslam/pose_graph.h"
+#include "testing/command_line.h"
+
+namespace lieslam {
+namespace {
+
+using testing::MakeTestDirectory;
+using testing::RunLieslam;
+
+double FinalCost(const testing::CommandResult& result) {
+  const std::string key = "final cost: ";
+  const size_t at = result.out.find(key);
+  if (at == std::string::npos) {
+    ADD_FAILURE() << "no final cost in:\n" << result.out << result.err;
+    return NAN;
+  }
+  return std::strtod(result.out.c_str() + at + key.size(), nullptr);
+}
+
+double RelativeDifference(double a, double b) {
+  return std::abs(a - b) / std::max(std::abs(a), std::abs(b));
+}
+
+struct Dataset {
+  const char* name;
+  // MIT's file estimate is far from the optimum (initial cost 3.5e9): from it
+  // left and right perturbation stop in different local minima (costs 238
+  // and 385), so MIT starts from the spanning tree (both reach 20.6).
+  const char* flags;
+};
+
+class PgoEndToEndTest : public ::testing::TestWithParam<Dataset> {};
+
+TEST_P(PgoEndToEndTest, SameOptimumAndConsistentOutput) {
+  const Dataset& d = GetParam();
+  const std::string dir = MakeTestDirectory();
+  const std::string input =
+      std::string("../shared/data/g2o/") + d.name + ".g2o";
+  const std::string common = std::string(" ") + d.flags;
+  const std::string output = dir + "/out.g2o";
+  const testing::CommandResult right =
+      RunLieslam("pgo " + input + common + " --output " + output, dir);
+  ASSERT_EQ(right.exit_status, 0) << right.err;
+  const double right_cost = FinalCost(right);
+  ASSERT_NE(right.out.find("termination: CONVERGENCE"), std::string::npos)
+      << right.out;
+
+  // Both perturbations, analytic and autodiff: the acceptance bound 1e-6.
+  for (const char* variant :
+       {" --perturbation=left", " --autodiff",
+        " --perturbation=left --autodiff", " --error=left"}) {
+    const testing::CommandResult other =
+        RunLieslam("pgo " + input + common + variant, dir);
+    ASSERT_EQ(other.exit_status, 0) << other.err;
+    EXPECT_LT(RelativeDifference(FinalCost(other), right_cost), 1e-6)
+        << variant;
+  }
+
+  // Re-evaluation of the written file: the estimates round-trip through
+  // %.17g up to the quaternion / angle renormalization (~1e-16), which at a
+  // minimum changes the cost by far less than 1e-9 relative.
+  const testing::CommandResult evaluated =
+      RunLieslam("pgo " + output + " --max_iterations=0", dir);
+  ASSERT_EQ(evaluated.exit_status, 0) << evaluated.err;
+  EXPECT_LT(RelativeDifference(FinalCost(evaluated), right_cost), 1e-9);
+
+  // The written file is the same graph: tags, ids, measurements,
+  // information and FIX.
+  std::vector<std::string> warnings;
+  const G2oGraph original = ReadG2o(input, {}, &warnings);
+  const G2oGraph written = ReadG2o(output, {}, &warnings);
+  ASSERT_EQ(original.vertices.size(), written.vertices.size());
+  for (size_t k = 0; k < original.vertices.size(); ++k) {
+    EXPECT_EQ(original.vertices[k].type, written.vertices[k].type);
+    EXPECT_EQ(original.vertices[k].id, written.vertices[k].id);
+  }
+  EXPECT_EQ(original.fixed, written.fixed);
+  ASSERT_EQ(original.edges.size(), written.edges.size());
+  for (size_t k = 0; k < original.edges.size(); ++k) {
+    EXPECT_EQ(original.edges[k].type, written.edges[k].type);
+    EXPECT_EQ(original.edges[k].vertices, written.edges[k].vertices);
+    EXPECT_EQ(original.edges[k].measurement, written.edges[k].measurement);
+    EXPECT_EQ(original.edges[k].information, written.edges[k].information);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SmallFiles, PgoEndToEndTest,
+    ::testing::Values(Dataset{"tinyGrid3D", ""}, Dataset{"smallGrid3D", ""},
+                      Dataset{"MIT", "--init=spanning_tree"}),
+    [](const ::testing::TestParamInfo<Dataset>& info) {
+      return std::string(info.param.name);
+    });
+
+std::vector<std::string> Split(const std::string& line) {
+  std::vector<std::string> fields;
+  size_t start = 0;
+  while (true) {
+    const size_t space = line.find(' ', start);
+    fields.push_back(line.substr(start, space - start));
+    if (space == std::string::npos) break;
+    start = space + 1;
+  }
+  return fields;
+}
+
+TEST(PgoTrajectory, TumAndKittiFormats) {
+  const std::string dir = MakeTestDirectory();
+  const std::string input = "../shared/data/g2o/tinyGrid3D.g2o";
+  for (const char* format : {"tum", "kitti"}) {
+    const std::string path = dir + "/" + format + ".txt";
+    const testing::CommandResult result =
+        RunLieslam("pgo " + input + " --trajectory " + path +
+                       " --trajectory_format=" + format,
+                   dir);
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    std::istringstream lines(testing::ReadText(path));
+    std::string line;
+    int count = 0;
+    while (std::getline(lines, line)) {
+      // Single spaces, no empty field (so no double or trailing space).
+      const std::vector<std::string> fields = Split(line);
+      ASSERT_EQ(fields.size(), std::string(format) == "tum" ? 8u : 12u) << line;
+      for (const std::string& f : fields) EXPECT_FALSE(f.empty()) << line;
+      if (std::string(format) == "tum") {
+        EXPECT_EQ(fields[0], std::to_string(count));
+      }
+      ++count;
+    }
+    EXPECT_EQ(count, 9);
+  }
+}
+
+// g2o's EDGE_SE3:QUAT cost is 0.5 g^T Lambda g with g = [t, q_vec] of
+// Z^{-1} T_i^{-1} T_j. With the default information semantics lieslam's
+// cost agrees to second order: at an error of size h the relative difference
+// is O(h). With --information=lie the file's matrix weighs [t, 2 q_vec].
+TEST(PgoInformation, DefaultMatchesG2oCostToSecondOrder) {
+  Eigen::Matrix<double, 6, 6> a;
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) a(r, c) = std::sin(1.0 + r + 7.0 * c);
+  }
+  const Eigen::Matrix<double, 6, 6> information =
+      a * a.transpose() + Eigen::Matrix<double, 6, 6>::Identity();
+  G2oGraph graph;
+  graph.path = "in-memory";
+  graph.has_vertex_lines = true;
+  const SE3d t_i =
+      SE3d::Exp((SE3d::Tangent() << 0.3, -0.2, 0.5, 1, 2, 3).finished());
+  const SE3d z =
+      SE3d::Exp((SE3d::Tangent() << -0.4, 0.1, 0.2, 0.5, -1, 2).finished());
+  const auto g2o_vector = [](const SE3d& x) {
+    Eigen::VectorXd v(7);
+    v << x.vector(0), x.quaternion().coeffs();
+    return v;
+  };
+  for (const double h : {1e-2, 1e-3}) {
+    const SE3d::Tangent delta =
+        h * (SE3d::Tangent() << 0.7, -0.3, 0.5, 0.2, 0.9, -0.4).finished();
+    const SE3d t_j = t_i * z * SE3d::Exp(delta);
+    graph.vertices = {{G2oVertexType::kSE3Quat, 0, g2o_vector(t_i), 1},
+                      {G2oVertexType::kSE3Quat, 1, g2o_vector(t_j), 2}};
+    G2oEdge edge;
+    edge.type = G2oEdgeType::kSE3Quat;
+    edge.vertices = {0, 1};
+    edge.measurement = g2o_vector(z);
+    edge.information = information;
+    edge.line = 3;
+    graph.edges = {edge};
+    const SE3d d = z.Inverse() * t_i.Inverse() * t_j;
+    Eigen::Matrix<double, 6, 1> g;
+    Eigen::Quaterniond q = d.quaternion();
+    if (q.w() < 0) q.coeffs() *= -1;  // g2o's toVectorMQT keeps w >= 0
+    g << d.vector(0), q.vec();
+    const double g2o_cost = 0.5 * g.dot(information * g);
+    // The lie semantics applies the file's matrix to [rho, phi] ~ [t, 2 q_vec].
+    Eigen::Matrix<double, 6, 1> g_lie = g;
+    g_lie.tail<3>() *= 2;
+    const double lie_cost = 0.5 * g_lie.dot(information * g_lie);
+    for (const auto semantics :
+         {InformationSemantics::kG2o, InformationSemantics::kLie}) {
+      PoseGraphOptions options;
+      options.max_iterations = 0;
+      options.information = semantics;
+      PoseGraph pose_graph(graph, options);
+      const double cost = pose_graph.Optimize().final_cost;
+      // O(h) relative difference: 10 h bounds the constant here, while the
+      // two semantics differ by 9% for this Lambda and error direction.
+      EXPECT_LT(RelativeDifference(cost, semantics == InformationSemantics::kG2o
+                                             ? g2o_cost
+                                             : lie_cost),
+                10 * h)
+          << h;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace lieslam
