@@ -98,7 +98,11 @@ bool ParseOptions(PoseGraphOptions* options, TrajectoryFormat* format) {
   options->robust_width = FLAGS_robust_width;
   options->autodiff = FLAGS_autodiff;
   options->fix_each_component = FLAGS_fix_each_component;
-  options->progress = VLOG_IS_ON(1);
+  // --v=1 asks for the per-iteration progress lines; the level is consumed
+  // here so that Ceres's own VLOG(1) lines (allocation sizes, ordering) do
+  // not drown them.
+  options->progress = FLAGS_v >= 1;
+  FLAGS_v = 0;
   options->read.ignore_unknown_tags = FLAGS_ignore_unknown_tags;
   options->read.repair_information = FLAGS_repair_information;
   return true;
