@@ -18,21 +18,28 @@ DEFINE_string(bench_datasets,
               "sphere2500,parking-garage,smallGrid3D,intel,MIT,manhattan",
               "comma-separated dataset names (NAME.g2o in --bench_dir)");
 DEFINE_int32(bench_runs, 5, "runs per configuration (the median is reported)");
+// Defined by lieslam pgo (apps/pgo_command.cc); the benchmark honours it.
+DECLARE_string(init);
 
 namespace lieslam::app {
 namespace {
 
 int RunBenchPgoCommand(int argc, char** /*argv*/) {
-  if (argc != 1 || FLAGS_bench_runs < 1 || FLAGS_max_iterations < 1) {
+  if (argc != 1 || FLAGS_bench_runs < 1 || FLAGS_max_iterations < 1 ||
+      (FLAGS_init != "file" && FLAGS_init != "spanning_tree")) {
     std::fprintf(stderr,
                  "usage: lieslam bench-pgo [--bench_dir=DIR] "
                  "[--bench_datasets=A,B] [--bench_runs=N>=1] "
-                 "[--max_iterations=N>=1] [--output=CSV]\n");
+                 "[--max_iterations=N>=1] [--init=file|spanning_tree] "
+                 "[--output=CSV]\n");
     return 2;
   }
   PoseGraphBenchmarkOptions options;
   options.runs = FLAGS_bench_runs;
   options.base.max_iterations = FLAGS_max_iterations;
+  if (FLAGS_init == "spanning_tree") {
+    options.base.initialization = Initialization::kSpanningTree;
+  }
   std::stringstream names(FLAGS_bench_datasets);
   std::string name;
   while (std::getline(names, name, ',')) {

@@ -264,14 +264,13 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
   }
   m.constant.assign(n, false);
   for (const int id : graph_.fixed) m.constant[index(id)] = true;
-  const auto has_prior = [&](int root) {
-    for (const G2oEdge& e : graph_.edges) {
-      if (e.vertices.size() == 1 && sets.Find(index(e.vertices[0])) == root) {
-        return true;
-      }
-    }
-    return false;
-  };
+  // Components (by root) that a prior anchors.
+  std::vector<bool> prior_root(n, false);
+  for (const G2oEdge& e : graph_.edges) {
+    if (e.vertices.size() == 1)
+      prior_root[sets.Find(index(e.vertices[0]))] = true;
+  }
+  const auto has_prior = [&](int root) { return prior_root[root]; };
   int lowest_pose = -1;
   for (int i = 0; i < n; ++i) {
     if (IsPose(graph_.vertices[i].type) &&
