@@ -117,13 +117,20 @@ int RunPgoCommand(int argc, char** argv) {
   TrajectoryFormat format = TrajectoryFormat::kTum;
   if (!ParseOptions(&options, &format)) return 2;
   try {
-    G2oGraph optimized;
-    const PoseGraphSummary summary = OptimizeG2o(argv[1], options, &optimized);
     std::printf("input: %s\n", argv[1]);
     std::printf("factors: %s, perturbation %s, error %s, information %s\n",
                 options.autodiff ? "autodiff" : "analytic",
                 PerturbationName(options.perturbation),
                 ErrorSideName(options.error_side), FLAGS_information.c_str());
+    if (options.robust != RobustLoss::kNone) {
+      std::printf(
+          "robust loss: %s, width %g (costs below are robustified: chi2 = "
+          "sum rho(r^2))\n",
+          FLAGS_robust.c_str(), options.robust_width);
+    }
+    std::fflush(stdout);
+    G2oGraph optimized;
+    const PoseGraphSummary summary = OptimizeG2o(argv[1], options, &optimized);
     for (const std::string& line : SummaryLines(summary)) {
       std::printf("%s\n", line.c_str());
     }

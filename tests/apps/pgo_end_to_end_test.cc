@@ -59,10 +59,12 @@ TEST_P(PgoEndToEndTest, SameOptimumAndConsistentOutput) {
   ASSERT_NE(right.out.find("termination: CONVERGENCE"), std::string::npos)
       << right.out;
 
-  // Both perturbations, analytic and autodiff: the acceptance bound 1e-6.
+  // Both perturbations, analytic and autodiff, both error sides and every
+  // solver: the acceptance bound 1e-6.
   for (const char* variant :
        {" --perturbation=left", " --autodiff",
-        " --perturbation=left --autodiff", " --error=left"}) {
+        " --perturbation=left --autodiff", " --error=left", " --solver=dogleg",
+        " --solver=gauss_newton"}) {
     const testing::CommandResult other =
         RunLieslam("pgo " + input + common + variant, dir);
     ASSERT_EQ(other.exit_status, 0) << other.err;
@@ -105,6 +107,67 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Dataset>& info) {
       return std::string(info.param.name);
     });
+
+// A file without vertex lines (tinyGrid3D's edges only) is initialized by
+// the spanning tree and reaches the optimum of the full file started from
+// its spanning tree (up to the gauge, which does not change the cost).
+TEST(PgoWithoutVertices, SpanningTreeInitialization) {
+  const std::string dir = MakeTestDirectory();
+  const std::string input = "../shared/data/g2o/tinyGrid3D.g2o";
+  std::istringstream lines(testing::ReadText(input));
+  std::string edges_only;
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("VERTEX", 0) != 0) edges_only += line + "\n";
+  }
+  const std::string edges_path = dir + "/edges.g2o";
+  testing::WriteText(edges_path, edges_only);
+  const testing::CommandResult from_edges =
+      RunLieslam("pgo " + edges_path, dir);
+  ASSERT_EQ(from_edges.exit_status, 0) << from_edges.err;
+  EXPECT_NE(from_edges.out.find("initialization: no vertices in the file"),
+            std::string::npos)
+      << from_edges.out;
+  EXPECT_NE(from_edges.out.find("vertices: 9 (VERTEX_SE3:QUAT 9)"),
+            std::string::npos)
+      << from_edges.out;
+  const testing::CommandResult full =
+      RunLieslam("pgo " + input + " --init=spanning_tree", dir);
+  ASSERT_EQ(full.exit_status, 0) << full.err;
+  EXPECT_LT(RelativeDifference(FinalCost(from_edges), FinalCost(full)), 1e-6);
+}
+
+// Robust losses down-weight large residuals: the robustified optimum is
+// cheaper than the quadratic one, and the run says which loss it used.
+TEST(PgoRobust, HuberAndCauchyLowerTheCost) {
+  const std::string dir = MakeTestDirectory();
+  const std::string input = "../shared/data/g2o/smallGrid3D.g2o";
+  const testing::CommandResult plain = RunLieslam("pgo " + input, dir);
+  ASSERT_EQ(plain.exit_status, 0) << plain.err;
+  for (const char* loss : {"huber", "cauchy"}) {
+    const testing::CommandResult robust = RunLieslam(
+        "pgo " + input + " --robust=" + loss + " --robust_width=1.5", dir);
+    ASSERT_EQ(robust.exit_status, 0) << robust.err;
+    EXPECT_NE(robust.out.find(std::string("robust loss: ") + loss),
+              std::string::npos)
+        << robust.out;
+    EXPECT_GT(FinalCost(robust), 0.0);
+    EXPECT_LT(FinalCost(robust), FinalCost(plain)) << loss;
+  }
+}
+
+TEST(PgoFlags, RejectsBadValues) {
+  const std::string dir = MakeTestDirectory();
+  for (const char* flag : {"--perturbation=up", "--solver=newton",
+                           "--robust=l1", "--init=zero", "--information=fisher",
+                           "--trajectory_format=csv", "--max_iterations=-1"}) {
+    const testing::CommandResult result = RunLieslam(
+        std::string("pgo ../shared/data/g2o/tinyGrid3D.g2o ") + flag, dir);
+    EXPECT_EQ(result.exit_status, 2) << flag;
+    EXPECT_NE(result.err.find("lieslam pgo: --"), std::string::npos)
+        << result.err;
+  }
+}
 
 std::vector<std::string> Split(const std::string& line) {
   std::vector<std::string> fields;
