@@ -244,6 +244,159 @@ int FirstLineOf(const G2oGraph& graph, int index) {
   return 0;
 }
 
+// The cost function of one edge, with its information converted to
+// lieslam's error (docs/CONVENTIONS.md "g2o information").
+ceres::CostFunction* MakeCostFunction(const G2oGraph& graph, const G2oEdge& e,
+                                      const PoseGraphOptions& options) {
+  const bool left = options.perturbation == Perturbation::kLeft;
+  const bool autodiff = options.autodiff;
+  switch (e.type) {
+    case G2oEdgeType::kSE2: {
+      const SE2d z = SE2FromG2o(e.measurement);
+      Matrix3d information = SE2InformationToLie(e.information);
+      if (options.error_side == ErrorSide::kLeft) {
+        information = Transformed(information, z.Inverse().Adjoint());
+      }
+      const Matrix3d s = UpperSqrt<3>(information, graph, e);
+      return left ? MakeRelativePoseCost<SE2d, Perturbation::kLeft>(
+                        z, s, options.error_side, autodiff)
+                  : MakeRelativePoseCost<SE2d, Perturbation::kRight>(
+                        z, s, options.error_side, autodiff);
+    }
+    case G2oEdgeType::kSE3Quat: {
+      const SE3d z = SE3FromG2o(e.measurement);
+      Matrix6 information =
+          SE3InformationToLie(e.information, options.information);
+      if (options.error_side == ErrorSide::kLeft) {
+        information = Transformed(information, z.Inverse().Adjoint());
+      }
+      const Matrix6 s = UpperSqrt<6>(information, graph, e);
+      return left ? MakeRelativePoseCost<SE3d, Perturbation::kLeft>(
+                        z, s, options.error_side, autodiff)
+                  : MakeRelativePoseCost<SE3d, Perturbation::kRight>(
+                        z, s, options.error_side, autodiff);
+    }
+    case G2oEdgeType::kPriorSE2: {
+      const SE2d z = SE2FromG2o(e.measurement);
+      const Matrix3d s =
+          UpperSqrt<3>(SE2InformationToLie(e.information), graph, e);
+      return left ? MakePriorCost<SE2d, Perturbation::kLeft>(z, s, autodiff)
+                  : MakePriorCost<SE2d, Perturbation::kRight>(z, s, autodiff);
+    }
+    case G2oEdgeType::kSE3Prior: {
+      // g2o's error is that of Z^{-1} X O: a prior on X with mean Z O^{-1}
+      // whose error is Ad(O^{-1}) times g2o's.
+      const SE3d offset = OffsetPose(graph, e.offset_id);
+      const SE3d prior = SE3FromG2o(e.measurement) * offset.Inverse();
+      const Matrix6 information =
+          Transformed(SE3InformationToLie(e.information, options.information),
+                      offset.Inverse().Adjoint());
+      const Matrix6 s = UpperSqrt<6>(information, graph, e);
+      return left ? MakePriorCost<SE3d, Perturbation::kLeft>(prior, s, autodiff)
+                  : MakePriorCost<SE3d, Perturbation::kRight>(prior, s,
+                                                              autodiff);
+    }
+    case G2oEdgeType::kSE2XY: {
+      const Eigen::Matrix2d s =
+          UpperSqrt<2>(Eigen::Matrix2d(e.information), graph, e);
+      const Eigen::Vector2d z = e.measurement;
+      return left ? MakeSE2PointCost<Perturbation::kLeft>(z, s, autodiff)
+                  : MakeSE2PointCost<Perturbation::kRight>(z, s, autodiff);
+    }
+    case G2oEdgeType::kSE3TrackXYZ: {
+      const Eigen::Matrix3d s =
+          UpperSqrt<3>(Eigen::Matrix3d(e.information), graph, e);
+      const Eigen::Vector3d z = e.measurement;
+      const SE3d offset = OffsetPose(graph, e.offset_id);
+      return left
+                 ? MakeSE3PointCost<Perturbation::kLeft>(z, offset, s, autodiff)
+                 : MakeSE3PointCost<Perturbation::kRight>(z, offset, s,
+                                                          autodiff);
+    }
+  }
+  return nullptr;
+}
+
+// Chains the measurements outward from each root (in order) by
+// breadth-first search: T_j = T_i Z for an edge i -> j, T_i = T_j Z^{-1}
+// for a reversed one, p = T_i z (T_i O z) for a landmark. A root without a
+// file estimate takes the mean of a prior on it, or the identity.
+void InitializeBySpanningTree(const std::vector<int>& roots,
+                              const std::map<int, int>& index_of_id,
+                              G2oGraph* graph) {
+  G2oGraph& g = *graph;
+  const int n = static_cast<int>(g.vertices.size());
+  std::vector<std::vector<int>> incident(n);
+  for (size_t k = 0; k < g.edges.size(); ++k) {
+    for (const int id : g.edges[k].vertices) {
+      incident[index_of_id.at(id)].push_back(k);
+    }
+  }
+  std::vector<bool> visited(n, false);
+  for (const int root : roots) {
+    if (visited[root] || !IsPose(g.vertices[root].type)) continue;
+    visited[root] = true;
+    G2oVertex& root_vertex = g.vertices[root];
+    if (!g.has_vertex_lines) {
+      for (const int k : incident[root]) {
+        const G2oEdge& e = g.edges[k];
+        if (e.type == G2oEdgeType::kPriorSE2) {
+          root_vertex.estimate = e.measurement;
+          break;
+        }
+        if (e.type == G2oEdgeType::kSE3Prior) {
+          root_vertex.estimate = G2oFromSE3(
+              SE3FromG2o(e.measurement) * OffsetPose(g, e.offset_id).Inverse());
+          break;
+        }
+      }
+    }
+    std::deque<int> queue = {root};
+    while (!queue.empty()) {
+      const int u = queue.front();
+      queue.pop_front();
+      const G2oVertex& from = g.vertices[u];
+      for (const int k : incident[u]) {
+        const G2oEdge& e = g.edges[k];
+        if (e.vertices.size() != 2) continue;
+        const bool forward = e.vertices[0] == from.id;
+        const int v = index_of_id.at(forward ? e.vertices[1] : e.vertices[0]);
+        if (visited[v]) continue;
+        G2oVertex& to = g.vertices[v];
+        switch (e.type) {
+          case G2oEdgeType::kSE2: {
+            const SE2d z = SE2FromG2o(e.measurement);
+            to.estimate = G2oFromSE2(SE2FromG2o(from.estimate) *
+                                     (forward ? z : z.Inverse()));
+            break;
+          }
+          case G2oEdgeType::kSE3Quat: {
+            const SE3d z = SE3FromG2o(e.measurement);
+            to.estimate = G2oFromSE3(SE3FromG2o(from.estimate) *
+                                     (forward ? z : z.Inverse()));
+            break;
+          }
+          case G2oEdgeType::kSE2XY:
+            if (!forward) continue;  // a point does not place a pose
+            to.estimate =
+                SE2FromG2o(from.estimate).Act(Eigen::Vector2d(e.measurement));
+            break;
+          case G2oEdgeType::kSE3TrackXYZ:
+            if (!forward) continue;
+            to.estimate =
+                (SE3FromG2o(from.estimate) * OffsetPose(g, e.offset_id))
+                    .Act(Eigen::Vector3d(e.measurement));
+            break;
+          default:
+            continue;
+        }
+        visited[v] = true;
+        if (IsPose(to.type)) queue.push_back(v);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
@@ -352,81 +505,14 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
     } else {
       notes_.push_back("initialization: spanning tree from the gauge");
     }
-    std::vector<std::vector<int>> incident(n);
-    for (size_t k = 0; k < graph_.edges.size(); ++k) {
-      for (const int id : graph_.edges[k].vertices)
-        incident[index(id)].push_back(k);
-    }
-    std::vector<bool> visited(n, false);
     std::vector<int> roots;
     for (int i = 0; i < n; ++i) {
       if (m.constant[i]) roots.push_back(i);
     }
-    for (const auto& [root, vertices] : members)
+    for (const auto& [root, vertices] : members) {
       roots.push_back(representative(root));
-    for (const int root : roots) {
-      if (visited[root] || !IsPose(graph_.vertices[root].type)) continue;
-      visited[root] = true;
-      G2oVertex& root_vertex = graph_.vertices[root];
-      if (!graph_.has_vertex_lines) {
-        for (const int k : incident[root]) {
-          const G2oEdge& e = graph_.edges[k];
-          if (e.type == G2oEdgeType::kPriorSE2) {
-            root_vertex.estimate = e.measurement;
-            break;
-          }
-          if (e.type == G2oEdgeType::kSE3Prior) {
-            root_vertex.estimate =
-                G2oFromSE3(SE3FromG2o(e.measurement) *
-                           OffsetPose(graph_, e.offset_id).Inverse());
-            break;
-          }
-        }
-      }
-      std::deque<int> queue = {root};
-      while (!queue.empty()) {
-        const int u = queue.front();
-        queue.pop_front();
-        const G2oVertex& from = graph_.vertices[u];
-        for (const int k : incident[u]) {
-          const G2oEdge& e = graph_.edges[k];
-          if (e.vertices.size() != 2) continue;
-          const bool forward = e.vertices[0] == from.id;
-          const int v = index(forward ? e.vertices[1] : e.vertices[0]);
-          if (visited[v]) continue;
-          G2oVertex& to = graph_.vertices[v];
-          switch (e.type) {
-            case G2oEdgeType::kSE2: {
-              const SE2d z = SE2FromG2o(e.measurement);
-              to.estimate = G2oFromSE2(SE2FromG2o(from.estimate) *
-                                       (forward ? z : z.Inverse()));
-              break;
-            }
-            case G2oEdgeType::kSE3Quat: {
-              const SE3d z = SE3FromG2o(e.measurement);
-              to.estimate = G2oFromSE3(SE3FromG2o(from.estimate) *
-                                       (forward ? z : z.Inverse()));
-              break;
-            }
-            case G2oEdgeType::kSE2XY:
-              if (!forward) continue;  // a point does not place a pose
-              to.estimate =
-                  SE2FromG2o(from.estimate).Act(Eigen::Vector2d(e.measurement));
-              break;
-            case G2oEdgeType::kSE3TrackXYZ:
-              if (!forward) continue;
-              to.estimate =
-                  (SE3FromG2o(from.estimate) * OffsetPose(graph_, e.offset_id))
-                      .Act(Eigen::Vector3d(e.measurement));
-              break;
-            default:
-              continue;
-          }
-          visited[v] = true;
-          if (IsPose(to.type)) queue.push_back(v);
-        }
-      }
     }
+    InitializeBySpanningTree(roots, m.index_of_id, &graph_);
   }
 
   // Parameter blocks, in one array that never reallocates.
@@ -453,8 +539,7 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
         break;
     }
   }
-  const bool left = options_.perturbation == Perturbation::kLeft;
-  if (left) {
+  if (options_.perturbation == Perturbation::kLeft) {
     m.se2_manifold = std::make_unique<LeftPerturbation<SE2d>>();
     m.se3_manifold = std::make_unique<LeftPerturbation<SE3d>>();
   } else {
@@ -476,80 +561,8 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   m.problem = std::make_unique<ceres::Problem>(problem_options);
   ceres::Problem& problem = *m.problem;
-  const bool autodiff = options_.autodiff;
   for (const G2oEdge& e : graph_.edges) {
-    ceres::CostFunction* cost = nullptr;
-    switch (e.type) {
-      case G2oEdgeType::kSE2: {
-        const SE2d z = SE2FromG2o(e.measurement);
-        Matrix3d information = SE2InformationToLie(e.information);
-        if (options_.error_side == ErrorSide::kLeft) {
-          information = Transformed(information, z.Inverse().Adjoint());
-        }
-        const Matrix3d s = UpperSqrt<3>(information, graph_, e);
-        cost = left ? MakeRelativePoseCost<SE2d, Perturbation::kLeft>(
-                          z, s, options_.error_side, autodiff)
-                    : MakeRelativePoseCost<SE2d, Perturbation::kRight>(
-                          z, s, options_.error_side, autodiff);
-        break;
-      }
-      case G2oEdgeType::kSE3Quat: {
-        const SE3d z = SE3FromG2o(e.measurement);
-        Matrix6 information =
-            SE3InformationToLie(e.information, options_.information);
-        if (options_.error_side == ErrorSide::kLeft) {
-          information = Transformed(information, z.Inverse().Adjoint());
-        }
-        const Matrix6 s = UpperSqrt<6>(information, graph_, e);
-        cost = left ? MakeRelativePoseCost<SE3d, Perturbation::kLeft>(
-                          z, s, options_.error_side, autodiff)
-                    : MakeRelativePoseCost<SE3d, Perturbation::kRight>(
-                          z, s, options_.error_side, autodiff);
-        break;
-      }
-      case G2oEdgeType::kPriorSE2: {
-        const SE2d z = SE2FromG2o(e.measurement);
-        const Matrix3d s =
-            UpperSqrt<3>(SE2InformationToLie(e.information), graph_, e);
-        cost = left ? MakePriorCost<SE2d, Perturbation::kLeft>(z, s, autodiff)
-                    : MakePriorCost<SE2d, Perturbation::kRight>(z, s, autodiff);
-        break;
-      }
-      case G2oEdgeType::kSE3Prior: {
-        // g2o's error is that of Z^{-1} X O: a prior on X with mean Z O^{-1}
-        // whose error is Ad(O^{-1}) times g2o's.
-        const SE3d offset = OffsetPose(graph_, e.offset_id);
-        const SE3d prior = SE3FromG2o(e.measurement) * offset.Inverse();
-        const Matrix6 information = Transformed(
-            SE3InformationToLie(e.information, options_.information),
-            offset.Inverse().Adjoint());
-        const Matrix6 s = UpperSqrt<6>(information, graph_, e);
-        cost =
-            left
-                ? MakePriorCost<SE3d, Perturbation::kLeft>(prior, s, autodiff)
-                : MakePriorCost<SE3d, Perturbation::kRight>(prior, s, autodiff);
-        break;
-      }
-      case G2oEdgeType::kSE2XY: {
-        const Eigen::Matrix2d s =
-            UpperSqrt<2>(Eigen::Matrix2d(e.information), graph_, e);
-        const Eigen::Vector2d z = e.measurement;
-        cost = left ? MakeSE2PointCost<Perturbation::kLeft>(z, s, autodiff)
-                    : MakeSE2PointCost<Perturbation::kRight>(z, s, autodiff);
-        break;
-      }
-      case G2oEdgeType::kSE3TrackXYZ: {
-        const Eigen::Matrix3d s =
-            UpperSqrt<3>(Eigen::Matrix3d(e.information), graph_, e);
-        const Eigen::Vector3d z = e.measurement;
-        const SE3d offset = OffsetPose(graph_, e.offset_id);
-        cost =
-            left ? MakeSE3PointCost<Perturbation::kLeft>(z, offset, s, autodiff)
-                 : MakeSE3PointCost<Perturbation::kRight>(z, offset, s,
-                                                          autodiff);
-        break;
-      }
-    }
+    ceres::CostFunction* cost = MakeCostFunction(graph_, e, options_);
     std::vector<double*> blocks;
     for (const int id : e.vertices) blocks.push_back(m.Block(index(id)));
     problem.AddResidualBlock(cost, m.loss.get(), blocks);
