@@ -46,9 +46,11 @@ Eigen::VectorXd G2oFromSE2(const SE2d& x) {
   return v;
 }
 
+// The reader has normalized the quaternion; taking it as is keeps a FIX
+// vertex bit-identical from input to output.
 SE3d SE3FromG2o(const Eigen::VectorXd& v) {
-  return SE3d(Eigen::Quaterniond(v(6), v(3), v(4), v(5)),
-              Eigen::Vector3d(v.head<3>()));
+  return SE3d::FromUnitQuaternionAndVectors(
+      Eigen::Quaterniond(v(6), v(3), v(4), v(5)), v.head<3>());
 }
 
 Eigen::VectorXd G2oFromSE3(const SE3d& x) {
@@ -676,7 +678,10 @@ PoseGraphSummary PoseGraph::Optimize() {
     throw std::runtime_error(graph_.path + ": the cost is not finite");
   }
 
+  // Constant vertices keep their input values bit for bit (a 2D angle would
+  // otherwise pass through cos, sin and atan2).
   for (size_t i = 0; i < graph_.vertices.size(); ++i) {
+    if (m.constant[i]) continue;
     G2oVertex& v = graph_.vertices[i];
     const double* block = m.Block(static_cast<int>(i));
     switch (v.type) {
