@@ -56,6 +56,8 @@ namespace {
 
 constexpr const char* kParamsSE3OffsetTag = "PARAMS_SE3OFFSET";
 constexpr const char* kFixTag = "FIX";
+// A quaternion norm this close to 1 is unit to rounding.
+constexpr double kRoundingNorm = 4 * std::numeric_limits<double>::epsilon();
 
 // Number of estimate values of each vertex type.
 int EstimateSize(G2oVertexType type) {
@@ -193,9 +195,6 @@ class LineParser {
     // break exact round trips, so only norms beyond rounding are divided.
     if (std::abs(norm - 1.0) > kRoundingNorm) q /= norm;
   }
-
-  static constexpr double kRoundingNorm =
-      4 * std::numeric_limits<double>::epsilon();
 
   void ExpectFields(const std::vector<std::string>& fields,
                     int expected) const {
