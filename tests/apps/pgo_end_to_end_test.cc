@@ -297,5 +297,104 @@ TEST(PgoInformation, DefaultMatchesG2oCostToSecondOrder) {
   }
 }
 
+// The same second-order agreement for EDGE_SE3_PRIOR with a non-identity
+// PARAMS_SE3OFFSET (g2o's error is that of Z^{-1} X O), for EDGE_SE2 with
+// either error side, and for EDGE_PRIOR_SE2 (errors of Z^{-1} T_ij and
+// Z^{-1} X as [t, theta]).
+TEST(PgoInformation, PriorsOffsetsAndSE2MatchG2oCostToSecondOrder) {
+  const auto cost_of = [](const G2oGraph& graph, ErrorSide side) {
+    PoseGraphOptions options;
+    options.max_iterations = 0;
+    options.error_side = side;
+    PoseGraph pose_graph(graph, options);
+    return pose_graph.Optimize().final_cost;
+  };
+  Eigen::Matrix<double, 6, 6> a;
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) a(r, c) = std::cos(2.0 + 3.0 * r + c);
+  }
+  const Eigen::Matrix<double, 6, 6> information6 =
+      a * a.transpose() + Eigen::Matrix<double, 6, 6>::Identity();
+  const Eigen::Matrix3d information3 = information6.topLeftCorner<3, 3>();
+  const SE3d offset =
+      SE3d::Exp((SE3d::Tangent() << 0.5, 0.3, -0.6, 0.2, -0.1, 0.4).finished());
+  const SE3d z3 =
+      SE3d::Exp((SE3d::Tangent() << 1.0, -0.5, 0.3, 2, 1, -1).finished());
+  const SE2d t_i(0.4, Eigen::Vector2d(1.0, -2.0));
+  const SE2d z2(-0.7, Eigen::Vector2d(0.5, 1.5));
+  const auto se3_vector = [](const SE3d& x) {
+    Eigen::VectorXd v(7);
+    v << x.vector(0), x.quaternion().coeffs();
+    return v;
+  };
+  const auto se2_vector = [](const SE2d& x) {
+    return Eigen::Vector3d(x.translation().x(), x.translation().y(), x.angle());
+  };
+  const auto edge = [](G2oEdgeType type, std::vector<int> vertices,
+                       int offset_id, Eigen::VectorXd measurement,
+                       Eigen::MatrixXd information) {
+    G2oEdge e;
+    e.type = type;
+    e.vertices = std::move(vertices);
+    e.offset_id = offset_id;
+    e.measurement = std::move(measurement);
+    e.information = std::move(information);
+    e.line = 1;
+    return e;
+  };
+  for (const double h : {1e-2, 1e-3}) {
+    SCOPED_TRACE(h);
+    const Eigen::Vector3d small(0.6 * h, -0.8 * h, 0.5 * h);
+    {  // EDGE_SE3_PRIOR through an offset.
+      const SE3d x =
+          z3 *
+          SE3d::Exp((SE3d::Tangent() << small, -small.reverse()).finished()) *
+          offset.Inverse();
+      G2oGraph graph;
+      graph.path = "in-memory";
+      graph.has_vertex_lines = true;
+      graph.offsets = {{7, se3_vector(offset).head<7>(), 1}};
+      graph.vertices = {{G2oVertexType::kSE3Quat, 0, se3_vector(x), 1}};
+      graph.edges = {
+          edge(G2oEdgeType::kSE3Prior, {0}, 7, se3_vector(z3), information6)};
+      const SE3d d = z3.Inverse() * x * offset;
+      Eigen::Matrix<double, 6, 1> g;
+      g << d.vector(0),
+          d.quaternion().vec() * (d.quaternion().w() < 0 ? -1 : 1);
+      const double g2o_cost = 0.5 * g.dot(information6 * g);
+      EXPECT_LT(RelativeDifference(cost_of(graph, ErrorSide::kRight), g2o_cost),
+                10 * h);
+    }
+    {  // EDGE_SE2, both error sides, and EDGE_PRIOR_SE2.
+      const SE2d t_j = t_i * z2 * SE2d::Exp(small);
+      const SE2d x = z2 * SE2d::Exp(-small);
+      for (const bool prior : {false, true}) {
+        G2oGraph graph;
+        graph.path = "in-memory";
+        graph.has_vertex_lines = true;
+        SE2d d;
+        if (prior) {
+          graph.vertices = {{G2oVertexType::kSE2, 0, se2_vector(x), 1}};
+          graph.edges = {edge(G2oEdgeType::kPriorSE2, {0}, -1, se2_vector(z2),
+                              information3)};
+          d = z2.Inverse() * x;
+        } else {
+          graph.vertices = {{G2oVertexType::kSE2, 0, se2_vector(t_i), 1},
+                            {G2oVertexType::kSE2, 1, se2_vector(t_j), 2}};
+          graph.edges = {edge(G2oEdgeType::kSE2, {0, 1}, -1, se2_vector(z2),
+                              information3)};
+          d = z2.Inverse() * t_i.Inverse() * t_j;
+        }
+        const Eigen::Vector3d g = se2_vector(d);
+        const double g2o_cost = 0.5 * g.dot(information3 * g);
+        for (const ErrorSide side : {ErrorSide::kRight, ErrorSide::kLeft}) {
+          EXPECT_LT(RelativeDifference(cost_of(graph, side), g2o_cost), 10 * h)
+              << (prior ? "prior " : "edge ") << ErrorSideName(side);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace lieslam
