@@ -1,0 +1,82 @@
+#include "factors/imu_process_factor.h"
+
+#include <stdexcept>
+
+namespace lieslam {
+
+template <Perturbation kSide>
+ImuProcessFactor<kSide>::ImuProcessFactor(const imu::ImuInput& input,
+                                          const Eigen::Vector3d& gravity,
+                                          const imu::Matrix15& sqrt_information,
+                                          ProcessJacobians jacobians)
+    : input_(input),
+      gravity_(gravity),
+      sqrt_information_(sqrt_information),
+      jacobians_(jacobians),
+      b_(kSide == Perturbation::kRight ? imu::ProcessBL(input.dt)
+                                       : imu::ProcessBR(input.dt, gravity)) {
+  if (kSide == Perturbation::kLeft && jacobians != ProcessJacobians::kExact) {
+    throw std::invalid_argument(
+        "ImuProcessFactor: thesis Jacobians need the right perturbation");
+  }
+}
+
+template <Perturbation kSide>
+bool ImuProcessFactor<kSide>::Evaluate(double const* const* parameters,
+                                       double* residuals,
+                                       double** jacobians) const {
+  using Group = ExtendedPoseBiasd;
+  const Group x_prev{Group::ViewType<ConstMap>(parameters[0])};
+  const Group x_next{Group::ViewType<ConstMap>(parameters[1])};
+  const Group f = imu::ProcessF(x_prev, input_.dt, gravity_);
+  const Group xi = imu::ProcessXi(x_prev, input_);
+  const Group m = f * xi;
+  const Group::Tangent error = (x_next.Inverse() * m).Log();
+  Eigen::Map<Group::Tangent>{residuals} = sqrt_information_ * error;
+  if (jacobians == nullptr) return true;
+
+  if (jacobians[0] != nullptr) {
+    imu::Matrix15 j_prev;
+    switch (jacobians_) {
+      case ProcessJacobians::kExact:
+        if constexpr (kSide == Perturbation::kRight) {
+          j_prev = Group::JrInv(error) *
+                   (xi.Inverse().Adjoint() * b_ +
+                    imu::ProcessDTilde(x_prev, input_));
+        } else {
+          j_prev = Group::JrInv(error) *
+                   (m.Inverse().Adjoint() * b_ +
+                    imu::ProcessDTilde(x_prev, input_));
+        }
+        break;
+      case ProcessJacobians::kThesisType1:
+        j_prev = (x_next.Inverse() * f).Adjoint() * b_ +
+                 imu::ProcessDLThesis(x_prev, input_);
+        break;
+      case ProcessJacobians::kThesisType2:
+        j_prev = xi.Inverse().Adjoint() * b_ +
+                 imu::ProcessDLThesis(x_prev, input_);
+        break;
+    }
+    Manifold::template TangentToAmbient<epb::kDof>(
+        x_prev, sqrt_information_ * j_prev, jacobians[0]);
+  }
+  if (jacobians[1] != nullptr) {
+    imu::Matrix15 j_next;
+    if (jacobians_ != ProcessJacobians::kExact) {
+      j_next = -imu::Matrix15::Identity();
+    } else if constexpr (kSide == Perturbation::kRight) {
+      j_next = -Group::JlInv(error);
+    } else {
+      j_next = -Group::JrInv(error) * m.Inverse().Adjoint();
+    }
+    Manifold::template TangentToAmbient<epb::kDof>(
+        x_next, sqrt_information_ * j_next, jacobians[1]);
+  }
+  return true;
+}
+
+template class ImuProcessFactor<Perturbation::kLeft>;
+template class ImuProcessFactor<Perturbation::kRight>;
+
+}  // namespace lieslam
