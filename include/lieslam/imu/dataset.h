@@ -1,0 +1,54 @@
+// An IMU + landmark batch problem as lieslam reads it from a log
+// (docs/LOG_FORMAT.md) or gets it from the simulator: the inputs, the
+// relative-position measurements, the noise, the prior on X_0 and, optionally,
+// the ground truth.
+#ifndef LIESLAM_IMU_DATASET_H_
+#define LIESLAM_IMU_DATASET_H_
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lieslam/imu/process_model.h"
+#include "lieslam/lie/extended_pose_bias.h"
+
+namespace lieslam::imu {
+
+// y = C_k^T (p_j - r_k) + nu, nu ~ N(0, sigma_y^2 I), taken at state k.
+struct LandmarkMeasurement {
+  int state = 0;
+  int landmark = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+// Prior X_0 ~ mean * Exp(-eta), eta ~ N(0, diag(sigma^2)): the left-invariant
+// error Log(X_0^{-1} mean) has covariance diag(sigma^2), tangent order
+// [phi, nu, rho, beta_g, beta_a] (docs/CONVENTIONS.md).
+struct StatePrior {
+  ExtendedPoseBiasd mean;
+  Vector15 sigma = Vector15::Ones();
+};
+
+struct ImuDataset {
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  ImuNoise noise;
+  StatePrior prior;
+  int num_landmarks = 0;
+  double start_time = 0.0;
+  // inputs[k] drives X_k to X_{k+1}; there are inputs.size() + 1 states.
+  std::vector<ImuInput> inputs;
+  // Sorted by state (non-decreasing).
+  std::vector<LandmarkMeasurement> measurements;
+  // Ground truth: empty, or one per state / landmark.
+  std::vector<ExtendedPoseBiasd> true_states;
+  std::vector<Eigen::Vector3d> true_landmarks;
+
+  int num_states() const { return static_cast<int>(inputs.size()) + 1; }
+  bool has_truth() const {
+    return !true_states.empty() && !true_landmarks.empty();
+  }
+};
+
+}  // namespace lieslam::imu
+
+#endif  // LIESLAM_IMU_DATASET_H_
