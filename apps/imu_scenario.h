@@ -1,0 +1,18 @@
+// The IMU scenario shared by simulate, slam, compare and bench-slam: the
+// simulation options from the flags of apps/simulate_command.cc, or a log
+// given with --data.
+#ifndef LIESLAM_APPS_IMU_SCENARIO_H_
+#define LIESLAM_APPS_IMU_SCENARIO_H_
+
+#include "lieslam/imu/dataset.h"
+#include "lieslam/imu/simulator.h"
+
+namespace lieslam::app {
+
+imu::SimulationOptions ScenarioFromFlags();
+// Reads --data when given (throws InputError), else simulates the scenario.
+imu::ImuDataset LoadOrSimulate();
+
+}  // namespace lieslam::app
+
+#endif  // LIESLAM_APPS_IMU_SCENARIO_H_

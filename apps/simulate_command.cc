@@ -1,0 +1,74 @@
+// lieslam simulate: writes a simulated IMU + landmark data set in the log
+// format (docs/LOG_FORMAT.md). Its scenario flags are shared by slam, compare
+// and bench-slam.
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <exception>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "apps/imu_scenario.h"
+#include "lieslam/imu/imu_log.h"
+
+DEFINE_string(out, "", "simulate: output log file (written atomically)");
+DEFINE_double(duration, 10.0, "scenario length (s)");
+DEFINE_double(imu_rate, 100.0, "IMU rate (Hz)");
+DEFINE_double(measurement_rate, 10.0, "landmark measurement rate (Hz)");
+DEFINE_int32(num_landmarks, 10, "number of landmarks around the path");
+DEFINE_double(max_range, 0.0, "landmark sensor range (m); 0 = unlimited");
+DEFINE_double(noise_scale, 1.0,
+              "scale of every drawn noise (0: noise-free data, nominal weights)");
+DEFINE_double(sigma_gyro, 0.05, "gyro noise per sample (rad/s)");
+DEFINE_double(sigma_accel, 0.05, "accelerometer noise per sample (m/s^2)");
+DEFINE_double(sigma_gyro_bias, 0.005, "gyro bias rate noise (rad/s^2)");
+DEFINE_double(sigma_accel_bias, 0.005, "accelerometer bias rate noise (m/s^3)");
+DEFINE_double(sigma_landmark, 0.05, "landmark sensor noise (m)");
+
+namespace lieslam::app {
+
+imu::SimulationOptions ScenarioFromFlags() {
+  imu::SimulationOptions options;
+  options.duration = FLAGS_duration;
+  options.imu_rate = FLAGS_imu_rate;
+  options.measurement_rate = FLAGS_measurement_rate;
+  options.num_landmarks = FLAGS_num_landmarks;
+  options.max_range = FLAGS_max_range;
+  options.noise_scale = FLAGS_noise_scale;
+  options.noise = {FLAGS_sigma_gyro, FLAGS_sigma_accel, FLAGS_sigma_gyro_bias,
+                   FLAGS_sigma_accel_bias, FLAGS_sigma_landmark};
+  options.seed = FLAGS_seed;
+  return options;
+}
+
+imu::ImuDataset LoadOrSimulate() {
+  if (!FLAGS_data.empty()) return imu::ReadImuLog(FLAGS_data);
+  return imu::Simulate(ScenarioFromFlags());
+}
+
+namespace {
+
+int RunSimulateCommand(int /*argc*/, char** /*argv*/) {
+  if (FLAGS_out.empty()) {
+    std::fprintf(stderr, "simulate: --out FILE is required\n");
+    return 2;
+  }
+  try {
+    const imu::ImuDataset data = imu::Simulate(ScenarioFromFlags());
+    imu::WriteImuLog(data, FLAGS_out);
+    std::printf("simulate: %d states, %d landmarks, %zu measurements -> %s\n",
+                data.num_states(), data.num_landmarks, data.measurements.size(),
+                FLAGS_out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "simulate: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace lieslam::app
+
+LIESLAM_REGISTER_COMMAND(kSimulate, "simulate",
+                         "simulate IMU + landmark data (--out FILE)",
+                         lieslam::app::RunSimulateCommand);
