@@ -14,6 +14,7 @@ namespace lieslam::app {
 namespace {
 
 int RunCompareCommand(int /*argc*/, char** /*argv*/) {
+  KeepSolverBuffersMapped();
   try {
     const imu::ImuDataset data = LoadOrSimulate();
     imu::SolveOptions options;

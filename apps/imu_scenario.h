@@ -12,6 +12,8 @@ namespace lieslam::app {
 imu::SimulationOptions ScenarioFromFlags();
 // Reads --data when given (throws InputError), else simulates the scenario.
 imu::ImuDataset LoadOrSimulate();
+// Process-wide allocator setting for commands that run many solves.
+void KeepSolverBuffersMapped();
 
 }  // namespace lieslam::app
 

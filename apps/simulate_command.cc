@@ -24,27 +24,10 @@ DEFINE_double(sigma_accel, 0.05, "accelerometer noise per sample (m/s^2)");
 DEFINE_double(sigma_gyro_bias, 0.005, "gyro bias rate noise (rad/s^2)");
 DEFINE_double(sigma_accel_bias, 0.005, "accelerometer bias rate noise (m/s^3)");
 DEFINE_double(sigma_landmark, 0.05, "landmark sensor noise (m)");
+DEFINE_double(sigma_position, 1e-3,
+              "position process noise per step (m), makes Q full rank");
 
 namespace lieslam::app {
-
-imu::SimulationOptions ScenarioFromFlags() {
-  imu::SimulationOptions options;
-  options.duration = FLAGS_duration;
-  options.imu_rate = FLAGS_imu_rate;
-  options.measurement_rate = FLAGS_measurement_rate;
-  options.num_landmarks = FLAGS_num_landmarks;
-  options.max_range = FLAGS_max_range;
-  options.noise_scale = FLAGS_noise_scale;
-  options.noise = {FLAGS_sigma_gyro, FLAGS_sigma_accel, FLAGS_sigma_gyro_bias,
-                   FLAGS_sigma_accel_bias, FLAGS_sigma_landmark};
-  options.seed = FLAGS_seed;
-  return options;
-}
-
-imu::ImuDataset LoadOrSimulate() {
-  if (!FLAGS_data.empty()) return imu::ReadImuLog(FLAGS_data);
-  return imu::Simulate(ScenarioFromFlags());
-}
 
 namespace {
 

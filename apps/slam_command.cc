@@ -19,6 +19,7 @@ namespace lieslam::app {
 namespace {
 
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
+  KeepSolverBuffersMapped();
   try {
     const imu::ImuDataset data = LoadOrSimulate();
     imu::SolveOptions options;

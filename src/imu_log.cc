@@ -142,12 +142,12 @@ ImuDataset ReadImuLog(std::istream& in, const std::string& name) {
       data.gravity = p.Vector(1);
     } else if (type == "noise") {
       once(has_noise);
-      p.ExpectCount(5);
+      p.ExpectCount(6);
       data.noise = {p.Double(1), p.Double(2), p.Double(3), p.Double(4),
-                    p.Double(5)};
+                    p.Double(5), p.Double(6)};
       if (!(data.noise.gyro > 0 && data.noise.accel > 0 &&
             data.noise.gyro_bias > 0 && data.noise.accel_bias > 0 &&
-            data.noise.landmark > 0)) {
+            data.noise.landmark > 0 && data.noise.position > 0)) {
         p.Fail("noise standard deviations must be positive");
       }
     } else if (type == "prior") {
@@ -255,7 +255,8 @@ void WriteImuLog(const ImuDataset& data, std::ostream& out) {
   WriteVector(out, data.gravity);
   out << "\nnoise";
   WriteDoubles(out, {data.noise.gyro, data.noise.accel, data.noise.gyro_bias,
-                     data.noise.accel_bias, data.noise.landmark});
+                     data.noise.accel_bias, data.noise.landmark,
+                     data.noise.position});
   out << "\nprior";
   WriteState(out, data.prior.mean);
   for (int i = 0; i < epb::kDof; ++i) WriteDoubles(out, {data.prior.sigma(i)});

@@ -44,21 +44,25 @@ struct ImuNoise {
   double gyro_bias = 0.005;   // rad/s^2, per sample (bias rate)
   double accel_bias = 0.005;  // m/s^3, per sample (bias rate)
   double landmark = 0.05;     // m, per component of y
+  // Not in the thesis (whose Q has a zero position block, erratum E8): the
+  // position process noise per step that makes Q full rank (THEORY 6.4).
+  double position = 1e-3;     // m, per step
 };
 
-// Q for one step of dt seconds:
-//   Q_phi = dt^2 s_g^2 I,  [Q_nu Q_nu_rho; . Q_rho] = s_a^2 [dt^2, dt^3/2;
-//   dt^3/2, dt^4/3] (x) I,  Q_bg = dt^2 s_bg^2 I,  Q_ba = dt^2 s_ba^2 I.
+// Q for one step of dt seconds (docs/CONVENTIONS.md):
+//   Q = diag(dt^2 s_g^2 I, dt^2 s_a^2 I, s_r^2 I, dt^2 s_bg^2 I, dt^2 s_ba^2 I).
+// A small independent s_r rather than the continuous-noise block
+// s_a^2 [dt^2, dt^3/2; dt^3/2, dt^4/3]: that block's position variance
+// (~1e-11 m^2 at 100 Hz) makes the normal equations so ill-conditioned
+// (cond ~ 1e12) that Gauss-Newton needs ten times more iterations and
+// dogleg does not converge.
 inline Matrix15 ProcessCovariance(const ImuNoise& noise, double dt) {
   const Eigen::Matrix3d eye = Eigen::Matrix3d::Identity();
   const double dt2 = dt * dt;
-  const double sa2 = noise.accel * noise.accel;
   Matrix15 q = Matrix15::Zero();
   q.block<3, 3>(epb::kRot, epb::kRot) = dt2 * noise.gyro * noise.gyro * eye;
-  q.block<3, 3>(epb::kVel, epb::kVel) = sa2 * dt2 * eye;
-  q.block<3, 3>(epb::kVel, epb::kPos) = sa2 * dt2 * dt / 2.0 * eye;
-  q.block<3, 3>(epb::kPos, epb::kVel) = sa2 * dt2 * dt / 2.0 * eye;
-  q.block<3, 3>(epb::kPos, epb::kPos) = sa2 * dt2 * dt2 / 3.0 * eye;
+  q.block<3, 3>(epb::kVel, epb::kVel) = dt2 * noise.accel * noise.accel * eye;
+  q.block<3, 3>(epb::kPos, epb::kPos) = noise.position * noise.position * eye;
   q.block<3, 3>(epb::kGyroBias, epb::kGyroBias) =
       dt2 * noise.gyro_bias * noise.gyro_bias * eye;
   q.block<3, 3>(epb::kAccelBias, epb::kAccelBias) =

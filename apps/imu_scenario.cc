@@ -1,0 +1,54 @@
+#include "apps/imu_scenario.h"
+
+#include <malloc.h>
+
+#include "apps/common_flags.h"
+#include "lieslam/imu/imu_log.h"
+
+// Scenario flags, defined in apps/simulate_command.cc.
+DECLARE_double(duration);
+DECLARE_double(imu_rate);
+DECLARE_double(measurement_rate);
+DECLARE_int32(num_landmarks);
+DECLARE_double(max_range);
+DECLARE_double(noise_scale);
+DECLARE_double(sigma_gyro);
+DECLARE_double(sigma_accel);
+DECLARE_double(sigma_gyro_bias);
+DECLARE_double(sigma_accel_bias);
+DECLARE_double(sigma_landmark);
+DECLARE_double(sigma_position);
+
+namespace lieslam::app {
+
+imu::SimulationOptions ScenarioFromFlags() {
+  imu::SimulationOptions options;
+  options.duration = FLAGS_duration;
+  options.imu_rate = FLAGS_imu_rate;
+  options.measurement_rate = FLAGS_measurement_rate;
+  options.num_landmarks = FLAGS_num_landmarks;
+  options.max_range = FLAGS_max_range;
+  options.noise_scale = FLAGS_noise_scale;
+  options.noise = {FLAGS_sigma_gyro, FLAGS_sigma_accel, FLAGS_sigma_gyro_bias,
+                   FLAGS_sigma_accel_bias, FLAGS_sigma_landmark,
+                   FLAGS_sigma_position};
+  options.seed = FLAGS_seed;
+  return options;
+}
+
+imu::ImuDataset LoadOrSimulate() {
+  if (!FLAGS_data.empty()) return imu::ReadImuLog(FLAGS_data);
+  return imu::Simulate(ScenarioFromFlags());
+}
+
+void KeepSolverBuffersMapped() {
+  // glibc serves the multi-megabyte buffers of each sparse factorization
+  // with mmap and returns them with munmap; faulting the pages back in every
+  // iteration cost about a quarter of a default solve (bench-slam: 0.245 s
+  // vs 0.181 s). Serve them from the heap and keep it.
+  constexpr int kOneGigabyte = 1 << 30;
+  mallopt(M_MMAP_THRESHOLD, kOneGigabyte);
+  mallopt(M_TRIM_THRESHOLD, kOneGigabyte);
+}
+
+}  // namespace lieslam::app
