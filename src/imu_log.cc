@@ -68,13 +68,17 @@ class LineParser {
   }
 
   // 16 values [qx qy qz qw v r b_g b_a]; the quaternion must be unit to
-  // 1e-6 (17-digit output is unit to 1e-16) and is renormalized.
+  // 1e-6. It is renormalized unless it is unit to 1e-15 already (what
+  // lieslam writes), so that written data reads back bit for bit.
   ExtendedPoseBiasd State(size_t i) const {
     const Eigen::Quaterniond q(Double(i + 3), Double(i), Double(i + 1),
                                Double(i + 2));
-    if (std::abs(q.norm() - 1.0) > 1e-6) Fail("quaternion is not unit");
-    return ExtendedPoseBiasd(q, Vector(i + 4), Vector(i + 7), Vector(i + 10),
-                             Vector(i + 13));
+    const double norm_error = std::abs(q.norm() - 1.0);
+    if (norm_error > 1e-6) Fail("quaternion is not unit");
+    ExtendedPoseBiasd::Vectors vectors;
+    vectors << Vector(i + 4), Vector(i + 7), Vector(i + 10), Vector(i + 13);
+    return ExtendedPoseBiasd::FromUnitQuaternionAndVectors(
+        norm_error > 1e-15 ? q.normalized() : q, vectors);
   }
 
  private:

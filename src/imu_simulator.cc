@@ -104,6 +104,9 @@ ImuDataset Simulate(const SimulationOptions& options) {
     for (int i = 0; i < epb::kDof; ++i) standard(i) = normal(noise);
     const Vector15 w = options.noise_scale * (process_sqrt * standard);
     x = Propagate(x, input, options.gravity) * ExtendedPoseBiasd::Exp(w);
+    // Keep the quaternion unit to 1e-16 rather than letting 1000 products
+    // drift, so that the log format stores it exactly.
+    x.Normalize();
     data.inputs.push_back(input);
     data.true_states.push_back(x);
   }

@@ -1,0 +1,176 @@
+// The six approaches in both Jacobian modes as BuildProblem configures them:
+// whole-problem Jacobians against central differences, truth recovery from
+// noise-free data, and the exact-mode equivalence of all six (THEORY key
+// finding 2) on noisy data.
+#include <algorithm>
+
+#include <ceres/crs_matrix.h>
+#include <gtest/gtest.h>
+
+#include "lieslam/imu/batch_slam.h"
+#include "lieslam/imu/simulator.h"
+
+namespace lieslam::imu {
+namespace {
+
+constexpr JacobianMode kModes[] = {JacobianMode::kExact, JacobianMode::kThesis};
+
+// Tangent Jacobian of the whole problem (rows: residuals, columns: tangent
+// coordinates of every block in order) and, by central differences through
+// each block's Plus, its numeric counterpart.
+struct ProblemJacobians {
+  Eigen::MatrixXd analytic;
+  Eigen::MatrixXd numeric;
+  std::vector<int> gyro_bias_columns;
+};
+
+ProblemJacobians Jacobians(SlamProblem& slam) {
+  ceres::Problem& problem = slam.problem();
+  ceres::CRSMatrix crs;
+  std::vector<double> residuals;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &residuals,
+                   nullptr, &crs);
+  ProblemJacobians j;
+  j.analytic = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r) {
+    for (int i = crs.rows[r]; i < crs.rows[r + 1]; ++i) {
+      j.analytic(r, crs.cols[i]) = crs.values[i];
+    }
+  }
+  j.numeric = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  constexpr double kStep = 1e-6;
+  int column = 0;
+  auto differentiate = [&](double* block, int ambient, int tangent,
+                           const ceres::Manifold* manifold) {
+    const std::vector<double> original(block, block + ambient);
+    for (int t = 0; t < tangent; ++t, ++column) {
+      std::vector<double> plus[2];
+      for (int s = 0; s < 2; ++s) {
+        Eigen::VectorXd delta = Eigen::VectorXd::Zero(tangent);
+        delta(t) = s == 0 ? kStep : -kStep;
+        if (manifold) {
+          manifold->Plus(original.data(), delta.data(), block);
+        } else {
+          block[t] = original[t] + delta(t);
+        }
+        problem.Evaluate(ceres::Problem::EvaluateOptions(), nullptr, &plus[s],
+                         nullptr, nullptr);
+      }
+      std::copy(original.begin(), original.end(), block);
+      for (int r = 0; r < crs.num_rows; ++r) {
+        j.numeric(r, column) = (plus[0][r] - plus[1][r]) / (2.0 * kStep);
+      }
+    }
+  };
+  for (int k = 0; k < slam.num_states(); ++k) {
+    for (int i = 0; i < 3; ++i) j.gyro_bias_columns.push_back(column + 9 + i);
+    differentiate(slam.state(k), 16, 15, problem.GetManifold(slam.state(k)));
+  }
+  for (int l = 0; l < slam.num_landmarks(); ++l) {
+    differentiate(slam.landmark(l), 3, 3, nullptr);
+  }
+  return j;
+}
+
+// Relative to the largest entry of the column: whitened entries reach 1e5
+// (sigma_r = 1e-3 m), and central differences with step 1e-6 of residuals of
+// that size carry about 1e-10 * |J| / 1e-6 ... so 1e-6 relative leaves a
+// margin of 100 while a missing J^{-1}(e) at this |e| is a ~1e-2 error.
+double WorstColumnError(const ProblemJacobians& j, bool skip_gyro_bias) {
+  double worst = 0.0;
+  for (int c = 0; c < j.analytic.cols(); ++c) {
+    if (skip_gyro_bias &&
+        std::find(j.gyro_bias_columns.begin(), j.gyro_bias_columns.end(), c) !=
+            j.gyro_bias_columns.end()) {
+      continue;
+    }
+    const double scale = std::max(1.0, j.numeric.col(c).cwiseAbs().maxCoeff());
+    worst = std::max(
+        worst, (j.analytic.col(c) - j.numeric.col(c)).cwiseAbs().maxCoeff() /
+                   scale);
+  }
+  return worst;
+}
+
+SimulationOptions TinyScenario(double noise_scale) {
+  SimulationOptions options;
+  options.duration = 0.3;
+  options.num_landmarks = 2;
+  options.noise_scale = noise_scale;
+  return options;
+}
+
+TEST(BuildProblem, ExactJacobiansOfEveryApproachMatchNumeric) {
+  // Dead-reckoned initial estimate: every residual non-zero.
+  const ImuDataset data = Simulate(TinyScenario(1.0));
+  for (int approach = 1; approach <= kNumApproaches; ++approach) {
+    const auto slam =
+        BuildProblem(approach, JacobianMode::kExact, data, Initialize(data));
+    const ProblemJacobians j = Jacobians(*slam);
+    EXPECT_LT(WorstColumnError(j, false), 1e-6) << "approach " << approach;
+  }
+}
+
+TEST(BuildProblem, ThesisJacobiansEqualExactAtZeroResidual) {
+  // Noise-free data and the truth as the estimate: every residual is zero.
+  // The thesis's D^L, D^R approximate J(T omega) by I (THEORY key finding
+  // 3), so the gyro-bias columns differ by O(T^2 |omega|); all other columns
+  // must agree (tests/imu/imu_factor_test.cc bounds the gyro-bias ones).
+  const ImuDataset data = Simulate(TinyScenario(0.0));
+  const Estimate truth{data.true_states, data.true_landmarks};
+  for (int approach = 1; approach <= kNumApproaches; ++approach) {
+    const auto slam = BuildProblem(approach, JacobianMode::kThesis, data, truth);
+    const ProblemJacobians j = Jacobians(*slam);
+    EXPECT_LT(WorstColumnError(j, true), 1e-6) << "approach " << approach;
+  }
+}
+
+TEST(Solve, NoiseFreeDataRecoversTheTruthInEveryApproachAndMode) {
+  // Data without noise, the prior at the truth, but the initial estimate
+  // dead-reckoned with biases 0.01 off (Section 5.4's initial bias error):
+  // the solver has real work to do.
+  const ImuDataset data = Simulate(SimulationOptions{
+      10.0, 100.0, 10.0, 10, 0.0, ImuNoise(), 0.0});
+  ExtendedPoseBiasd x0 = data.prior.mean;
+  x0.bias(epb::kGyro) += Eigen::Vector3d(0.01, -0.01, 0.01);
+  x0.bias(epb::kAccel) += Eigen::Vector3d(-0.01, 0.01, 0.01);
+  const Estimate initial = DeadReckon(data, x0);
+  ASSERT_GT(EvaluateEstimate(initial, data).position, 0.1);
+  SolveOptions options;
+  options.record_iterations = false;
+  for (JacobianMode mode : kModes) {
+    for (int approach = 1; approach <= kNumApproaches; ++approach) {
+      const auto slam = BuildProblem(approach, mode, data, initial);
+      const SolveReport report = Solve(*slam, options, data);
+      EXPECT_TRUE(report.converged);
+      EXPECT_LT(report.rmse.Max(), 1e-6)
+          << "approach " << approach << " " << JacobianModeName(mode);
+    }
+  }
+}
+
+TEST(Solve, ExactApproachesAreOneMapProblem) {
+  const ImuDataset data = Simulate(SimulationOptions());
+  SolveOptions options;
+  const SolveReport reference = RunApproach(1, JacobianMode::kExact, data, options);
+  EXPECT_TRUE(reference.converged);
+  // One entry of the per-iteration record per iteration, with the truth's
+  // errors filled in.
+  ASSERT_EQ(static_cast<int>(reference.history.size()), reference.iterations + 1);
+  EXPECT_EQ(reference.history.back().state_errors.size(), 1001u);
+  EXPECT_GT(reference.history.front().rmse.position,
+            reference.history.back().rmse.position);
+  for (int approach = 2; approach <= kNumApproaches; ++approach) {
+    const SolveReport report =
+        RunApproach(approach, JacobianMode::kExact, data, options);
+    EXPECT_NEAR(report.final_cost, reference.final_cost,
+                1e-6 * reference.final_cost)
+        << "approach " << approach;
+    // Same estimate: to far below the estimation error (RMSE ~1e-2).
+    EXPECT_LT(EstimateDistance(report.estimate, reference.estimate), 1e-6)
+        << "approach " << approach;
+  }
+}
+
+}  // namespace
+}  // namespace lieslam::imu
