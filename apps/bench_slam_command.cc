@@ -30,6 +30,7 @@ double Median(std::vector<double> values) {
 int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
+    RejectUnusedCommonFlags();
     if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
     const imu::ImuDataset data = LoadOrSimulate();
     const imu::JacobianMode mode = imu::ParseJacobianMode(FLAGS_jacobians);

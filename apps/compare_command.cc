@@ -16,6 +16,7 @@ namespace {
 int RunCompareCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
+    RejectUnusedCommonFlags();
     const imu::ImuDataset data = LoadOrSimulate();
     imu::SolveOptions options;
     options.solver = imu::ParseSolverKind(FLAGS_solver);

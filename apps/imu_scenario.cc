@@ -2,6 +2,9 @@
 
 #include <malloc.h>
 
+#include <stdexcept>
+#include <string>
+
 #include "apps/common_flags.h"
 #include "lieslam/imu/imu_log.h"
 
@@ -39,6 +42,17 @@ imu::SimulationOptions ScenarioFromFlags() {
 imu::ImuDataset LoadOrSimulate() {
   if (!FLAGS_data.empty()) return imu::ReadImuLog(FLAGS_data);
   return imu::Simulate(ScenarioFromFlags());
+}
+
+void RejectUnusedCommonFlags() {
+  for (const char* name : {"perturbation", "robust", "robust_width", "output"}) {
+    if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
+      throw std::invalid_argument(
+          std::string("--") + name +
+          " is not used by the IMU commands (the approach fixes the "
+          "perturbation; no robust loss or output file yet)");
+    }
+  }
 }
 
 void KeepSolverBuffersMapped() {

@@ -12,6 +12,9 @@ namespace lieslam::app {
 imu::SimulationOptions ScenarioFromFlags();
 // Reads --data when given (throws InputError), else simulates the scenario.
 imu::ImuDataset LoadOrSimulate();
+// Throws std::invalid_argument if a shared flag the IMU solve commands do not
+// use was given (--perturbation: the approach fixes it; --robust, --output).
+void RejectUnusedCommonFlags();
 // Process-wide allocator setting for commands that run many solves.
 void KeepSolverBuffersMapped();
 

@@ -21,6 +21,7 @@ namespace {
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
+    RejectUnusedCommonFlags();
     const imu::ImuDataset data = LoadOrSimulate();
     imu::SolveOptions options;
     options.solver = imu::ParseSolverKind(FLAGS_solver);
