@@ -12,9 +12,7 @@ ImuProcessFactor<kSide>::ImuProcessFactor(const imu::ImuInput& input,
     : input_(input),
       gravity_(gravity),
       sqrt_information_(sqrt_information),
-      jacobians_(jacobians),
-      b_(kSide == Perturbation::kRight ? imu::ProcessBL(input.dt)
-                                       : imu::ProcessBR(input.dt, gravity)) {
+      jacobians_(jacobians) {
   if (kSide == Perturbation::kLeft && jacobians != ProcessJacobians::kExact) {
     throw std::invalid_argument(
         "ImuProcessFactor: thesis Jacobians need the right perturbation");
@@ -41,20 +39,20 @@ bool ImuProcessFactor<kSide>::Evaluate(double const* const* parameters,
       case ProcessJacobians::kExact:
         if constexpr (kSide == Perturbation::kRight) {
           j_prev = Group::JrInv(error) *
-                   (xi.Inverse().Adjoint() * b_ +
+                   (imu::TimesBL(xi.Inverse().Adjoint(), input_.dt) +
                     imu::ProcessDTilde(x_prev, input_));
         } else {
           j_prev = Group::JrInv(error) *
-                   (m.Inverse().Adjoint() * b_ +
+                   (imu::TimesBR(m.Inverse().Adjoint(), input_.dt, gravity_) +
                     imu::ProcessDTilde(x_prev, input_));
         }
         break;
       case ProcessJacobians::kThesisType1:
-        j_prev = (x_next.Inverse() * f).Adjoint() * b_ +
+        j_prev = imu::TimesBL((x_next.Inverse() * f).Adjoint(), input_.dt) +
                  imu::ProcessDLThesis(x_prev, input_);
         break;
       case ProcessJacobians::kThesisType2:
-        j_prev = xi.Inverse().Adjoint() * b_ +
+        j_prev = imu::TimesBL(xi.Inverse().Adjoint(), input_.dt) +
                  imu::ProcessDLThesis(x_prev, input_);
         break;
     }

@@ -54,8 +54,6 @@ class ImuProcessFactor final
   const Eigen::Vector3d gravity_;
   const imu::Matrix15 sqrt_information_;
   const ProcessJacobians jacobians_;
-  // B^L (right) or B^R (left): constant for the step, hoisted.
-  const imu::Matrix15 b_;
 };
 
 // Autodiff twin of the residual, for tests.

@@ -118,6 +118,23 @@ inline Matrix15 ProcessBR(double dt, const Eigen::Vector3d& gravity) {
   return b;
 }
 
+// a * B^L without the dense product: B^L = I + T E_{rho,nu} adds T times
+// a's rho columns to its nu columns.
+inline Matrix15 TimesBL(const Matrix15& a, double dt) {
+  Matrix15 result = a;
+  result.middleCols<3>(epb::kVel) += dt * a.middleCols<3>(epb::kPos);
+  return result;
+}
+
+// a * B^R: B^R = B^L + (T g)^ in the (nu, phi) block.
+inline Matrix15 TimesBR(const Matrix15& a, double dt,
+                        const Eigen::Vector3d& gravity) {
+  Matrix15 result = TimesBL(a, dt);
+  result.middleCols<3>(epb::kRot) +=
+      a.middleCols<3>(epb::kVel) * rotation::Skew<double>(dt * gravity);
+  return result;
+}
+
 // D~ (THEORY (I2)): phi row [0 0 0 T J_r(T omega) 0], nu row
 // [0 0 0 0 T Psi^T]; all other rows zero.
 inline Matrix15 ProcessDTilde(const ExtendedPoseBiasd& x, const ImuInput& u) {
