@@ -5,6 +5,7 @@
 // and type 2 against type 1 away from it.
 #include <random>
 
+#include <ceres/autodiff_cost_function.h>
 #include <ceres/gradient_checker.h>
 #include <gtest/gtest.h>
 
@@ -442,6 +443,43 @@ TEST(InvariantLandmarkFactor, NormalEquationsEqualThePlainFactors) {
   EXPECT_LT((invariant.first - plain.first).norm(), 1e-10 * plain.first.norm());
   EXPECT_LT((invariant.second - plain.second).norm(),
             1e-10 * plain.second.norm());
+}
+
+TEST(AutodiffTwins, MatchTheAnalyticFactors) {
+  // The twins differentiate the same residuals with Jets through the ambient
+  // parameters; times PlusJacobian they must give the analytic tangent
+  // Jacobians.
+  std::mt19937 rng(51);
+  Case c = MakeCase(rng, AngleRegime::kRandom, 0.01, SmallError(rng));
+  const Matrix15 s = ScaledInfo();
+  const ceres::AutoDiffCostFunction<ImuProcessResidual, 15, 16, 16> twin(
+      new ImuProcessResidual{c.input, kGravity, s});
+  const ImuProcessFactor<Perturbation::kRight> factor(c.input, kGravity, s);
+  using M = RightPerturbation<Group>;
+  const auto analytic = TangentJacobians<M>(factor, c);
+  const auto autodiff = TangentJacobians<M>(twin, c);
+  EXPECT_LT((analytic.first - autodiff.first).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((analytic.second - autodiff.second).cwiseAbs().maxCoeff(), 1e-10);
+
+  LandmarkCase l = MakeLandmarkCase(rng, AngleRegime::kRandom, 0.1);
+  const Eigen::Matrix3d s_y = testing::RandomInformation<3>(rng) / 10.0;
+  const ceres::AutoDiffCostFunction<LandmarkResidual, 3, 16, 3> landmark_twin(
+      new LandmarkResidual{l.measurement, s_y});
+  const LandmarkFactor<Perturbation::kLeft> landmark_factor(l.measurement, s_y);
+  std::vector<double> x(16);
+  l.x.ToArray(x.data());
+  const double* parameters[] = {x.data(), l.landmark.data()};
+  Eigen::Vector3d r1, r2;
+  RowMajorMatrix<double, 3, 16> a1, b1;
+  RowMajorMatrix<double, 3, 3> a2, b2;
+  double* ja[] = {a1.data(), a2.data()};
+  double* jb[] = {b1.data(), b2.data()};
+  landmark_factor.Evaluate(parameters, r1.data(), ja);
+  landmark_twin.Evaluate(parameters, r2.data(), jb);
+  const auto plus = LeftPerturbation<Group>::PlusJacobianAt(l.x);
+  EXPECT_LT((r1 - r2).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((a1 * plus - b1 * plus).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((a2 - b2).cwiseAbs().maxCoeff(), 1e-14);
 }
 
 }  // namespace
