@@ -74,13 +74,12 @@ Matrix15 ScaledInfo() {
   return testing::RandomInformation<epb::kDof>(rng) / 100.0;
 }
 
-// GradientChecker (ambient forward differences, per-entry relative test) is
-// run only where the residual rotation is away from pi and the whitening
-// leaves no rounding-level zero entries; there, and everywhere, the project's
-// primary check is the central difference through Plus.
+// Both checks: central differences through Plus (the project's primary
+// check) and ceres::GradientChecker (Ridders' extrapolation in the ambient
+// space, per-entry relative test).
 template <class Manifold>
 void ExpectExactJacobians(const ceres::CostFunction& cost, Case& c,
-                          const char* label, bool gradient_checker = true) {
+                          const char* label) {
   std::vector<double> prev(16), next(16);
   c.prev.ToArray(prev.data());
   c.next.ToArray(next.data());
@@ -88,15 +87,19 @@ void ExpectExactJacobians(const ceres::CostFunction& cost, Case& c,
   EXPECT_TRUE(testing::TangentJacobiansMatchNumeric(
       cost, {prev.data(), next.data()}, {&manifold, &manifold}))
       << label;
-  if (!gradient_checker) return;
   ceres::NumericDiffOptions numeric_options;
+  // Ridders starts from 1% of |x| by default: for a residual rotation at
+  // pi - 0.01 that step crosses Log's cut at pi and the extrapolation
+  // returns garbage (errors of order 10). 1e-4 stays clear of the cut and
+  // still extrapolates to ~1e-10.
+  numeric_options.ridders_relative_initial_step_size = 1e-4;
   const std::vector<const ceres::Manifold*> manifolds = {&manifold, &manifold};
   ceres::GradientChecker checker(&cost, &manifolds, numeric_options);
   ceres::GradientChecker::ProbeResults results;
   const double* parameters[] = {prev.data(), next.data()};
   // Ceres's relative precision is per entry, relative to the entry; 1e-6
-  // sits well above its forward-difference ridders error (~1e-9) and far
-  // below a missing J^{-1}(e) at |e| ~ 0.1 (~5e-2).
+  // sits well above the Ridders error (~1e-9) and far below a missing
+  // J^{-1}(e) at |e| ~ 0.1 (~5e-2).
   EXPECT_TRUE(checker.Probe(parameters, 1e-6, &results))
       << label << " " << results.error_log;
 }
@@ -130,11 +133,8 @@ TEST(ImuProcessFactor, ExactJacobiansMatchNumericWithResidualNearPi) {
   Case c = MakeCase(rng, AngleRegime::kRandom, 0.01, error);
   ImuProcessFactor<Perturbation::kRight> right(c.input, kGravity, ScaledInfo());
   ImuProcessFactor<Perturbation::kLeft> left(c.input, kGravity, ScaledInfo());
-  // GradientChecker's ambient forward differences disagree with both the
-  // analytic and the through-Plus central differences here (which agree to
-  // 1e-8), so only the latter is used.
-  ExpectExactJacobians<RightPerturbation<Group>>(right, c, "right", false);
-  ExpectExactJacobians<LeftPerturbation<Group>>(left, c, "left", false);
+  ExpectExactJacobians<RightPerturbation<Group>>(right, c, "right");
+  ExpectExactJacobians<LeftPerturbation<Group>>(left, c, "left");
 }
 
 TEST(ImuProcessFactor, WhitenedResidualIsSTimesLogError) {
