@@ -301,7 +301,12 @@ SolveReport Solve(SlamProblem& problem, const SolveOptions& options,
   ceres_options.minimizer_type = ceres::TRUST_REGION;
   // The states form a block-tridiagonal chain coupled to few landmarks: a
   // fill-reducing sparse Cholesky of the normal equations is the cheapest.
+  // Eigen's simplicial factorization suits this narrow band better than
+  // CHOLMOD's supernodal one (bench-slam, default scenario, interleaved
+  // runs: linear-solver time of a whole solve 0.085 s vs 0.120 s, same
+  // iterations), and every Ceres build has it.
   ceres_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  ceres_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
   ceres_options.max_num_iterations = options.max_iterations;
   ceres_options.num_threads = options.threads;
   // Tight enough that the six exact approaches agree on the final cost to
