@@ -72,10 +72,12 @@ ProblemJacobians Jacobians(SlamProblem& slam) {
   return j;
 }
 
-// Relative to the largest entry of the column: whitened entries reach 1e5
-// (sigma_r = 1e-3 m), and central differences with step 1e-6 of residuals of
-// that size carry about 1e-10 * |J| / 1e-6 ... so 1e-6 relative leaves a
-// margin of 100 while a missing J^{-1}(e) at this |e| is a ~1e-2 error.
+// Relative to the largest entry of the column. Whitened residuals reach 1e5
+// (sigma_r = 1e-3 m), so central differences with step 1e-6 carry a rounding
+// error of about eps 1e5 / 1e-6 = 1e-5 against column scales of 1e3 and more:
+// at most 1e-8 relative, truncation (h^2 |r'''| / 6) being smaller. 1e-6
+// leaves a margin of 100, while a missing J^{-1}(e) at the dead-reckoned
+// guess is an error of order 1e-2.
 double WorstColumnError(const ProblemJacobians& j, bool skip_gyro_bias) {
   double worst = 0.0;
   for (int c = 0; c < j.analytic.cols(); ++c) {
