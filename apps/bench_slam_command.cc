@@ -34,11 +34,7 @@ int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
     if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
     const imu::ImuDataset data = LoadOrSimulate();
     const imu::JacobianMode mode = imu::ParseJacobianMode(FLAGS_jacobians);
-    imu::SolveOptions options;
-    options.solver = imu::ParseSolverKind(FLAGS_solver);
-    options.max_iterations = FLAGS_max_iterations;
-    options.threads = FLAGS_threads;
-    options.record_iterations = false;
+    const imu::SolveOptions options = SolveOptionsFromFlags(false);
     const imu::Estimate initial = imu::Initialize(data);
     std::vector<double> wall, evaluation, linear;
     imu::SolveReport last;

@@ -18,11 +18,7 @@ int RunCompareCommand(int /*argc*/, char** /*argv*/) {
   try {
     RejectUnusedCommonFlags();
     const imu::ImuDataset data = LoadOrSimulate();
-    imu::SolveOptions options;
-    options.solver = imu::ParseSolverKind(FLAGS_solver);
-    options.max_iterations = FLAGS_max_iterations;
-    options.threads = FLAGS_threads;
-    options.record_iterations = false;
+    const imu::SolveOptions options = SolveOptionsFromFlags(false);
     std::printf("compare: %d states, %d landmarks, %zu measurements, solver %s, "
                 "seed %llu\n",
                 data.num_states(), data.num_landmarks, data.measurements.size(),

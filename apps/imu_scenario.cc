@@ -24,6 +24,15 @@ DECLARE_double(sigma_position);
 
 namespace lieslam::app {
 
+imu::SolveOptions SolveOptionsFromFlags(bool record_iterations) {
+  imu::SolveOptions options;
+  options.solver = imu::ParseSolverKind(FLAGS_solver);
+  options.max_iterations = FLAGS_max_iterations;
+  options.threads = FLAGS_threads;
+  options.record_iterations = record_iterations;
+  return options;
+}
+
 imu::SimulationOptions ScenarioFromFlags() {
   imu::SimulationOptions options;
   options.duration = FLAGS_duration;

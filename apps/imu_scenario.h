@@ -4,6 +4,7 @@
 #ifndef LIESLAM_APPS_IMU_SCENARIO_H_
 #define LIESLAM_APPS_IMU_SCENARIO_H_
 
+#include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/dataset.h"
 #include "lieslam/imu/simulator.h"
 
@@ -12,6 +13,9 @@ namespace lieslam::app {
 imu::SimulationOptions ScenarioFromFlags();
 // Reads --data when given (throws InputError), else simulates the scenario.
 imu::ImuDataset LoadOrSimulate();
+// --solver, --max_iterations and --threads as solver options (throws
+// std::invalid_argument for an unknown solver).
+imu::SolveOptions SolveOptionsFromFlags(bool record_iterations);
 // Throws std::invalid_argument if a shared flag the IMU solve commands do not
 // use was given (--perturbation: the approach fixes it; --robust, --output).
 void RejectUnusedCommonFlags();

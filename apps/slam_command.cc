@@ -23,10 +23,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
   try {
     RejectUnusedCommonFlags();
     const imu::ImuDataset data = LoadOrSimulate();
-    imu::SolveOptions options;
-    options.solver = imu::ParseSolverKind(FLAGS_solver);
-    options.max_iterations = FLAGS_max_iterations;
-    options.threads = FLAGS_threads;
+    const imu::SolveOptions options = SolveOptionsFromFlags(true);
     const imu::JacobianMode mode = imu::ParseJacobianMode(FLAGS_jacobians);
     const imu::SolveReport report =
         imu::RunApproach(FLAGS_approach, mode, data, options);
