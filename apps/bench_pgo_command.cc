@@ -26,11 +26,12 @@ namespace {
 
 int RunBenchPgoCommand(int argc, char** /*argv*/) {
   if (argc != 1 || FLAGS_bench_runs < 1 || FLAGS_max_iterations < 1 ||
-      (FLAGS_init != "file" && FLAGS_init != "spanning_tree")) {
+      (FLAGS_init != "file" && FLAGS_init != "spanning_tree" &&
+       FLAGS_init != "chordal")) {
     std::fprintf(stderr,
                  "usage: lieslam bench-pgo [--bench_dir=DIR] "
                  "[--bench_datasets=A,B] [--bench_runs=N>=1] "
-                 "[--max_iterations=N>=1] [--init=file|spanning_tree] "
+                 "[--max_iterations=N>=1] [--init=file|spanning_tree|chordal] "
                  "[--output=CSV]\n");
     return 2;
   }
@@ -39,6 +40,8 @@ int RunBenchPgoCommand(int argc, char** /*argv*/) {
   options.base.max_iterations = FLAGS_max_iterations;
   if (FLAGS_init == "spanning_tree") {
     options.base.initialization = Initialization::kSpanningTree;
+  } else if (FLAGS_init == "chordal") {
+    options.base.initialization = Initialization::kChordal;
   }
   std::stringstream names(FLAGS_bench_datasets);
   std::string name;

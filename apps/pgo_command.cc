@@ -16,8 +16,12 @@ DEFINE_string(trajectory, "", "also write the optimized poses to this file");
 DEFINE_string(trajectory_format, "tum",
               "tum (id x y z qx qy qz qw) | kitti (3x4 [C t] row-major)");
 DEFINE_string(init, "file",
-              "initial guess: file | spanning_tree (chain the measurements "
-              "outward from the gauge; automatic without vertex lines)");
+              "initial guess: file (the file's vertices; chordal if it has "
+              "none) | spanning_tree (chain the measurements outward from the "
+              "gauge) | chordal (rotations by chordal relaxation, then "
+              "translations, both linear least squares) | compare (solve from "
+              "each of file, spanning_tree and chordal, print each final "
+              "cost, keep the lowest)");
 DEFINE_string(information, "g2o",
               "g2o (match g2o's cost to second order) | lie (the file's "
               "matrix on lieslam's error, blocks reordered)");
@@ -71,8 +75,12 @@ bool ParseOptions(PoseGraphOptions* options, TrajectoryFormat* format) {
   }
   if (FLAGS_init == "spanning_tree") {
     options->initialization = Initialization::kSpanningTree;
+  } else if (FLAGS_init == "chordal") {
+    options->initialization = Initialization::kChordal;
+  } else if (FLAGS_init == "compare") {
+    options->initialization = Initialization::kCompare;
   } else if (FLAGS_init != "file") {
-    return bad("init", FLAGS_init, "file | spanning_tree");
+    return bad("init", FLAGS_init, "file | spanning_tree | chordal | compare");
   }
   if (FLAGS_information == "lie") {
     options->information = InformationSemantics::kLie;

@@ -15,10 +15,13 @@
 #include "factors/prior_factor.h"
 #include "factors/se2_point_factor.h"
 #include "factors/se3_point_factor.h"
+#include "lieslam/chordal_initialization.h"
 #include "lieslam/io/atomic_file.h"
+#include "lieslam/io/g2o_lie.h"
 #include "lieslam/io/input_error.h"
 #include "lieslam/lie/se2.h"
 #include "lieslam/lie/se3.h"
+#include "src/disjoint_sets.h"
 
 namespace lieslam {
 namespace {
@@ -35,53 +38,6 @@ constexpr double kGradientTolerance = 1e-12;
 constexpr double kParameterTolerance = 1e-12;
 // Gauss-Newton: Levenberg-Marquardt whose trust region never binds.
 constexpr double kUnboundedTrustRegion = 1e16;
-
-SE2d SE2FromG2o(const Eigen::VectorXd& v) {
-  return SE2d(v(2), Eigen::Vector2d(v(0), v(1)));
-}
-
-Eigen::VectorXd G2oFromSE2(const SE2d& x) {
-  Eigen::VectorXd v(3);
-  v << x.translation().x(), x.translation().y(), x.angle();
-  return v;
-}
-
-// The reader has normalized the quaternion; taking it as is keeps a FIX
-// vertex bit-identical from input to output.
-SE3d SE3FromG2o(const Eigen::VectorXd& v) {
-  return SE3d::FromUnitQuaternionAndVectors(
-      Eigen::Quaterniond(v(6), v(3), v(4), v(5)), v.head<3>());
-}
-
-Eigen::VectorXd G2oFromSE3(const SE3d& x) {
-  Eigen::VectorXd v(7);
-  v << x.vector(0), x.quaternion().coeffs();
-  return v;
-}
-
-// docs/CONVENTIONS.md "g2o information". g2o's error vector g relates to
-// lieslam's error e to first order by g = P e (up to a sign that the
-// quadratic form does not see), so Lambda_lie = P^T Lambda_g2o P.
-//   SE(2): g = [x, y, theta], e = [theta, rho]: P permutes.
-//   SE(3): g = [t, q_vec] with q_vec = phi / 2 to first order, e = [phi, rho]:
-//          P = [[0, I], [I/2, 0]] (g2o semantics) or [[0, I], [I, 0]] (lie).
-Matrix3d SE2InformationToLie(const Eigen::MatrixXd& information) {
-  Matrix3d p = Matrix3d::Zero();
-  p(0, 1) = 1;  // g_x = rho_x
-  p(1, 2) = 1;  // g_y = rho_y
-  p(2, 0) = 1;  // g_theta = theta
-  return p.transpose() * information * p;
-}
-
-Matrix6 SE3InformationToLie(const Eigen::MatrixXd& information,
-                            InformationSemantics semantics) {
-  const double rotation_scale =
-      semantics == InformationSemantics::kG2o ? 0.5 : 1.0;
-  Matrix6 p = Matrix6::Zero();
-  p.block<3, 3>(0, se3::kTrans).setIdentity();
-  p.block<3, 3>(3, se3::kRot) = rotation_scale * Matrix3d::Identity();
-  return p.transpose() * information * p;
-}
 
 // Lambda for an error e' = A e, given Lambda for e: A^{-T} Lambda A^{-1};
 // here with A^{-1} given.
@@ -175,25 +131,6 @@ class ProgressPrinter final : public ceres::IterationCallback {
   }
 };
 
-class DisjointSets {
- public:
-  explicit DisjointSets(int n) : parent_(n) {
-    for (int i = 0; i < n; ++i) parent_[i] = i;
-  }
-  int Find(int i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
-  void Join(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
-
 }  // namespace
 
 struct PoseGraph::Impl {
@@ -223,13 +160,6 @@ int BlockSize(G2oVertexType type) {
       return 3;
   }
   return 0;
-}
-
-SE3d OffsetPose(const G2oGraph& graph, int offset_id) {
-  for (const G2oOffset& o : graph.offsets) {
-    if (o.id == offset_id) return SE3FromG2o(o.offset);
-  }
-  return SE3d();
 }
 
 // First line at which vertex `index` appears: its VERTEX line or, for files
@@ -286,14 +216,9 @@ ceres::CostFunction* MakeCostFunction(const G2oGraph& graph, const G2oEdge& e,
                   : MakePriorCost<SE2d, Perturbation::kRight>(z, s, autodiff);
     }
     case G2oEdgeType::kSE3Prior: {
-      // g2o's error is that of Z^{-1} X O: a prior on X with mean Z O^{-1}
-      // whose error is Ad(O^{-1}) times g2o's.
-      const SE3d offset = OffsetPose(graph, e.offset_id);
-      const SE3d prior = SE3FromG2o(e.measurement) * offset.Inverse();
-      const Matrix6 information =
-          Transformed(SE3InformationToLie(e.information, options.information),
-                      offset.Inverse().Adjoint());
-      const Matrix6 s = UpperSqrt<6>(information, graph, e);
+      const SE3d prior = SE3PriorMean(graph, e);
+      const Matrix6 s = UpperSqrt<6>(
+          SE3PriorInformation(graph, e, options.information), graph, e);
       return left ? MakePriorCost<SE3d, Perturbation::kLeft>(prior, s, autodiff)
                   : MakePriorCost<SE3d, Perturbation::kRight>(prior, s,
                                                               autodiff);
@@ -347,8 +272,7 @@ void InitializeBySpanningTree(const std::vector<int>& roots,
           break;
         }
         if (e.type == G2oEdgeType::kSE3Prior) {
-          root_vertex.estimate = G2oFromSE3(
-              SE3FromG2o(e.measurement) * OffsetPose(g, e.offset_id).Inverse());
+          root_vertex.estimate = G2oFromSE3(SE3PriorMean(g, e));
           break;
         }
       }
@@ -496,17 +420,25 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
                      std::to_string(graph_.vertices[r].id) + " constant");
   }
 
-  // Initial estimate: the file's, or chained outward from each component's
-  // anchor by breadth-first search (always for files without vertex lines).
-  if (options_.initialization == Initialization::kSpanningTree ||
-      !graph_.has_vertex_lines) {
-    if (!graph_.has_vertex_lines) {
-      notes_.push_back(
-          "initialization: no vertices in the file; spanning tree from the "
-          "gauge");
-    } else {
-      notes_.push_back("initialization: spanning tree from the gauge");
+  // Initial estimate: the file's, chained outward from each component's
+  // anchor by breadth-first search, or chordal (the default for files
+  // without vertex lines).
+  if (options_.initialization == Initialization::kCompare) {
+    throw std::invalid_argument(
+        "PoseGraph: Initialization::kCompare is handled by OptimizeG2o");
+  }
+  initialization_used_ = options_.initialization;
+  std::string reason;
+  if (!graph_.has_vertex_lines) {
+    reason = "no vertices in the file; ";
+    if (initialization_used_ == Initialization::kFile) {
+      initialization_used_ = Initialization::kChordal;
     }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  if (initialization_used_ == Initialization::kSpanningTree) {
+    notes_.push_back("initialization: " + reason +
+                     "spanning tree from the gauge");
     std::vector<int> roots;
     for (int i = 0; i < n; ++i) {
       if (m.constant[i]) roots.push_back(i);
@@ -515,7 +447,14 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
       roots.push_back(representative(root));
     }
     InitializeBySpanningTree(roots, m.index_of_id, &graph_);
+  } else if (initialization_used_ == Initialization::kChordal) {
+    notes_.push_back("initialization: " + reason +
+                     "chordal (rotations, then translations)");
+    InitializeChordal(m.constant, options_.information, &graph_, &notes_);
   }
+  initialization_seconds_ =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+          .count();
 
   // Parameter blocks, in one array that never reallocates.
   m.offset.resize(n);
@@ -592,6 +531,8 @@ PoseGraphSummary PoseGraph::Optimize() {
   Impl& m = *impl_;
   PoseGraphSummary summary;
   summary.notes = notes_;
+  summary.initialization = initialization_used_;
+  summary.initialization_seconds = initialization_seconds_;
   for (const G2oVertex& v : graph_.vertices) {
     const std::string tag = G2oTag(v.type);
     auto it =
@@ -702,15 +643,53 @@ PoseGraphSummary PoseGraph::Optimize() {
   return summary;
 }
 
+const char* InitializationName(Initialization initialization) {
+  switch (initialization) {
+    case Initialization::kFile:
+      return "file";
+    case Initialization::kSpanningTree:
+      return "spanning_tree";
+    case Initialization::kChordal:
+      return "chordal";
+    case Initialization::kCompare:
+      return "compare";
+  }
+  return "";
+}
+
 PoseGraphSummary OptimizeG2o(const std::string& path,
                              const PoseGraphOptions& options,
                              G2oGraph* optimized) {
   std::vector<std::string> warnings;
   G2oGraph graph = ReadG2o(path, options.read, &warnings);
-  PoseGraph pose_graph(std::move(graph), options);
-  PoseGraphSummary summary = pose_graph.Optimize();
+  PoseGraphSummary summary;
+  if (options.initialization != Initialization::kCompare) {
+    PoseGraph pose_graph(std::move(graph), options);
+    summary = pose_graph.Optimize();
+    *optimized = pose_graph.graph();
+  } else {
+    std::vector<Initialization> strategies = {Initialization::kSpanningTree,
+                                              Initialization::kChordal};
+    if (graph.has_vertex_lines) {
+      strategies.insert(strategies.begin(), Initialization::kFile);
+    }
+    std::vector<InitializationComparison> comparison;
+    for (const Initialization strategy : strategies) {
+      PoseGraphOptions strategy_options = options;
+      strategy_options.initialization = strategy;
+      PoseGraph pose_graph(graph, strategy_options);
+      PoseGraphSummary s = pose_graph.Optimize();
+      comparison.push_back({strategy, s.initial_cost, s.final_cost,
+                            s.iterations, s.initialization_seconds,
+                            s.total_seconds, s.termination});
+      if (comparison.size() == 1 || s.final_cost < summary.final_cost) {
+        summary = std::move(s);
+        *optimized = pose_graph.graph();
+      }
+    }
+    summary.comparison = std::move(comparison);
+  }
   summary.notes.insert(summary.notes.begin(), warnings.begin(), warnings.end());
-  *optimized = pose_graph.graph();
   return summary;
 }
 
@@ -743,6 +722,23 @@ std::vector<std::string> SummaryLines(const PoseGraphSummary& s) {
                 "%.6f s, linear solver %.6f s",
                 s.total_seconds, s.evaluation_seconds, s.linear_solver_seconds);
   lines.push_back(buffer);
+  std::snprintf(buffer, sizeof(buffer), "initialization time: %.6f s (%s)",
+                s.initialization_seconds, InitializationName(s.initialization));
+  lines.push_back(buffer);
+  for (const InitializationComparison& c : s.comparison) {
+    std::snprintf(buffer, sizeof(buffer),
+                  "compare: %-13s initial cost %.6e  final cost %.15e  "
+                  "iterations %d  init %.6f s  solve %.6f s  %s",
+                  InitializationName(c.initialization), c.initial_cost,
+                  c.final_cost, c.iterations, c.initialization_seconds,
+                  c.solve_seconds, c.termination.c_str());
+    lines.push_back(buffer);
+  }
+  if (!s.comparison.empty()) {
+    lines.push_back(std::string("compare: kept ") +
+                    InitializationName(s.initialization) +
+                    " (lowest final cost)");
+  }
   return lines;
 }
 

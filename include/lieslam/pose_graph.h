@@ -17,16 +17,19 @@
 
 #include "factors/relative_pose_factor.h"
 #include "lieslam/io/g2o.h"
+#include "lieslam/io/g2o_lie.h"
 #include "lieslam/lie/manifold.h"
 
 namespace lieslam {
 
 enum class SolverType { kLevenbergMarquardt, kDogleg, kGaussNewton };
 enum class RobustLoss { kNone, kHuber, kCauchy };
-enum class Initialization { kFile, kSpanningTree };
-// kG2o: g2o's cost to second order (the default); kLie: the file's matrix
-// applied to lieslam's error with blocks reordered (GTSAM, Ceres's example).
-enum class InformationSemantics { kG2o, kLie };
+// kFile: the file's vertices (chordal when the file has none); kSpanningTree:
+// measurements chained outward from the gauge; kChordal:
+// lieslam/chordal_initialization.h; kCompare (OptimizeG2o only): solve from
+// each available one and keep the lowest final cost.
+enum class Initialization { kFile, kSpanningTree, kChordal, kCompare };
+const char* InitializationName(Initialization initialization);
 enum class TrajectoryFormat { kTum, kKitti };
 
 struct PoseGraphOptions {
@@ -47,6 +50,17 @@ struct PoseGraphOptions {
   G2oReadOptions read;
 };
 
+// One solve of an --init=compare run.
+struct InitializationComparison {
+  Initialization initialization;
+  double initial_cost = 0;
+  double final_cost = 0;
+  int iterations = 0;
+  double initialization_seconds = 0;
+  double solve_seconds = 0;
+  std::string termination;
+};
+
 struct PoseGraphSummary {
   // (tag, count) in order of first appearance.
   std::vector<std::pair<std::string, int>> vertex_counts;
@@ -65,6 +79,11 @@ struct PoseGraphSummary {
   // Residual and Jacobian evaluation, and linear solves.
   double evaluation_seconds = 0;
   double linear_solver_seconds = 0;
+  // The initialization used and the time it took (0 for the file's).
+  Initialization initialization = Initialization::kFile;
+  double initialization_seconds = 0;
+  // --init=compare: every strategy solved, in order; empty otherwise.
+  std::vector<InitializationComparison> comparison;
 };
 
 // A g2o graph turned into a Ceres problem; Optimize() writes the estimates
@@ -72,7 +91,8 @@ struct PoseGraphSummary {
 class PoseGraph {
  public:
   // Throws InputError for a graph that is not connected to the gauge or
-  // whose information cannot be converted.
+  // whose information cannot be converted, std::invalid_argument for
+  // Initialization::kCompare.
   PoseGraph(G2oGraph graph, const PoseGraphOptions& options);
   ~PoseGraph();
   PoseGraph(const PoseGraph&) = delete;
@@ -87,10 +107,15 @@ class PoseGraph {
   PoseGraphOptions options_;
   std::unique_ptr<Impl> impl_;
   std::vector<std::string> notes_;
+  Initialization initialization_used_ = Initialization::kFile;
+  double initialization_seconds_ = 0;
 };
 
 // Reads `path`, optimizes, and returns the summary; the optimized graph is
-// stored in *optimized.
+// stored in *optimized. With Initialization::kCompare it solves from the
+// file's vertices (if the file has any), the spanning tree and chordal, in
+// that order, and returns the solve with the lowest final cost (the first
+// of equal ones), with every solve listed in summary.comparison.
 PoseGraphSummary OptimizeG2o(const std::string& path,
                              const PoseGraphOptions& options,
                              G2oGraph* optimized);

@@ -5,10 +5,12 @@
 // semantics: the default reproduces g2o's cost to second order.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lieslam/io/g2o.h"
@@ -109,9 +111,10 @@ INSTANTIATE_TEST_SUITE_P(
     });
 
 // A file without vertex lines (tinyGrid3D's edges only) is initialized by
-// the spanning tree and reaches the optimum of the full file started from
-// its spanning tree (up to the gauge, which does not change the cost).
-TEST(PgoWithoutVertices, SpanningTreeInitialization) {
+// chordal (or, if asked, by the spanning tree) and reaches the optimum of the
+// full file started from its spanning tree (up to the gauge, which does not
+// change the cost).
+TEST(PgoWithoutVertices, ChordalByDefaultOrSpanningTree) {
   const std::string dir = MakeTestDirectory();
   const std::string input = "../shared/data/g2o/tinyGrid3D.g2o";
   std::istringstream lines(testing::ReadText(input));
@@ -122,19 +125,71 @@ TEST(PgoWithoutVertices, SpanningTreeInitialization) {
   }
   const std::string edges_path = dir + "/edges.g2o";
   testing::WriteText(edges_path, edges_only);
-  const testing::CommandResult from_edges =
-      RunLieslam("pgo " + edges_path, dir);
-  ASSERT_EQ(from_edges.exit_status, 0) << from_edges.err;
-  EXPECT_NE(from_edges.out.find("initialization: no vertices in the file"),
-            std::string::npos)
-      << from_edges.out;
-  EXPECT_NE(from_edges.out.find("vertices: 9 (VERTEX_SE3:QUAT 9)"),
-            std::string::npos)
-      << from_edges.out;
   const testing::CommandResult full =
       RunLieslam("pgo " + input + " --init=spanning_tree", dir);
   ASSERT_EQ(full.exit_status, 0) << full.err;
-  EXPECT_LT(RelativeDifference(FinalCost(from_edges), FinalCost(full)), 1e-6);
+  for (const auto& [flag, note] :
+       {std::pair<std::string, std::string>{"", "chordal"},
+        {" --init=spanning_tree", "spanning tree"}}) {
+    const testing::CommandResult from_edges =
+        RunLieslam("pgo " + edges_path + flag, dir);
+    ASSERT_EQ(from_edges.exit_status, 0) << from_edges.err;
+    EXPECT_NE(
+        from_edges.out.find("initialization: no vertices in the file; " + note),
+        std::string::npos)
+        << from_edges.out;
+    EXPECT_NE(from_edges.out.find("vertices: 9 (VERTEX_SE3:QUAT 9)"),
+              std::string::npos)
+        << from_edges.out;
+    EXPECT_LT(RelativeDifference(FinalCost(from_edges), FinalCost(full)), 1e-6)
+        << flag;
+  }
+}
+
+// --init=chordal names itself and its time; --init=compare prints one line
+// per strategy (no "file" line without vertex lines), keeps the lowest final
+// cost, and writes the kept solution.
+TEST(PgoInit, ChordalAndCompareOutput) {
+  const std::string dir = MakeTestDirectory();
+  const std::string input = "../shared/data/g2o/MIT.g2o";
+  const testing::CommandResult chordal =
+      RunLieslam("pgo " + input + " --init=chordal", dir);
+  ASSERT_EQ(chordal.exit_status, 0) << chordal.err;
+  EXPECT_NE(chordal.out.find("initialization: chordal (rotations, then "
+                             "translations)\n"),
+            std::string::npos)
+      << chordal.out;
+  EXPECT_NE(chordal.out.find("initialization time: "), std::string::npos)
+      << chordal.out;
+  EXPECT_NE(chordal.out.find(" s (chordal)\n"), std::string::npos)
+      << chordal.out;
+  EXPECT_EQ(chordal.out.find("compare:"), std::string::npos) << chordal.out;
+
+  const std::string output = dir + "/out.g2o";
+  const testing::CommandResult compare =
+      RunLieslam("pgo " + input + " --init=compare --output " + output, dir);
+  ASSERT_EQ(compare.exit_status, 0) << compare.err;
+  double lowest = INFINITY;
+  for (const char* strategy : {"file", "spanning_tree", "chordal"}) {
+    const std::string key = std::string("compare: ") + strategy + " ";
+    const size_t at = compare.out.find(key);
+    ASSERT_NE(at, std::string::npos) << key << "\n" << compare.out;
+    const size_t cost = compare.out.find("final cost ", at);
+    ASSERT_NE(cost, std::string::npos) << compare.out;
+    lowest =
+        std::min(lowest, std::strtod(compare.out.c_str() + cost + 11, nullptr));
+  }
+  // MIT from its file vertices stalls at the iteration limit (cost 570);
+  // chordal reaches the optimum 20.60 (docs/BENCHMARKS.md).
+  EXPECT_NE(compare.out.find("compare: kept chordal (lowest final cost)"),
+            std::string::npos)
+      << compare.out;
+  EXPECT_LT(RelativeDifference(FinalCost(compare), lowest), 1e-12);
+  EXPECT_LT(RelativeDifference(FinalCost(compare), FinalCost(chordal)), 1e-9);
+  const testing::CommandResult evaluated =
+      RunLieslam("pgo " + output + " --max_iterations=0", dir);
+  ASSERT_EQ(evaluated.exit_status, 0) << evaluated.err;
+  EXPECT_LT(RelativeDifference(FinalCost(evaluated), lowest), 1e-9);
 }
 
 // A FIX line is the gauge: the fixed pose keeps its file value exactly, no
