@@ -192,8 +192,9 @@ TEST(PgoInit, ChordalAndCompareOutput) {
   EXPECT_LT(RelativeDifference(FinalCost(evaluated), lowest), 1e-9);
 }
 
-// A FIX line is the gauge: the fixed pose keeps its file value exactly, no
-// other pose is held, and the written file keeps the FIX line.
+// A FIX line is the gauge, for every initialization: the fixed pose keeps
+// its file value exactly, no other pose is held, and the written file keeps
+// the FIX line.
 TEST(PgoGauge, HonoursFix) {
   const std::string dir = MakeTestDirectory();
   const std::string input = dir + "/fixed.g2o";
@@ -201,19 +202,21 @@ TEST(PgoGauge, HonoursFix) {
       input,
       testing::ReadText("../shared/data/g2o/tinyGrid3D.g2o") + "FIX 3\n");
   const std::string output = dir + "/out.g2o";
-  const testing::CommandResult result =
-      RunLieslam("pgo " + input + " --output " + output, dir);
-  ASSERT_EQ(result.exit_status, 0) << result.err;
-  EXPECT_NE(result.out.find("gauge: 1 FIX vertex(es)"), std::string::npos)
-      << result.out;
-  std::vector<std::string> warnings;
-  const G2oGraph original = ReadG2o(input, {}, &warnings);
-  const G2oGraph written = ReadG2o(output, {}, &warnings);
-  EXPECT_EQ(written.fixed, std::vector<int>{3});
-  for (size_t k = 0; k < original.vertices.size(); ++k) {
-    const bool same =
-        original.vertices[k].estimate == written.vertices[k].estimate;
-    EXPECT_EQ(same, original.vertices[k].id == 3) << "vertex " << k;
+  for (const char* init : {"file", "spanning_tree", "chordal"}) {
+    const testing::CommandResult result = RunLieslam(
+        "pgo " + input + " --init=" + init + " --output " + output, dir);
+    ASSERT_EQ(result.exit_status, 0) << result.err;
+    EXPECT_NE(result.out.find("gauge: 1 FIX vertex(es)"), std::string::npos)
+        << result.out;
+    std::vector<std::string> warnings;
+    const G2oGraph original = ReadG2o(input, {}, &warnings);
+    const G2oGraph written = ReadG2o(output, {}, &warnings);
+    EXPECT_EQ(written.fixed, std::vector<int>{3});
+    for (size_t k = 0; k < original.vertices.size(); ++k) {
+      const bool same =
+          original.vertices[k].estimate == written.vertices[k].estimate;
+      EXPECT_EQ(same, original.vertices[k].id == 3) << init << " vertex " << k;
+    }
   }
 }
 

@@ -2,8 +2,8 @@
 // poses, EDGE_PRIOR_SE2 and EDGE_SE3_PRIOR (with a non-identity
 // PARAMS_SE3OFFSET) as the only anchors, EDGE_SE2_XY and EDGE_SE3_TRACKXYZ
 // landmarks, non-diagonal information and noisy measurements. Every
-// perturbation, error side and factor kind reaches the same optimum, and the
-// written file re-evaluates to the reported cost.
+// perturbation, error side, factor kind and initialization reaches the same
+// optimum, and the written file re-evaluates to the reported cost.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -163,7 +163,8 @@ TEST(PgoLandmarksAndPriors, EveryVariantReachesTheSameOptimum) {
   for (const char* variant :
        {" --perturbation=left", " --autodiff",
         " --perturbation=left --autodiff", " --error=left",
-        " --error=left --perturbation=left"}) {
+        " --error=left --perturbation=left", " --init=spanning_tree",
+        " --init=chordal", " --init=compare"}) {
     const testing::CommandResult other =
         testing::RunLieslam("pgo " + input + variant, dir);
     ASSERT_EQ(other.exit_status, 0) << other.err;
