@@ -144,11 +144,20 @@ TEST(PgoWithoutVertices, ChordalByDefaultOrSpanningTree) {
     EXPECT_LT(RelativeDifference(FinalCost(from_edges), FinalCost(full)), 1e-6)
         << flag;
   }
+  // Without vertex lines there is no file start to compare.
+  const testing::CommandResult compare =
+      RunLieslam("pgo " + edges_path + " --init=compare", dir);
+  ASSERT_EQ(compare.exit_status, 0) << compare.err;
+  EXPECT_EQ(compare.out.find("compare: file "), std::string::npos)
+      << compare.out;
+  EXPECT_NE(compare.out.find("compare: spanning_tree "), std::string::npos)
+      << compare.out;
+  EXPECT_NE(compare.out.find("compare: chordal "), std::string::npos)
+      << compare.out;
 }
 
 // --init=chordal names itself and its time; --init=compare prints one line
-// per strategy (no "file" line without vertex lines), keeps the lowest final
-// cost, and writes the kept solution.
+// per strategy, keeps the lowest final cost, and writes the kept solution.
 TEST(PgoInit, ChordalAndCompareOutput) {
   const std::string dir = MakeTestDirectory();
   const std::string input = "../shared/data/g2o/MIT.g2o";
