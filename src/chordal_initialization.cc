@@ -1,5 +1,6 @@
 #include "lieslam/chordal_initialization.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -80,8 +81,9 @@ class NormalEquations {
   Eigen::MatrixXd rhs_;
 };
 
-// A pose and a measurement or prior as rotation matrix and translation, with
-// the rotation weight kappa and the translation information A of the edge.
+// A relative-pose measurement or a prior mean as rotation matrix and
+// translation, with its rotation weight kappa and translation information A
+// (header comment).
 template <int kDim>
 struct Constraint {
   Eigen::Matrix<double, kDim, kDim> rotation;
