@@ -7,6 +7,8 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "src/disjoint_sets.h"
 
@@ -55,14 +57,15 @@ class NormalEquations {
   }
 
   // Solves by sparse LDL^T. H is positive definite when every unknown block
-  // is linked to a known block or a unary residual (the caller ensures it).
-  Eigen::MatrixXd Solve() const {
+  // is linked to a known block or a unary residual (the caller ensures it);
+  // `path` names the graph in the error of a numerically singular H.
+  Eigen::MatrixXd Solve(const std::string& path) const {
     Eigen::SparseMatrix<double> h(kDim * blocks_, kDim * blocks_);
     h.setFromTriplets(triplets_.begin(), triplets_.end());
     const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(h);
     if (ldlt.info() != Eigen::Success) {
       throw std::runtime_error(
-          "chordal initialization: the linear system is singular");
+          path + ": chordal initialization: the linear system is singular");
     }
     return ldlt.solve(rhs_);
   }
@@ -264,7 +267,7 @@ void InitializePoses(const std::vector<bool>& constant,
                          T::Unknown(z.rotation));
     }
   }
-  const Eigen::MatrixXd x = rotations.Solve();
+  const Eigen::MatrixXd x = rotations.Solve(g.path);
   for (int i = 0; i < n; ++i) {
     if (unknown[i] >= 0) {
       rotation[i] = T::Project(x.middleRows<kDim>(kDim * unknown[i]));
@@ -294,7 +297,7 @@ void InitializePoses(const std::vector<bool>& constant,
           z.translation);
     }
   }
-  const Eigen::MatrixXd t = translations.Solve();
+  const Eigen::MatrixXd t = translations.Solve(g.path);
   for (int i = 0; i < n; ++i) {
     if (unknown[i] >= 0) {
       g.vertices[i].estimate =
