@@ -244,8 +244,9 @@ void InitializePoses(const std::vector<bool>& constant,
   std::vector<Square> rotation(n, Square::Identity());
   std::vector<Vector> translation(n, Vector::Zero());
   for (int i = 0; i < n; ++i) {
-    if (is_pose(i))
+    if (is_pose(i)) {
       T::Read(g.vertices[i].estimate, &rotation[i], &translation[i]);
+    }
   }
 
   // Rotations: x_j - Map(Z) x_i with weight kappa, priors x_i - Unknown(M).
