@@ -1,0 +1,118 @@
+// lieslam montecarlo: noise sweeps of the six approaches x Jacobian modes on
+// the simulated scenario (Table 5.3), into CSV files; and montecarlo-merge,
+// which joins the output directories of --shard runs (docs/MONTE_CARLO.md).
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "apps/imu_scenario.h"
+#include "lieslam/imu/monte_carlo.h"
+
+// Defined in apps/simulate_command.cc and apps/slam_command.cc.
+DECLARE_string(out);
+DECLARE_string(jacobians);
+
+DEFINE_string(sweep, "all",
+              "montecarlo: gyro | accel | gyro_bias | accel_bias | landmark | "
+              "all");
+DEFINE_string(levels, "",
+              "montecarlo: noise levels START:STEP:END for every sweep; empty "
+              "= Table 5.3 (sensors 0.05:0.05:1, biases 0.005:0.005:0.1)");
+DEFINE_int32(trials, 25, "montecarlo: trials per noise level");
+DEFINE_string(approaches, "1-6", "montecarlo: approaches, e.g. 1-6 or 1,4");
+DEFINE_string(shard, "0/1",
+              "montecarlo: I/N runs planned trials i with i % N == I");
+DEFINE_bool(resume, false,
+            "montecarlo: keep the complete trials already in --out");
+DEFINE_string(only, "", "montecarlo: run one trial, SWEEP:LEVEL_INDEX:TRIAL");
+
+namespace lieslam::app {
+namespace {
+
+void ParseShard(const std::string& text, int* index, int* count) {
+  const size_t slash = text.find('/');
+  try {
+    size_t used_index = 0, used_count = 0;
+    if (slash == std::string::npos) throw std::invalid_argument("");
+    *index = std::stoi(text.substr(0, slash), &used_index);
+    *count = std::stoi(text.substr(slash + 1), &used_count);
+    if (used_index != slash || used_count != text.size() - slash - 1) {
+      throw std::invalid_argument("");
+    }
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--shard must be I/N, got '" + text + "'");
+  }
+}
+
+int RunMonteCarloCommand(int argc, char** /*argv*/) {
+  KeepSolverBuffersMapped();
+  try {
+    RejectUnusedCommonFlags();
+    if (argc > 1) throw std::invalid_argument("unexpected positional argument");
+    if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
+    if (!FLAGS_data.empty()) {
+      throw std::invalid_argument("--data: Monte Carlo runs simulate their data");
+    }
+    if (FLAGS_trials < 1) throw std::invalid_argument("--trials must be >= 1");
+    imu::MonteCarloConfig config;
+    config.scenario = ScenarioFromFlags();
+    config.sweeps = imu::ParseNoiseSweeps(FLAGS_sweep);
+    if (!FLAGS_levels.empty()) {
+      config.levels = imu::ParseLevelRange(FLAGS_levels);
+    }
+    config.trials = FLAGS_trials;
+    config.approaches = imu::ParseApproachList(FLAGS_approaches);
+    // slam's --jacobians defaults to exact; a sweep compares both modes.
+    const bool jacobians_given =
+        !gflags::GetCommandLineFlagInfoOrDie("jacobians").is_default;
+    config.modes = imu::ParseJacobianModeList(
+        jacobians_given ? FLAGS_jacobians : "exact,thesis");
+    config.solver = imu::ParseSolverKind(FLAGS_solver);
+    config.solver_name = FLAGS_solver;
+    config.max_iterations = FLAGS_max_iterations;
+    config.seed = FLAGS_seed;
+    imu::MonteCarloRunOptions options;
+    options.out_dir = FLAGS_out;
+    options.threads = FLAGS_threads;
+    ParseShard(FLAGS_shard, &options.shard_index, &options.shard_count);
+    options.resume = FLAGS_resume;
+    if (!FLAGS_only.empty()) options.only = imu::ParseTrialKey(FLAGS_only);
+    options.progress = stderr;
+    imu::RunMonteCarlo(config, options);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "montecarlo: %s\n", e.what());
+    return 1;
+  }
+}
+
+int RunMergeCommand(int argc, char** argv) {
+  try {
+    if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
+    imu::MergeMonteCarlo(std::vector<std::string>(argv + 1, argv + argc),
+                         FLAGS_out);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "montecarlo-merge: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+}  // namespace lieslam::app
+
+LIESLAM_REGISTER_COMMAND(kMonteCarlo, "montecarlo",
+                         "noise sweeps (Table 5.3) of the approaches x "
+                         "Jacobian modes: trials.csv, iterations.csv, "
+                         "summary.csv, run.json in --out",
+                         lieslam::app::RunMonteCarloCommand);
+LIESLAM_REGISTER_COMMAND(kMonteCarloMerge, "montecarlo-merge",
+                         "merge the --out directories of montecarlo --shard "
+                         "runs: lieslam montecarlo-merge --out=DIR SHARD_DIR...",
+                         lieslam::app::RunMergeCommand);

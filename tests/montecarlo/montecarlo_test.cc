@@ -1,0 +1,171 @@
+// lieslam montecarlo on a tiny sweep (2 levels x 2 trials x 6 approaches x 2
+// Jacobian modes, a 1 s scenario): reproducible files whatever the thread
+// count, shards merged equal to one run, --resume after an interruption, and
+// --only rerunning one trial.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "lieslam/imu/monte_carlo.h"
+#include "testing/command_line.h"
+
+namespace lieslam::imu {
+namespace {
+
+using ::lieslam::testing::FileExists;
+using ::lieslam::testing::MakeTestDirectory;
+using ::lieslam::testing::ReadText;
+using ::lieslam::testing::RunLieslam;
+using ::lieslam::testing::WriteText;
+
+const char kTinySweep[] =
+    "montecarlo --sweep=gyro --levels=0.05:0.05:0.1 --trials=2 --duration=1 "
+    "--num_landmarks=4 --seed=7 ";
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) lines.push_back(line);
+  return lines;
+}
+
+// The file with its wall-time column removed: the only column that differs
+// between runs (docs/MONTE_CARLO.md).
+std::string WithoutTime(const std::string& path, const std::string& column) {
+  const std::vector<std::string> lines = Lines(ReadText(path));
+  EXPECT_FALSE(lines.empty()) << path;
+  if (lines.empty()) return "";
+  std::vector<std::string> header;
+  std::istringstream names(lines[0]);
+  for (std::string name; std::getline(names, name, ',');) header.push_back(name);
+  size_t drop = header.size();
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == column) drop = i;
+  }
+  EXPECT_LT(drop, header.size()) << column << " not in " << path;
+  std::string out;
+  for (const std::string& line : lines) {
+    std::istringstream fields(line);
+    size_t i = 0;
+    for (std::string field; std::getline(fields, field, ','); ++i) {
+      if (i != drop) out += field + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+void ExpectSameResults(const std::string& a, const std::string& b) {
+  EXPECT_EQ(ReadText(a + "/iterations.csv"), ReadText(b + "/iterations.csv"));
+  EXPECT_EQ(WithoutTime(a + "/trials.csv", "time_s"),
+            WithoutTime(b + "/trials.csv", "time_s"));
+  EXPECT_EQ(WithoutTime(a + "/summary.csv", "mean_time_s"),
+            WithoutTime(b + "/summary.csv", "mean_time_s"));
+  EXPECT_EQ(ReadText(a + "/run.json"), ReadText(b + "/run.json"));
+}
+
+void RunOrFail(const std::string& args, const std::string& dir) {
+  const auto result = RunLieslam(args, dir);
+  ASSERT_EQ(result.exit_status, 0) << args << "\n" << result.err;
+}
+
+TEST(MonteCarloTest, LevelsAndSeedsAreAsDocumented) {
+  EXPECT_EQ(LevelValues(DefaultLevelRange(NoiseSweep::kGyro)).size(), 20u);
+  EXPECT_EQ(LevelValues(DefaultLevelRange(NoiseSweep::kAccelBias)).size(), 20u);
+  EXPECT_DOUBLE_EQ(LevelValues(DefaultLevelRange(NoiseSweep::kLandmark)).back(),
+                   1.0);
+  EXPECT_THROW(ParseLevelRange("0:0.005:0.1"), std::invalid_argument);
+  EXPECT_THROW(ParseLevelRange("0.1:0.1"), std::invalid_argument);
+  const TrialKey key{NoiseSweep::kAccel, 3, 4};
+  EXPECT_EQ(TrialSeed(1, key), TrialSeed(1, key));
+  EXPECT_NE(TrialSeed(1, key), TrialSeed(2, key));
+  EXPECT_NE(TrialSeed(1, key), TrialSeed(1, {NoiseSweep::kAccel, 4, 3}));
+  EXPECT_EQ(ParseApproachList("2-4,6"), (std::vector<int>{2, 3, 4, 6}));
+}
+
+TEST(MonteCarloTest, RunsAreIdenticalWhateverTheThreadCount) {
+  const std::string dir = MakeTestDirectory();
+  RunOrFail(std::string(kTinySweep) + "--threads=1 --out=" + dir + "/a", dir);
+  RunOrFail(std::string(kTinySweep) + "--threads=1 --out=" + dir + "/b", dir);
+  RunOrFail(std::string(kTinySweep) + "--threads=2 --out=" + dir + "/c", dir);
+  // 2 levels x 2 trials x 6 approaches x 2 modes, plus the header.
+  EXPECT_EQ(Lines(ReadText(dir + "/a/trials.csv")).size(), 1u + 48u);
+  EXPECT_EQ(Lines(ReadText(dir + "/a/summary.csv")).size(), 1u + 24u);
+  ExpectSameResults(dir + "/a", dir + "/b");
+  ExpectSameResults(dir + "/a", dir + "/c");
+}
+
+TEST(MonteCarloTest, MergedShardsEqualTheUnshardedRun) {
+  const std::string dir = MakeTestDirectory();
+  RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/all", dir);
+  RunOrFail(std::string(kTinySweep) + "--shard=0/2 --out=" + dir + "/s0", dir);
+  RunOrFail(std::string(kTinySweep) + "--shard=1/2 --out=" + dir + "/s1", dir);
+  EXPECT_EQ(Lines(ReadText(dir + "/s0/trials.csv")).size(), 1u + 24u);
+  RunOrFail("montecarlo-merge --out=" + dir + "/merged " + dir + "/s0 " + dir +
+                "/s1",
+            dir);
+  ExpectSameResults(dir + "/all", dir + "/merged");
+  // A missing shard is an error, not a smaller result.
+  const auto partial =
+      RunLieslam("montecarlo-merge --out=" + dir + "/bad " + dir + "/s0", dir);
+  EXPECT_NE(partial.exit_status, 0);
+  EXPECT_NE(partial.err.find("of 4 trials present"), std::string::npos)
+      << partial.err;
+}
+
+TEST(MonteCarloTest, ResumeAfterAnInterruptionGivesTheSameFiles) {
+  const std::string dir = MakeTestDirectory();
+  RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/full", dir);
+  RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/cut", dir);
+  // Interrupted while writing the second trial's rows: its 12 solve rows are
+  // incomplete and the last one is cut mid-line.
+  const std::vector<std::string> rows =
+      Lines(ReadText(dir + "/cut/trials.csv"));
+  std::string prefix;
+  for (size_t i = 0; i < 1 + 12 + 5; ++i) prefix += rows[i] + "\n";
+  prefix += rows[18].substr(0, rows[18].size() / 2);
+  WriteText(dir + "/cut/trials.csv", prefix);
+  std::remove((dir + "/cut/summary.csv").c_str());
+  const auto resumed =
+      RunLieslam(std::string(kTinySweep) + "--resume --out=" + dir + "/cut", dir);
+  ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
+  ExpectSameResults(dir + "/full", dir + "/cut");
+  // The first trial was kept, not redone: its wall times are unchanged.
+  EXPECT_EQ(Lines(ReadText(dir + "/cut/trials.csv"))[1], rows[1]);
+}
+
+TEST(MonteCarloTest, OnlyRerunsOneTrialAlone) {
+  const std::string dir = MakeTestDirectory();
+  RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/full", dir);
+  RunOrFail(std::string(kTinySweep) + "--only=gyro:1:0 --out=" + dir + "/one",
+            dir);
+  const std::string full = WithoutTime(dir + "/full/trials.csv", "time_s");
+  const std::vector<std::string> one =
+      Lines(WithoutTime(dir + "/one/trials.csv", "time_s"));
+  ASSERT_EQ(one.size(), 1u + 12u);
+  for (size_t i = 1; i < one.size(); ++i) {
+    EXPECT_NE(full.find(one[i] + "\n"), std::string::npos) << one[i];
+    EXPECT_EQ(one[i].rfind("gyro,1,0.10000000000000001,0,", 0), 0u) << one[i];
+  }
+}
+
+TEST(MonteCarloTest, BadFlagsGiveOneLineErrors) {
+  const std::string dir = MakeTestDirectory();
+  for (const std::string args :
+       {"--sweep=wind", "--levels=0:1:2", "--approaches=0-3", "--shard=2/2",
+        "--only=gyro:5:0", "--jacobians=fast"}) {
+    const auto result = RunLieslam(std::string(kTinySweep) + args + " --out=" +
+                                       dir + "/x",
+                                   dir);
+    EXPECT_EQ(result.exit_status, 1) << args;
+    EXPECT_EQ(Lines(result.err).size(), 1u) << args << ": " << result.err;
+    EXPECT_EQ(result.err.rfind("montecarlo: ", 0), 0u) << result.err;
+  }
+  EXPECT_FALSE(FileExists(dir + "/x/summary.csv"));
+}
+
+}  // namespace
+}  // namespace lieslam::imu
