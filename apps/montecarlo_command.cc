@@ -30,6 +30,8 @@ DEFINE_string(shard, "0/1",
               "montecarlo: I/N runs planned trials i with i % N == I");
 DEFINE_bool(resume, false,
             "montecarlo: keep the complete trials already in --out");
+DEFINE_bool(nees, false,
+            "montecarlo: NEES of the final state from ceres::Covariance");
 DEFINE_string(only, "", "montecarlo: run one trial, SWEEP:LEVEL_INDEX:TRIAL");
 
 namespace lieslam::app {
@@ -77,6 +79,7 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
     config.solver_name = FLAGS_solver;
     config.max_iterations = FLAGS_max_iterations;
     config.seed = FLAGS_seed;
+    config.nees = FLAGS_nees;
     imu::MonteCarloRunOptions options;
     options.out_dir = FLAGS_out;
     options.threads = FLAGS_threads;

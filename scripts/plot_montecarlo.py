@@ -2,10 +2,11 @@
 """Figures of a lieslam montecarlo run (docs/MONTE_CARLO.md), like thesis
 Figures 5.2 to 5.6: for each sweep, the mean RMSE of every state against the
 noise level, one line per approach and Jacobian mode, and the percentage of
-trials converged against the iteration at the sweep's highest level.
+trials converged against the iteration at the sweep's highest level, and
+(for runs with --nees) the average NEES against the level.
 
 Usage: scripts/plot_montecarlo.py DIR   (writes DIR/<sweep>_rmse.png and
-DIR/<sweep>_convergence.png; needs Debian's python3-matplotlib)
+DIR/<sweep>_convergence.png, DIR/<sweep>_nees.png; needs Debian's python3-matplotlib)
 """
 import csv
 import os
@@ -97,6 +98,35 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(directory, f"{sweep}_convergence.png"), dpi=80)
         plt.close(fig)
+
+        plot_nees(directory, sweep, sweep_rows, series)
+
+
+def plot_nees(directory, sweep, sweep_rows, series):
+    """Average NEES of the final state against the level, with its 95% band."""
+    if all(r["mean_nees"] in ("nan", "-nan") for r in sweep_rows):
+        return
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for approach, jacobians in series:
+        points = sorted(
+            (float(r["level"]), float(r["mean_nees"]), float(r["nees_lower_95"]),
+             float(r["nees_upper_95"]))
+            for r in sweep_rows
+            if int(r["approach"]) == approach and r["jacobians"] == jacobians)
+        levels, nees, lower, upper = zip(*points)
+        ax.plot(levels, nees, line_style(jacobians), marker=".",
+                color=f"C{approach - 1}", label=f"A{approach} {jacobians}")
+    ax.fill_between(levels, lower, upper, color="gray", alpha=0.2,
+                    label="95% bounds")
+    ax.set_yscale("log")
+    ax.set_xlabel(LEVEL_LABELS[sweep])
+    ax.set_ylabel("average NEES of the final state [-]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title(f"consistency against {sweep} noise (15 DOF)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, f"{sweep}_nees.png"), dpi=80)
+    plt.close(fig)
 
 
 if __name__ == "__main__":

@@ -10,12 +10,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <tuple>
+
+#include <ceres/covariance.h>
 
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/version.h"
@@ -31,8 +35,8 @@ constexpr NoiseSweep kAllSweeps[] = {NoiseSweep::kGyro, NoiseSweep::kAccel,
 constexpr char kTrialsHeader[] =
     "sweep,level_index,level,trial,approach,jacobians,final_cost,iterations,"
     "converged,rmse_attitude_deg,rmse_velocity,rmse_position,rmse_gyro_bias,"
-    "rmse_accel_bias,rmse_landmark,time_s\n";
-constexpr int kTrialsFields = 16;
+    "rmse_accel_bias,rmse_landmark,nees,time_s\n";
+constexpr int kTrialsFields = 17;
 constexpr char kIterationsHeader[] =
     "sweep,level_index,level,trial,approach,jacobians,iteration,cost,"
     "rmse_attitude_deg,rmse_velocity,rmse_position,rmse_gyro_bias,"
@@ -108,7 +112,8 @@ std::string TrialRows(const TrialResult& result) {
     std::snprintf(time, sizeof(time), "%.6f", s.time);
     rows += KeyColumns(result.planned, s) + "," + Number(s.final_cost) + "," +
             std::to_string(s.iterations) + "," + (s.converged ? "1" : "0") +
-            "," + RmseColumns(s.rmse) + "," + time + "\n";
+            "," + RmseColumns(s.rmse) + "," + Number(s.nees) + "," + time +
+            "\n";
   }
   return rows;
 }
@@ -189,7 +194,8 @@ std::map<TrialKey, TrialResult> ReadCompleteTrials(const std::string& dir,
         !ParseKeyColumns(f, &planned, &solve.approach, &solve.mode) ||
         !ParseDouble(f[6], &solve.final_cost) ||
         !ParseInt(f[7], &solve.iterations) || !ParseInt(f[8], &converged) ||
-        !ParseRmse(f, 9, &solve.rmse) || !ParseDouble(f[15], &solve.time)) {
+        !ParseRmse(f, 9, &solve.rmse) || !ParseDouble(f[15], &solve.nees) ||
+        !ParseDouble(f[16], &solve.time)) {
       continue;
     }
     solve.converged = converged == 1;
@@ -232,6 +238,28 @@ std::map<TrialKey, TrialResult> ReadCompleteTrials(const std::string& dir,
   return trials;
 }
 
+constexpr int kTangentSize = 15;
+
+double FinalStateNees(SlamProblem& problem, const ImuDataset& data) {
+  const int last = problem.num_states() - 1;
+  double* block = problem.state(last);
+  ceres::Covariance covariance(ceres::Covariance::Options{});
+  const std::vector<std::pair<const double*, const double*>> blocks = {
+      {block, block}};
+  Eigen::Matrix<double, kTangentSize, kTangentSize, Eigen::RowMajor> p;
+  if (!covariance.Compute(blocks, &problem.problem()) ||
+      !covariance.GetCovarianceBlockInTangentSpace(block, block, p.data())) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const ExtendedPoseBiasd estimate = problem.estimate().states[last];
+  const ExtendedPoseBiasd& truth = data.true_states[last];
+  const Vector15 error =
+      ApproachPerturbation(problem.approach()) == Perturbation::kRight
+          ? (estimate.Inverse() * truth).Log()
+          : (truth * estimate.Inverse()).Log();
+  return error.dot(p.ldlt().solve(error));
+}
+
 double Mean(const std::vector<double>& values) {
   double sum = 0.0;
   for (double v : values) sum += v;
@@ -255,7 +283,7 @@ std::string SummaryText(const std::vector<TrialResult>& trials,
                             "gyro_bias", "accel_bias", "landmark"}) {
     text += std::string(",mean_rmse_") + state + ",std_rmse_" + state;
   }
-  text += ",mean_time_s";
+  text += ",mean_nees,nees_lower_95,nees_upper_95,mean_time_s";
   for (int i = 0; i <= max_iterations; ++i) {
     text += ",converged_pct_by_iteration_" + std::to_string(i);
   }
@@ -283,7 +311,7 @@ std::string SummaryText(const std::vector<TrialResult>& trials,
   for (const Group& g : groups) {
     const double n = static_cast<double>(g.solves.size());
     std::vector<std::vector<double>> rmse(6);
-    std::vector<double> times;
+    std::vector<double> times, nees;
     int converged = 0;
     for (const SolveResult* s : g.solves) {
       const double values[6] = {s->rmse.attitude_deg, s->rmse.velocity,
@@ -291,6 +319,7 @@ std::string SummaryText(const std::vector<TrialResult>& trials,
                                 s->rmse.accel_bias,   s->rmse.landmark};
       for (int i = 0; i < 6; ++i) rmse[i].push_back(values[i]);
       times.push_back(s->time);
+      nees.push_back(s->nees);
       converged += s->converged ? 1 : 0;
     }
     char time[32];
@@ -305,7 +334,10 @@ std::string SummaryText(const std::vector<TrialResult>& trials,
       text += "," + Number(Mean(rmse[i])) + "," +
               Number(StandardDeviation(rmse[i]));
     }
-    text += std::string(",") + time;
+    const auto [lower, upper] =
+        AverageNeesBounds(kTangentSize, static_cast<int>(g.solves.size()));
+    text += "," + Number(Mean(nees)) + "," + Number(lower) + "," +
+            Number(upper) + "," + time;
     for (int i = 0; i <= max_iterations; ++i) {
       int by_i = 0;
       for (const SolveResult* s : g.solves) {
@@ -365,6 +397,7 @@ std::string RunJson(const MonteCarloConfig& config, size_t total_trials,
     << "  \"jacobians\": [" << modes << "],\n"
     << "  \"solver\": \"" << config.solver_name << "\",\n"
     << "  \"max_iterations\": " << config.max_iterations << ",\n"
+    << "  \"nees\": " << (config.nees ? "true" : "false") << ",\n"
     << "  \"scenario\": {\"duration\": " << Number(s.duration)
     << ", \"imu_rate\": " << Number(s.imu_rate)
     << ", \"measurement_rate\": " << Number(s.measurement_rate)
@@ -553,7 +586,9 @@ TrialResult RunTrial(const MonteCarloConfig& config, const PlannedTrial& trial) 
   result.planned = trial;
   for (JacobianMode mode : config.modes) {
     for (int approach : config.approaches) {
-      const SolveReport report = RunApproach(approach, mode, data, options);
+      const std::unique_ptr<SlamProblem> problem =
+          BuildProblem(approach, mode, data, Initialize(data));
+      const SolveReport report = Solve(*problem, options, data);
       SolveResult solve;
       solve.approach = approach;
       solve.mode = mode;
@@ -562,6 +597,8 @@ TrialResult RunTrial(const MonteCarloConfig& config, const PlannedTrial& trial) 
       solve.converged = report.converged && std::isfinite(report.final_cost);
       solve.time = report.wall_time;
       solve.rmse = report.rmse;
+      solve.nees = config.nees ? FinalStateNees(*problem, data)
+                               : std::numeric_limits<double>::quiet_NaN();
       for (const IterationRecord& record : report.history) {
         solve.history.push_back({record.cost, record.rmse});
       }
@@ -733,6 +770,18 @@ void MergeMonteCarlo(const std::vector<std::string>& shard_dirs,
                static_cast<int>(
                    JsonIntField(first_json, "max_iterations", shard_dirs[0])),
                WithoutShard(first_json) + ShardLine(0, 1) + "}\n");
+}
+
+std::pair<double, double> AverageNeesBounds(int dof, int trials) {
+  // Wilson-Hilferty: (chi2_k / k)^(1/3) ~ N(1 - 2/(9k), 2/(9k)); relative
+  // error below 1e-3 for k >= 15.
+  constexpr double kZ975 = 1.959963984540054;
+  const double k = static_cast<double>(dof) * trials;
+  const double c = 2.0 / (9.0 * k);
+  const auto quantile = [&](double z) {
+    return k * std::pow(1.0 - c + z * std::sqrt(c), 3) / trials;
+  };
+  return {quantile(-kZ975), quantile(kZ975)};
 }
 
 TrialKey ParseTrialKey(const std::string& text) {

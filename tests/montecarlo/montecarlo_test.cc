@@ -152,6 +152,34 @@ TEST(MonteCarloTest, OnlyRerunsOneTrialAlone) {
   }
 }
 
+// Wilson-Hilferty against chi2_inv(0.025 | 0.975, 30) = 16.7908, 46.9792.
+TEST(MonteCarloTest, AverageNeesBoundsAreChiSquareQuantiles) {
+  const auto [lower, upper] = AverageNeesBounds(15, 2);
+  EXPECT_NEAR(lower, 16.7908 / 2, 1e-3 * 16.7908 / 2);
+  EXPECT_NEAR(upper, 46.9792 / 2, 1e-3 * 46.9792 / 2);
+}
+
+TEST(MonteCarloTest, NeesIsComputedOnlyWhenAsked) {
+  const std::string dir = MakeTestDirectory();
+  RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/plain", dir);
+  RunOrFail(std::string(kTinySweep) + "--nees --out=" + dir + "/nees", dir);
+  const std::vector<std::string> plain =
+      Lines(ReadText(dir + "/plain/trials.csv"));
+  const std::vector<std::string> nees =
+      Lines(ReadText(dir + "/nees/trials.csv"));
+  ASSERT_EQ(plain.size(), nees.size());
+  for (size_t i = 1; i < nees.size(); ++i) {
+    // The nees column is the one before time_s.
+    const std::string value = [](const std::string& row) {
+      const size_t end = row.rfind(',');
+      return row.substr(row.rfind(',', end - 1) + 1,
+                        end - row.rfind(',', end - 1) - 1);
+    }(nees[i]);
+    EXPECT_GT(std::stod(value), 0.0) << nees[i];
+    EXPECT_NE(plain[i].find(",nan,"), std::string::npos) << plain[i];
+  }
+}
+
 TEST(MonteCarloTest, BadFlagsGiveOneLineErrors) {
   const std::string dir = MakeTestDirectory();
   for (const std::string args :

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lieslam/imu/batch_slam.h"
@@ -78,6 +79,8 @@ struct MonteCarloConfig {
   std::string solver_name = "gauss_newton";
   int max_iterations = 100;
   std::uint64_t seed = 1;
+  // Compute the NEES of the final state (costs a ceres::Covariance per solve).
+  bool nees = false;
 };
 
 struct PlannedTrial {
@@ -102,6 +105,10 @@ struct SolveResult {
   bool converged = false;
   double time = 0.0;  // s, wall time of ceres::Solve
   Rmse rmse;
+  // e^T P^-1 e for the final state: e = Minus(X_true, X_hat) on the
+  // approach's manifold, P its ceres::Covariance in that tangent space; NaN
+  // when not computed (MonteCarloConfig::nees off, or P rank deficient).
+  double nees = 0.0;
   // Iteration 0 (the initial estimate) to `iterations`.
   std::vector<IterationResult> history;
 };
@@ -140,6 +147,11 @@ void RunMonteCarlo(const MonteCarloConfig& config,
 // different runs, overlap or miss trials.
 void MergeMonteCarlo(const std::vector<std::string>& shard_dirs,
                      const std::string& out_dir);
+
+// Two-sided 95% bounds of the average of `trials` NEES values of a
+// `dof`-dimensional state when the covariances are right:
+// chi2_inv({0.025, 0.975}, dof * trials) / trials (Wilson-Hilferty).
+std::pair<double, double> AverageNeesBounds(int dof, int trials);
 
 // "gyro:3:7" -> {kGyro, 3, 7}; throws std::invalid_argument.
 TrialKey ParseTrialKey(const std::string& text);
