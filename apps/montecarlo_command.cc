@@ -2,6 +2,7 @@
 // the simulated scenario (Table 5.3), into CSV files; and montecarlo-merge,
 // which joins the output directories of --shard runs (docs/MONTE_CARLO.md).
 #include <gflags/gflags.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <exception>
@@ -87,6 +88,7 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
     options.resume = FLAGS_resume;
     if (!FLAGS_only.empty()) options.only = imu::ParseTrialKey(FLAGS_only);
     options.progress = stderr;
+    options.progress_is_terminal = ::isatty(::fileno(stderr)) == 1;
     imu::RunMonteCarlo(config, options);
     return 0;
   } catch (const std::exception& e) {

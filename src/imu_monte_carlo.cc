@@ -718,10 +718,14 @@ void RunMonteCarlo(const MonteCarloConfig& config,
         last_progress = now;
         const double elapsed = std::chrono::duration<double>(now - start).count();
         const double rate = finished / std::max(elapsed, 1e-9);
+        const bool last = finished == mine.size();
         std::fprintf(options.progress,
-                     "montecarlo: %zu/%zu trials, %.2f trials/s, ETA %.0f s\n",
+                     "%smontecarlo: %zu/%zu trials, %.2f trials/s, ETA %.0f s%s",
+                     options.progress_is_terminal ? "\r" : "",
                      finished + done.size(), mine.size() + done.size(), rate,
-                     (mine.size() - finished) / rate);
+                     (mine.size() - finished) / rate,
+                     options.progress_is_terminal && !last ? "   " : "\n");
+        std::fflush(options.progress);
       }
     }
   };

@@ -132,8 +132,10 @@ struct MonteCarloRunOptions {
   bool resume = false;
   // Run only this trial.
   std::optional<TrialKey> only;
-  // Plain progress lines (trials done, rate, ETA) go here when not null.
+  // Progress (trials done, rate, ETA) goes here when not null, at most once
+  // a second: redrawn in place on a terminal, else as plain lines.
   std::FILE* progress = nullptr;
+  bool progress_is_terminal = false;
 };
 
 // Runs the trials and writes trials.csv, iterations.csv, summary.csv and
