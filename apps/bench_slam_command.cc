@@ -13,6 +13,7 @@
 #include "apps/common_flags.h"
 #include "apps/imu_scenario.h"
 #include "lieslam/imu/batch_slam.h"
+#include "lieslam/statistics.h"
 
 DECLARE_int32(approach);
 DECLARE_string(jacobians);
@@ -20,12 +21,6 @@ DEFINE_int32(repeats, 5, "bench-slam: number of timed solves (median reported)")
 
 namespace lieslam::app {
 namespace {
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();

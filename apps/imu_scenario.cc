@@ -26,7 +26,7 @@ namespace lieslam::app {
 
 imu::SolveOptions SolveOptionsFromFlags(bool record_iterations) {
   imu::SolveOptions options;
-  options.solver = imu::ParseSolverKind(FLAGS_solver);
+  options.solver = ParseSolverKind(FLAGS_solver);
   options.max_iterations = FLAGS_max_iterations;
   options.threads = FLAGS_threads;
   options.record_iterations = record_iterations;

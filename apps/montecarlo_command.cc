@@ -76,7 +76,7 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
         !gflags::GetCommandLineFlagInfoOrDie("jacobians").is_default;
     config.modes = imu::ParseJacobianModeList(
         jacobians_given ? FLAGS_jacobians : "exact,thesis");
-    config.solver = imu::ParseSolverKind(FLAGS_solver);
+    config.solver = ParseSolverKind(FLAGS_solver);
     config.solver_name = FLAGS_solver;
     config.max_iterations = FLAGS_max_iterations;
     config.seed = FLAGS_seed;

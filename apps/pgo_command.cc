@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 #include <string>
 
 #include "apps/command.h"
@@ -59,11 +60,9 @@ bool ParseOptions(PoseGraphOptions* options, TrajectoryFormat* format) {
   } else if (FLAGS_error != "right") {
     return bad("error", FLAGS_error, "left | right");
   }
-  if (FLAGS_solver == "dogleg") {
-    options->solver = SolverType::kDogleg;
-  } else if (FLAGS_solver == "gauss_newton") {
-    options->solver = SolverType::kGaussNewton;
-  } else if (FLAGS_solver != "lm") {
+  try {
+    options->solver = ParseSolverKind(FLAGS_solver);
+  } catch (const std::invalid_argument&) {
     return bad("solver", FLAGS_solver, "lm | dogleg | gauss_newton");
   }
   if (FLAGS_robust == "huber") {

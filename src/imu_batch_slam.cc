@@ -287,14 +287,6 @@ Rmse EvaluateEstimate(const Estimate& estimate, const ImuDataset& data) {
   return RmseOf(StateErrors(estimate, data), LandmarkErrors(estimate, data));
 }
 
-SolverKind ParseSolverKind(const std::string& name) {
-  if (name == "gauss_newton") return SolverKind::kGaussNewton;
-  if (name == "lm") return SolverKind::kLevenbergMarquardt;
-  if (name == "dogleg") return SolverKind::kDogleg;
-  throw std::invalid_argument(
-      "--solver must be gauss_newton, lm or dogleg, got '" + name + "'");
-}
-
 SolveReport Solve(SlamProblem& problem, const SolveOptions& options,
                   const ImuDataset& data) {
   ceres::Solver::Options ceres_options;
@@ -315,23 +307,7 @@ SolveReport Solve(SlamProblem& problem, const SolveOptions& options,
   ceres_options.function_tolerance = 1e-12;
   ceres_options.gradient_tolerance = 1e-14;
   ceres_options.parameter_tolerance = 1e-12;
-  switch (options.solver) {
-    case SolverKind::kGaussNewton:
-      // Levenberg-Marquardt with an effectively unbounded trust region (the
-      // damping diag(J^T J) / radius is negligible) and acceptance of any
-      // decrease: plain Gauss-Newton steps, as in the thesis.
-      ceres_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-      ceres_options.initial_trust_region_radius = 1e16;
-      ceres_options.max_trust_region_radius = 1e32;
-      ceres_options.min_relative_decrease = 1e-12;
-      break;
-    case SolverKind::kLevenbergMarquardt:
-      ceres_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-      break;
-    case SolverKind::kDogleg:
-      ceres_options.trust_region_strategy_type = ceres::DOGLEG;
-      break;
-  }
+  SetTrustRegionStrategy(options.solver, &ceres_options);
   SolveReport report;
   std::unique_ptr<RecordingCallback> callback;
   if (options.record_iterations) {

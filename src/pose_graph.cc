@@ -36,8 +36,6 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 constexpr double kFunctionTolerance = 1e-12;
 constexpr double kGradientTolerance = 1e-12;
 constexpr double kParameterTolerance = 1e-12;
-// Gauss-Newton: Levenberg-Marquardt whose trust region never binds.
-constexpr double kUnboundedTrustRegion = 1e16;
 
 // Lambda for an error e' = A e, given Lambda for e: A^{-T} Lambda A^{-1};
 // here with A^{-1} given.
@@ -580,19 +578,7 @@ PoseGraphSummary PoseGraph::Optimize() {
     solver_options.gradient_tolerance = kGradientTolerance;
     solver_options.parameter_tolerance = kParameterTolerance;
     solver_options.logging_type = ceres::SILENT;
-    switch (options_.solver) {
-      case SolverType::kLevenbergMarquardt:
-        solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-        break;
-      case SolverType::kDogleg:
-        solver_options.trust_region_strategy_type = ceres::DOGLEG;
-        break;
-      case SolverType::kGaussNewton:
-        solver_options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-        solver_options.initial_trust_region_radius = kUnboundedTrustRegion;
-        solver_options.max_trust_region_radius = kUnboundedTrustRegion;
-        break;
-    }
+    SetTrustRegionStrategy(options_.solver, &solver_options);
     ProgressPrinter progress;
     if (options_.progress) solver_options.callbacks.push_back(&progress);
     ceres::Solver::Summary ceres_summary;

@@ -3,14 +3,10 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "lieslam/statistics.h"
+
 namespace lieslam {
 namespace {
-
-double Median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 std::string DatasetName(const std::string& path) {
   const size_t slash = path.find_last_of('/');

@@ -19,10 +19,10 @@
 #include "lieslam/io/g2o.h"
 #include "lieslam/io/g2o_lie.h"
 #include "lieslam/lie/manifold.h"
+#include "lieslam/solver_choice.h"
 
 namespace lieslam {
 
-enum class SolverType { kLevenbergMarquardt, kDogleg, kGaussNewton };
 enum class RobustLoss { kNone, kHuber, kCauchy };
 // kFile: the file's vertices (chordal when the file has none); kSpanningTree:
 // measurements chained outward from the gauge; kChordal:
@@ -35,7 +35,7 @@ enum class TrajectoryFormat { kTum, kKitti };
 struct PoseGraphOptions {
   Perturbation perturbation = Perturbation::kRight;
   ErrorSide error_side = ErrorSide::kRight;
-  SolverType solver = SolverType::kLevenbergMarquardt;
+  SolverKind solver = SolverKind::kLevenbergMarquardt;
   // 0: only evaluate the cost at the initial estimate.
   int max_iterations = 100;
   int threads = 1;

@@ -22,6 +22,7 @@
 
 #include "lieslam/imu/dataset.h"
 #include "lieslam/lie/manifold.h"
+#include "lieslam/solver_choice.h"
 
 namespace lieslam::imu {
 
@@ -103,10 +104,6 @@ using StateError = Eigen::Matrix<double, 5, 1>;
 Rmse EvaluateEstimate(const Estimate& estimate, const ImuDataset& data);
 std::vector<StateError> StateErrors(const Estimate& estimate,
                                     const ImuDataset& data);
-
-enum class SolverKind { kGaussNewton, kLevenbergMarquardt, kDogleg };
-// "gauss_newton" | "lm" | "dogleg"; throws std::invalid_argument otherwise.
-SolverKind ParseSolverKind(const std::string& name);
 
 struct SolveOptions {
   SolverKind solver = SolverKind::kGaussNewton;

@@ -1,0 +1,15 @@
+// Small statistics shared by the benchmark commands.
+#ifndef LIESLAM_STATISTICS_H_
+#define LIESLAM_STATISTICS_H_
+
+#include <vector>
+
+namespace lieslam {
+
+// The median (mean of the two middle values for an even count); values must
+// not be empty.
+double Median(std::vector<double> values);
+
+}  // namespace lieslam
+
+#endif  // LIESLAM_STATISTICS_H_

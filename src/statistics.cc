@@ -1,0 +1,13 @@
+#include "lieslam/statistics.h"
+
+#include <algorithm>
+
+namespace lieslam {
+
+double Median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace lieslam
