@@ -45,6 +45,14 @@ TEST(ImuLog, RoundTripIsBitExact) {
   EXPECT_EQ(read.prior.sigma, data.prior.sigma);
 }
 
+TEST(ImuLog, VersionTwoWithModelImuReadsLikeVersionOne) {
+  const ImuDataset data = Simulate(SmallScenario());
+  std::string text = ToText(data);
+  text.replace(0, text.find('\n'), "lieslam-log 2\nmodel imu");
+  std::istringstream in(text);
+  EXPECT_TRUE(ToText(ReadImuLog(in, "mem")) == ToText(data));
+}
+
 TEST(ImuLog, SolveFromTheLogEqualsTheInMemorySolve) {
   const ImuDataset data = Simulate(SmallScenario());
   std::istringstream in(ToText(data));
@@ -92,11 +100,14 @@ class ImuLogBadInput : public ::testing::Test {
 };
 
 TEST_F(ImuLogBadInput, MissingOrWrongVersion) {
-  EXPECT_EQ(ErrorOf(""), "bad.log: empty file (no 'lieslam-log 1')");
-  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 2")),
-            "bad.log:1: unsupported log version 2 (this reader: 1)");
+  EXPECT_EQ(ErrorOf(""), "bad.log: empty file (no 'lieslam-log' version)");
+  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 3")),
+            "bad.log:1: unsupported log version 3 (this reader: 1, 2)");
   EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "")),
-            "bad.log:1: first record must be 'lieslam-log 1'");
+            "bad.log:1: first record must be 'lieslam-log VERSION'");
+  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 2")),
+            "bad.log:2: the record after 'lieslam-log 2' must be 'model imu' "
+            "or 'model gyro_velocity'");
 }
 
 TEST_F(ImuLogBadInput, MalformedValues) {

@@ -1,5 +1,6 @@
-// Reading and writing IMU + landmark problems in the lieslam log format,
-// version 1 (docs/LOG_FORMAT.md). Reading is strict: any malformed, missing,
+// Reading and writing IMU + landmark problems in the lieslam log format
+// (docs/LOG_FORMAT.md): version 1, or version 2 with `model imu` (the same
+// records). Reading is strict: any malformed, missing,
 // duplicated or out-of-order record throws InputError("FILE:LINE: ...").
 // Writing goes through AtomicFile and prints every double with 17 significant
 // digits, so that a written data set reads back bit for bit.
@@ -11,10 +12,12 @@
 #include <string>
 
 #include "lieslam/imu/dataset.h"
+#include "lieslam/io/log.h"
 
 namespace lieslam::imu {
 
-constexpr int kLogVersion = 1;
+// IMU logs are written as version 1, which every reader reads.
+constexpr int kImuLogWriteVersion = 1;
 
 // `name` is the file name used in error messages.
 ImuDataset ReadImuLog(std::istream& in, const std::string& name);
