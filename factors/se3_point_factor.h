@@ -26,6 +26,23 @@
 
 namespace lieslam {
 
+// d u / d d of u = T^{-1} p = C^T (p - t) for the +d step on T (3 x 6), given
+// C^T, u and p (the formulas above, without C_O^T).
+template <Perturbation kSide>
+Eigen::Matrix<double, 3, 6> InverseActionJacobian(
+    const Eigen::Matrix3d& rotation_t, const Eigen::Vector3d& u,
+    const Eigen::Vector3d& point) {
+  Eigen::Matrix<double, 3, 6> J_u_d;
+  if constexpr (kSide == Perturbation::kRight) {
+    J_u_d.leftCols<3>() = rotation::Skew<double>(u);
+    J_u_d.rightCols<3>() = -Eigen::Matrix3d::Identity();
+  } else {
+    J_u_d.leftCols<3>().noalias() = rotation_t * rotation::Skew<double>(point);
+    J_u_d.rightCols<3>() = -rotation_t;
+  }
+  return J_u_d;
+}
+
 template <Perturbation kSide>
 class SE3PointFactor final
     : public ceres::SizedCostFunction<3, SE3d::kNumParameters, 3> {
@@ -52,17 +69,11 @@ class SE3PointFactor final
         sqrt_information_ * measurement_;
     if (jacobians == nullptr) return true;
     if (jacobians[0] != nullptr) {
-      Eigen::Matrix<double, 3, 6> J_u_d;
-      if constexpr (kSide == Perturbation::kRight) {
-        J_u_d.leftCols<3>() = rotation::Skew<double>(u);
-        J_u_d.rightCols<3>() = -Eigen::Matrix3d::Identity();
-      } else {
-        J_u_d.leftCols<3>().noalias() =
-            rotation_t * rotation::Skew<double>(point);
-        J_u_d.rightCols<3>() = -rotation_t;
-      }
       Manifold::template TangentToAmbient<3>(
-          pose, whitened_offset_rotation_t_ * J_u_d, jacobians[0]);
+          pose,
+          whitened_offset_rotation_t_ *
+              InverseActionJacobian<kSide>(rotation_t, u, point),
+          jacobians[0]);
     }
     if (jacobians[1] != nullptr) {
       Eigen::Map<RowMajorMatrix<double, 3, 3>>{jacobians[1]}.noalias() =
