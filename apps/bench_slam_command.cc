@@ -11,7 +11,9 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/gyro_velocity_slam.h"
 #include "apps/imu_scenario.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/statistics.h"
 
@@ -25,6 +27,10 @@ namespace {
 int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
+    if (IsGyroVelocityLog()) {
+      return RunGyroVelocityBench(
+          gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
+    }
     RejectUnusedCommonFlags();
     if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
     const imu::ImuDataset data = LoadOrSimulate();

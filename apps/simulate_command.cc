@@ -1,17 +1,26 @@
-// lieslam simulate: writes a simulated IMU + landmark data set in the log
-// format (docs/LOG_FORMAT.md). Its scenario flags are shared by slam, compare
+// lieslam simulate: writes a simulated IMU + landmark data set (or, with
+// --model=gyro_velocity, a gyro-velocity + stereo one) in the log format
+// (docs/LOG_FORMAT.md). Its IMU scenario flags are shared by slam, compare
 // and bench-slam.
 #include <gflags/gflags.h>
 
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "apps/imu_scenario.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
+#include "lieslam/gyro_velocity/simulator.h"
 #include "lieslam/imu/imu_log.h"
 
 DEFINE_string(out, "", "simulate: output log file (written atomically)");
+DEFINE_string(model, "imu",
+              "simulate: imu (IMU + relative-position landmarks) | "
+              "gyro_velocity (gyro + body velocity + stereo camera; uses "
+              "--duration, --imu_rate as the input rate (default 16 Hz), "
+              "--num_landmarks, --noise_scale, --seed)");
 DEFINE_double(duration, 10.0, "scenario length (s)");
 DEFINE_double(imu_rate, 100.0, "IMU rate (Hz)");
 DEFINE_double(measurement_rate, 10.0, "landmark measurement rate (Hz)");
@@ -37,6 +46,27 @@ int RunSimulateCommand(int /*argc*/, char** /*argv*/) {
     return 2;
   }
   try {
+    if (FLAGS_model == "gyro_velocity") {
+      gyro_velocity::SimulationOptions options;
+      options.duration = FLAGS_duration;
+      if (!gflags::GetCommandLineFlagInfoOrDie("imu_rate").is_default) {
+        options.rate = FLAGS_imu_rate;
+      }
+      options.num_landmarks = FLAGS_num_landmarks;
+      options.noise_scale = FLAGS_noise_scale;
+      options.seed = FLAGS_seed;
+      const gyro_velocity::Dataset data = gyro_velocity::Simulate(options);
+      gyro_velocity::WriteGyroVelocityLog(data, FLAGS_out);
+      std::printf("simulate: gyro_velocity, %d poses, %d landmarks, %zu stereo "
+                  "measurements -> %s\n",
+                  data.num_poses(), data.num_landmarks,
+                  data.measurements.size(), FLAGS_out.c_str());
+      return 0;
+    }
+    if (FLAGS_model != "imu") {
+      throw std::invalid_argument("--model must be imu or gyro_velocity, got '" +
+                                  FLAGS_model + "'");
+    }
     const imu::ImuDataset data = imu::Simulate(ScenarioFromFlags());
     imu::WriteImuLog(data, FLAGS_out);
     std::printf("simulate: %d states, %d landmarks, %zu measurements -> %s\n",

@@ -1,5 +1,7 @@
-// lieslam slam: one approach of the thesis on a simulated scenario or a log;
-// prints the cost and RMSE of every iteration and the final evaluation.
+// lieslam slam: one approach of the thesis on a simulated scenario or an IMU
+// log, printing the cost and RMSE of every iteration and the final
+// evaluation; or, for a gyro-velocity log, the SE(3) stereo problem
+// (apps/gyro_velocity_slam.h).
 #include <gflags/gflags.h>
 
 #include <cstdio>
@@ -7,7 +9,9 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/gyro_velocity_slam.h"
 #include "apps/imu_scenario.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/imu/batch_slam.h"
 
 DEFINE_int32(approach, 1, "approach of thesis Chapter 5, 1..6");
@@ -21,6 +25,10 @@ namespace {
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
+    if (IsGyroVelocityLog()) {
+      return RunGyroVelocitySlam(
+          gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
+    }
     RejectUnusedCommonFlags();
     const imu::ImuDataset data = LoadOrSimulate();
     const imu::SolveOptions options = SolveOptionsFromFlags(true);
@@ -63,5 +71,6 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
 
 LIESLAM_REGISTER_COMMAND(kSlam, "slam",
                          "batch IMU + landmark SLAM, one approach (--approach, "
-                         "--jacobians, --data or the simulate flags)",
+                         "--jacobians, --data or the simulate flags); SE(3) "
+                         "stereo SLAM on a gyro_velocity --data log",
                          lieslam::app::RunSlamCommand);

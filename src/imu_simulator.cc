@@ -6,6 +6,8 @@
 
 #include <Eigen/Cholesky>
 
+#include "src/random_streams.h"
+
 namespace lieslam::imu {
 namespace {
 
@@ -33,20 +35,6 @@ Eigen::Vector3d NominalAcceleration(double t) {
 Eigen::Vector3d NominalBodyRate(double t) {
   return {0.3 * std::sin(0.9 * t), 0.25 * std::cos(0.6 * t),
           0.4 + 0.1 * std::sin(0.3 * t)};
-}
-
-Eigen::Vector3d Normal3(std::mt19937_64& rng,
-                        std::normal_distribution<double>& normal) {
-  const double x = normal(rng);
-  const double y = normal(rng);
-  const double z = normal(rng);
-  return {x, y, z};
-}
-
-std::mt19937_64 Stream(std::uint64_t seed, std::uint32_t stream) {
-  std::seed_seq seq{static_cast<std::uint32_t>(seed),
-                    static_cast<std::uint32_t>(seed >> 32), stream};
-  return std::mt19937_64(seq);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/g2o_lie.h"
 #include "lieslam/io/input_error.h"
+#include "lieslam/io/tum.h"
 #include "lieslam/lie/se2.h"
 #include "lieslam/lie/se3.h"
 #include "src/disjoint_sets.h"
@@ -485,16 +486,7 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
     m.se2_manifold = std::make_unique<RightPerturbation<SE2d>>();
     m.se3_manifold = std::make_unique<RightPerturbation<SE3d>>();
   }
-  switch (options_.robust) {
-    case RobustLoss::kNone:
-      break;
-    case RobustLoss::kHuber:
-      m.loss = std::make_unique<ceres::HuberLoss>(options_.robust_width);
-      break;
-    case RobustLoss::kCauchy:
-      m.loss = std::make_unique<ceres::CauchyLoss>(options_.robust_width);
-      break;
-  }
+  m.loss = MakeRobustLoss(options_.robust, options_.robust_width);
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -629,6 +621,19 @@ PoseGraphSummary PoseGraph::Optimize() {
   return summary;
 }
 
+std::unique_ptr<ceres::LossFunction> MakeRobustLoss(RobustLoss robust,
+                                                    double width) {
+  switch (robust) {
+    case RobustLoss::kHuber:
+      return std::make_unique<ceres::HuberLoss>(width);
+    case RobustLoss::kCauchy:
+      return std::make_unique<ceres::CauchyLoss>(width);
+    case RobustLoss::kNone:
+      break;
+  }
+  return nullptr;
+}
+
 const char* InitializationName(Initialization initialization) {
   switch (initialization) {
     case Initialization::kFile:
@@ -761,10 +766,7 @@ void WriteTrajectory(const G2oGraph& graph, const std::string& path,
     }
     const Eigen::Vector3d t = pose.vector(0);
     if (format == TrajectoryFormat::kTum) {
-      const Eigen::Quaterniond& q = pose.quaternion();
-      out << v->id << ' ' << number(t.x()) << ' ' << number(t.y()) << ' '
-          << number(t.z()) << ' ' << number(q.x()) << ' ' << number(q.y())
-          << ' ' << number(q.z()) << ' ' << number(q.w()) << '\n';
+      WriteTumLine(out, v->id, pose);
     } else {
       const Eigen::Matrix3d c = pose.rotation();
       for (int r = 0; r < 3; ++r) {

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include <ceres/loss_function.h>
+
 #include "factors/relative_pose_factor.h"
 #include "lieslam/io/g2o.h"
 #include "lieslam/io/g2o_lie.h"
@@ -24,6 +26,9 @@
 namespace lieslam {
 
 enum class RobustLoss { kNone, kHuber, kCauchy };
+// The Ceres loss of that kind and width; nullptr for kNone.
+std::unique_ptr<ceres::LossFunction> MakeRobustLoss(RobustLoss robust,
+                                                    double width);
 // kFile: the file's vertices (chordal when the file has none); kSpanningTree:
 // measurements chained outward from the gauge; kChordal:
 // lieslam/chordal_initialization.h; kCompare (OptimizeG2o only): solve from

@@ -1,0 +1,307 @@
+// Exit status of `lieslam slam` on a gyro-velocity log: 0 when the solve
+// converged or stopped at --max_iterations (then "NOT CONVERGED" and Ceres's
+// reason are printed, and the outputs are written: the estimate is usable,
+// only not optimal); 1 when Ceres failed outright, for bad input and for bad
+// flags (nothing written).
+#include "apps/gyro_velocity_slam.h"
+
+#include <gflags/gflags.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "apps/common_flags.h"
+#include "lieslam/io/atomic_file.h"
+#include "lieslam/io/log.h"
+#include "lieslam/io/tum.h"
+#include "lieslam/statistics.h"
+
+DEFINE_string(landmarks, "known",
+              "gyro_velocity logs: known (the log's landmark positions, held "
+              "constant) | estimated (triangulated from the first sighting, "
+              "then solved for)");
+DEFINE_string(measurement, "stereo",
+              "gyro_velocity logs: stereo (pixel factor) | relative (the "
+              "relative-landmark pseudo-measurement of thesis 4.2.3)");
+DEFINE_string(window, "",
+              "gyro_velocity logs: K1:K2, solve poses K1..K2 of the log "
+              "(inclusive, 0-based); empty: all");
+DEFINE_string(truth_output, "",
+              "gyro_velocity logs: write the ground truth of the window as TUM");
+DEFINE_string(sigma_output, "",
+              "gyro_velocity logs: write CSV t and the 6 marginal sigmas of "
+              "every pose (tangent of --perturbation)");
+// Defined in apps/pgo_command.cc; shared with pgo.
+DECLARE_string(init);
+DECLARE_string(error);
+DECLARE_int32(repeats);
+
+namespace lieslam::app {
+namespace {
+
+using gyro_velocity::Accuracy;
+using gyro_velocity::Dataset;
+using gyro_velocity::SlamOptions;
+using gyro_velocity::SlamProblem;
+using gyro_velocity::SlamReport;
+using gyro_velocity::Trajectory;
+
+[[noreturn]] void BadFlag(const std::string& name, const std::string& value,
+                          const std::string& allowed) {
+  throw std::invalid_argument("--" + name + "=" + value + ": expected " +
+                              allowed);
+}
+
+gyro_velocity::Window ParseWindow(const std::string& text) {
+  gyro_velocity::Window window;
+  if (text.empty()) return window;
+  const size_t colon = text.find(':');
+  try {
+    size_t first_end = 0, last_end = 0;
+    window.first = std::stoi(text.substr(0, colon), &first_end);
+    window.last = std::stoi(text.substr(colon + 1), &last_end);
+    if (colon == std::string::npos || first_end != colon ||
+        last_end != text.size() - colon - 1 || window.first < 0 ||
+        window.last < window.first) {
+      BadFlag("window", text, "K1:K2 with 0 <= K1 <= K2");
+    }
+  } catch (const std::logic_error&) {
+    BadFlag("window", text, "K1:K2 with 0 <= K1 <= K2");
+  }
+  return window;
+}
+
+// True when --init asks for the truth start; the default (pgo's "file",
+// never given) and dead_reckoning mean dead reckoning.
+bool InitFromTruth() {
+  const bool given = !gflags::GetCommandLineFlagInfoOrDie("init").is_default;
+  if (!given || FLAGS_init == "dead_reckoning") return false;
+  if (FLAGS_init == "truth") return true;
+  BadFlag("init", FLAGS_init, "dead_reckoning | truth (gyro_velocity logs)");
+}
+
+void PrintAccuracy(const char* label, const Accuracy& a) {
+  std::printf("%-16s attitude RMSE %8.4f deg, max %8.4f deg; position RMSE "
+              "%8.5f m, max %8.5f m",
+              label, a.attitude_rmse_deg, a.attitude_max_deg, a.position_rmse,
+              a.position_max);
+  if (!std::isnan(a.within_3_sigma)) {
+    std::printf("; %.2f%% of per-axis errors within 3 sigma",
+                100.0 * a.within_3_sigma);
+  }
+  std::printf("\n");
+}
+
+void WriteSigmas(const std::string& path, const std::vector<double>& stamps,
+                 const std::vector<Vector6d>& sigmas, Perturbation side) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "# marginal sigmas of the " << PerturbationName(side)
+      << " perturbation's tangent [phi rho] (rad, m)\n"
+      << "t,phi_x,phi_y,phi_z,rho_x,rho_y,rho_z\n";
+  char buffer[32];
+  for (size_t i = 0; i < sigmas.size(); ++i) {
+    std::snprintf(buffer, sizeof(buffer), "%.17g", stamps[i]);
+    out << buffer;
+    for (int a = 0; a < 6; ++a) {
+      std::snprintf(buffer, sizeof(buffer), ",%.17g", sigmas[i](a));
+      out << buffer;
+    }
+    out << "\n";
+  }
+  file.Commit();
+}
+
+// A stereo solve needs every measured point in front of its camera at the
+// start (factors/stereo_camera_factor.h). A dead-reckoned start far from the
+// truth may not have that; the relative-landmark problem has no such
+// region, so its solution, which is close to the stereo one, is the start.
+Trajectory StartInFrontOfCameras(const Dataset& data, const SlamOptions& options,
+                                 const Trajectory& start) {
+  const int behind = gyro_velocity::CountBehindCamera(data, options, start);
+  if (options.measurement != gyro_velocity::MeasurementModel::kStereo ||
+      behind == 0) {
+    return start;
+  }
+  SlamOptions relative = options;
+  relative.measurement = gyro_velocity::MeasurementModel::kRelative;
+  SlamProblem problem(data, relative, start);
+  const SlamReport report = gyro_velocity::Solve(problem, relative);
+  std::printf("start: %d stereo measurements behind their camera after dead "
+              "reckoning; starting from the relative-landmark solution (cost "
+              "%.10g, %d iterations)\n",
+              behind, report.final_cost, report.iterations);
+  return report.estimate;
+}
+
+}  // namespace
+
+bool IsGyroVelocityLog() {
+  if (FLAGS_data.empty() ||
+      ReadLogHeader(FLAGS_data).model != LogModel::kGyroVelocity) {
+    return false;
+  }
+  for (const char* name : {"approach", "jacobians"}) {
+    if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
+      throw std::invalid_argument(std::string("--") + name +
+                                  " is for IMU logs, not gyro_velocity logs");
+    }
+  }
+  return true;
+}
+
+SlamOptions GyroVelocityOptionsFromFlags() {
+  SlamOptions options;
+  if (FLAGS_landmarks == "estimated") {
+    options.landmarks = gyro_velocity::LandmarkMode::kEstimated;
+  } else if (FLAGS_landmarks != "known") {
+    BadFlag("landmarks", FLAGS_landmarks, "known | estimated");
+  }
+  if (FLAGS_measurement == "relative") {
+    options.measurement = gyro_velocity::MeasurementModel::kRelative;
+  } else if (FLAGS_measurement != "stereo") {
+    BadFlag("measurement", FLAGS_measurement, "stereo | relative");
+  }
+  if (FLAGS_perturbation == "left") {
+    options.perturbation = Perturbation::kLeft;
+  } else if (FLAGS_perturbation != "right") {
+    BadFlag("perturbation", FLAGS_perturbation, "left | right");
+  }
+  if (FLAGS_error == "right") {
+    options.error = InvariantError::kRight;
+  } else if (FLAGS_error != "left") {
+    BadFlag("error", FLAGS_error, "left | right");
+  }
+  if (FLAGS_robust == "huber") {
+    options.robust = RobustLoss::kHuber;
+  } else if (FLAGS_robust == "cauchy") {
+    options.robust = RobustLoss::kCauchy;
+  } else if (FLAGS_robust != "none") {
+    BadFlag("robust", FLAGS_robust, "none | huber | cauchy");
+  }
+  if (!(FLAGS_robust_width > 0)) {
+    BadFlag("robust_width", std::to_string(FLAGS_robust_width), "> 0");
+  }
+  options.robust_width = FLAGS_robust_width;
+  options.window = ParseWindow(FLAGS_window);
+  options.solver = ParseSolverKind(FLAGS_solver);
+  options.max_iterations = FLAGS_max_iterations;
+  options.threads = FLAGS_threads;
+  return options;
+}
+
+int RunGyroVelocitySlam(const Dataset& data) {
+  const SlamOptions options = GyroVelocityOptionsFromFlags();
+  const bool from_truth = InitFromTruth();
+  if (from_truth && !data.has_truth()) {
+    throw std::invalid_argument("--init=truth, but the log has no true_pose");
+  }
+  if (!FLAGS_truth_output.empty() && !data.has_truth()) {
+    throw std::invalid_argument("--truth_output, but the log has no true_pose");
+  }
+  const Trajectory dead_reckoning = gyro_velocity::DeadReckon(data, options);
+  const Trajectory start =
+      from_truth ? gyro_velocity::TruthStart(data, options)
+                 : StartInFrontOfCameras(data, options, dead_reckoning);
+  SlamProblem problem(data, options, start);
+  const gyro_velocity::Window window = problem.window();
+  std::printf("gyro_velocity: poses %d:%d (%d), %d stereo measurements%s, "
+              "landmarks %s, measurement %s, perturbation %s, error %s, "
+              "robust %s, start %s\n",
+              window.first, window.last, problem.num_poses(),
+              problem.num_measurements(),
+              problem.num_dropped_measurements() > 0
+                  ? (" (" + std::to_string(problem.num_dropped_measurements()) +
+                     " not triangulable, dropped)")
+                        .c_str()
+                  : "",
+              FLAGS_landmarks.c_str(), FLAGS_measurement.c_str(),
+              PerturbationName(options.perturbation),
+              InvariantErrorName(options.error), FLAGS_robust.c_str(),
+              from_truth ? "truth" : "dead_reckoning");
+  const SlamReport report = gyro_velocity::Solve(problem, options);
+  std::printf("cost %.12g -> %.12g after %d iterations (%s), %.3f s\n",
+              report.initial_cost, report.final_cost, report.iterations,
+              report.termination.c_str(), report.wall_time);
+  if (report.failed) {
+    std::fprintf(stderr, "slam: the solve failed: %s\n", report.message.c_str());
+    return 1;
+  }
+  if (!report.converged) {
+    std::printf("NOT CONVERGED: %s\n", report.message.c_str());
+  }
+  std::vector<Vector6d> sigmas;
+  const auto covariance_start = std::chrono::steady_clock::now();
+  if (gyro_velocity::PoseSigmas(problem, &sigmas)) {
+    std::printf("marginal covariance of %d poses: %.3f s\n", problem.num_poses(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                              covariance_start)
+                    .count());
+  } else {
+    std::printf("marginal covariance: not computable (rank-deficient)\n");
+    sigmas.clear();
+  }
+  const std::vector<double> all_stamps = data.PoseTimes();
+  const std::vector<double> stamps(all_stamps.begin() + window.first,
+                                   all_stamps.begin() + window.last + 1);
+  if (data.has_truth()) {
+    PrintAccuracy("dead reckoning:", gyro_velocity::EvaluateAgainstTruth(
+                                         data, options, dead_reckoning.poses, {}));
+    PrintAccuracy("estimate:", gyro_velocity::EvaluateAgainstTruth(
+                                   data, options, report.estimate.poses, sigmas));
+    if (!from_truth) {
+      SlamProblem truth_problem(data, options,
+                                gyro_velocity::TruthStart(data, options));
+      const SlamReport truth = gyro_velocity::Solve(truth_problem, options);
+      std::printf("final cost from dead reckoning %.12g, from the truth %.12g "
+                  "(%s), relative difference %.3e\n",
+                  report.final_cost, truth.final_cost, truth.termination.c_str(),
+                  std::abs(report.final_cost - truth.final_cost) /
+                      std::abs(truth.final_cost));
+    }
+  }
+  if (!FLAGS_output.empty()) WriteTum(FLAGS_output, stamps, report.estimate.poses);
+  if (!FLAGS_truth_output.empty()) {
+    WriteTum(FLAGS_truth_output, stamps,
+             std::vector<SE3d>(data.true_poses.begin() + window.first,
+                               data.true_poses.begin() + window.last + 1));
+  }
+  if (!FLAGS_sigma_output.empty() && !sigmas.empty()) {
+    WriteSigmas(FLAGS_sigma_output, stamps, sigmas, options.perturbation);
+  }
+  return 0;
+}
+
+int RunGyroVelocityBench(const Dataset& data) {
+  if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
+  const SlamOptions options = GyroVelocityOptionsFromFlags();
+  const Trajectory start = StartInFrontOfCameras(
+      data, options, gyro_velocity::DeadReckon(data, options));
+  std::vector<double> wall;
+  SlamReport last;
+  for (int i = 0; i < FLAGS_repeats; ++i) {
+    SlamProblem problem(data, options, start);
+    last = gyro_velocity::Solve(problem, options);
+    wall.push_back(last.wall_time);
+  }
+  std::printf("bench-slam: gyro_velocity, landmarks %s, measurement %s, "
+              "perturbation %s, error %s, solver %s, %zu poses, %d "
+              "iterations, cost %.12g (%s)\n",
+              FLAGS_landmarks.c_str(), FLAGS_measurement.c_str(),
+              PerturbationName(options.perturbation),
+              InvariantErrorName(options.error), FLAGS_solver.c_str(),
+              last.estimate.poses.size(), last.iterations, last.final_cost,
+              last.termination.c_str());
+  std::printf("median of %d: solve %.4f s; min %.4f s, max %.4f s\n",
+              FLAGS_repeats, Median(wall),
+              *std::min_element(wall.begin(), wall.end()),
+              *std::max_element(wall.begin(), wall.end()));
+  return 0;
+}
+
+}  // namespace lieslam::app

@@ -1,0 +1,162 @@
+// Batch SLAM on SE(3) poses with gyro + body-velocity inputs and a stereo
+// camera (thesis Sections 4.1, 4.2): one ceres::Problem over the poses of a
+// window of the log (and, with estimated landmarks, the landmarks seen in
+// it), dead-reckoning initialization, solve, marginal covariances of the
+// poses and the evaluation against the ground truth.
+//
+// Factors: a prior on the first pose of the window (the gauge; see
+// GaugePrior), one SE3GyroVelocityFactor per step (InvariantError left or
+// right), and per stereo measurement either a StereoCameraFactor or, with
+// MeasurementModel::kRelative, an SE3PointFactor on the relative-landmark
+// pseudo-measurement of thesis Section 4.2.3 (RelativeLandmarkFromStereo).
+// Known landmarks are constant parameter blocks.
+#ifndef LIESLAM_GYRO_VELOCITY_BATCH_SLAM_H_
+#define LIESLAM_GYRO_VELOCITY_BATCH_SLAM_H_
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ceres/loss_function.h>
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+
+#include "factors/se3_gyro_velocity_factor.h"
+#include "lieslam/gyro_velocity/dataset.h"
+#include "lieslam/lie/manifold.h"
+#include "lieslam/pose_graph.h"
+#include "lieslam/solver_choice.h"
+
+namespace lieslam::gyro_velocity {
+
+enum class LandmarkMode { kKnown, kEstimated };
+enum class MeasurementModel { kStereo, kRelative };
+
+// Poses first..last of the log, inclusive; last = -1 means the last pose.
+struct Window {
+  int first = 0;
+  int last = -1;
+};
+
+struct SlamOptions {
+  LandmarkMode landmarks = LandmarkMode::kKnown;
+  MeasurementModel measurement = MeasurementModel::kStereo;
+  Perturbation perturbation = Perturbation::kRight;
+  InvariantError error = InvariantError::kLeft;
+  Window window;
+  // On the measurement factors only.
+  RobustLoss robust = RobustLoss::kNone;
+  double robust_width = 1.0;
+  SolverKind solver = SolverKind::kLevenbergMarquardt;
+  int max_iterations = 100;
+  int threads = 1;
+};
+
+// The window's poses and all landmarks (landmarks the window never sees
+// keep their initial value and are not in the problem).
+struct Trajectory {
+  std::vector<SE3d> poses;
+  std::vector<Eigen::Vector3d> landmarks;
+};
+
+// Throws std::invalid_argument if the window is empty or outside the log, or
+// known landmarks are asked for and the log has none.
+Window ResolveWindow(const Dataset& data, const SlamOptions& options);
+
+// The gauge: a prior on the window's first pose with the log's prior sigmas
+// and, as mean, the ground-truth pose when the log has ground truth, else the
+// log's prior mean dead-reckoned to the first pose of the window.
+PosePrior GaugePrior(const Dataset& data, const Window& window);
+
+// Dead reckoning from the gauge prior's mean over the window; landmarks at
+// their known positions (known landmarks) or triangulated from their first
+// stereo sighting in the window with positive disparity, through the
+// dead-reckoned pose (estimated; landmarks never seen stay at the origin).
+Trajectory DeadReckon(const Dataset& data, const SlamOptions& options);
+// The ground truth of the window (requires data.has_truth()); landmarks at
+// their known positions, or triangulated as in DeadReckon when the log has
+// none.
+Trajectory TruthStart(const Dataset& data, const SlamOptions& options);
+
+// Stereo measurements of the window whose landmark lies behind its camera
+// (depth below kMinStereoDepth) at `start`: a stereo solve cannot start
+// there (factors/stereo_camera_factor.h).
+int CountBehindCamera(const Dataset& data, const SlamOptions& options,
+                      const Trajectory& start);
+
+// Owns the parameter blocks, the manifold, the loss and the ceres::Problem.
+class SlamProblem {
+ public:
+  SlamProblem(const Dataset& data, const SlamOptions& options,
+              const Trajectory& initial);
+  SlamProblem(const SlamProblem&) = delete;
+  SlamProblem& operator=(const SlamProblem&) = delete;
+
+  ceres::Problem& problem() { return *problem_; }
+  const Window& window() const { return window_; }
+  int num_poses() const { return window_.last - window_.first + 1; }
+  // Pose i of the window (log pose window().first + i).
+  double* pose(int i) { return poses_.data() + 7 * i; }
+  double* landmark(int j) { return landmarks_.data() + 3 * j; }
+  // Stereo measurements of the window (relative ones that could not be
+  // triangulated are left out and counted here).
+  int num_measurements() const { return num_measurements_; }
+  int num_dropped_measurements() const { return num_dropped_; }
+  Trajectory estimate() const;
+
+ private:
+  template <Perturbation kSide>
+  void AddFactors(const Dataset& data, const SlamOptions& options);
+
+  const Window window_;
+  std::vector<double> poses_;
+  std::vector<double> landmarks_;
+  int num_measurements_ = 0;
+  int num_dropped_ = 0;
+  std::unique_ptr<ceres::Manifold> manifold_;
+  std::unique_ptr<ceres::LossFunction> loss_;
+  std::unique_ptr<ceres::Problem> problem_;
+};
+
+struct SlamReport {
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  int iterations = 0;
+  // Ceres's termination: CONVERGENCE, NO_CONVERGENCE (iteration or time
+  // limit: the estimate is usable but not optimal) or FAILURE.
+  bool converged = false;
+  bool failed = false;
+  std::string termination;
+  std::string message;
+  double wall_time = 0.0;  // s, around ceres::Solve
+  Trajectory estimate;
+};
+
+SlamReport Solve(SlamProblem& problem, const SlamOptions& options);
+
+// Marginal standard deviations of every pose of the window in the tangent of
+// the problem's manifold ([phi rho], right: body frame, left: world frame),
+// from ceres::Covariance on the diagonal 6x6 blocks only. False if Ceres
+// cannot compute them (rank-deficient problem).
+bool PoseSigmas(SlamProblem& problem, std::vector<Vector6d>* sigmas);
+
+// Errors of an estimate of the window against the ground truth.
+struct Accuracy {
+  double attitude_rmse_deg = 0.0;  // |Log(C_hat^T C)|
+  double attitude_max_deg = 0.0;
+  double position_rmse = 0.0;      // |r_hat - r|, m
+  double position_max = 0.0;
+  // Of the 6 per-axis tangent errors of every pose, the manifold's
+  // Minus(truth, estimate), the fraction inside 3 of its sigmas (NaN without
+  // sigmas).
+  double within_3_sigma = 0.0;
+};
+
+// Requires data.has_truth(); sigmas empty or one per pose of the window.
+Accuracy EvaluateAgainstTruth(const Dataset& data, const SlamOptions& options,
+                              const std::vector<SE3d>& poses,
+                              const std::vector<Vector6d>& sigmas);
+
+}  // namespace lieslam::gyro_velocity
+
+#endif  // LIESLAM_GYRO_VELOCITY_BATCH_SLAM_H_
