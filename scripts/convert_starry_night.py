@@ -168,6 +168,24 @@ def check_dead_reckoning(d):
     return median
 
 
+def euler_dead_reckoning_rmse(d):
+    """The dataset README's whole-run figure: dead reckoning from the true pose
+    0 with C_k = C_{k-1} Exp(-T w), r_k = r_{k-1} + T C_{k-1} v (Euler);
+    attitude RMSE [deg] and position RMSE [m] over all poses."""
+    C_i_v = vehicle_to_inertial(d)
+    t = d["t"]
+    C, r = C_i_v[0], d["r_i_vk_i"][:, 0].copy()
+    attitude, position = [0.0], [0.0]
+    for k in range(1, t.size):
+        T = t[k] - t[k - 1]
+        r = r + T * C.apply(d["v_vk_vk_i"][:, k - 1])
+        C = C * Rotation.from_rotvec(-T * d["w_vk_vk_i"][:, k - 1])
+        attitude.append(np.degrees((C.inv() * C_i_v[k]).magnitude()))
+        position.append(np.linalg.norm(r - d["r_i_vk_i"][:, k]))
+    return (float(np.sqrt(np.mean(np.square(attitude)))),
+            float(np.sqrt(np.mean(np.square(position)))))
+
+
 def numbers(values):
     return " ".join("%.17g" % float(v) for v in values)
 
@@ -236,6 +254,7 @@ def main():
         median_sigma, median_px = check_reprojection(d, seen,
                                                      args.max_median_reprojection)
         drift = check_dead_reckoning(d)
+        attitude_rmse, position_rmse = euler_dead_reckoning_rmse(d)
         write_log(d, seen, args.out, args.prior_sigma)
     except (ConversionError, OSError) as e:
         print(f"convert_starry_night: {e}", file=sys.stderr)
@@ -243,8 +262,9 @@ def main():
     print(f"convert_starry_night: {seen.shape[0]} poses, {seen.shape[1]} landmarks, "
           f"{int(seen.sum())} stereo measurements; truth reprojects with median "
           f"{median_px:.2f} px ({median_sigma:.2f} sigma); dead reckoning from the "
-          f"truth: median {drift:.1f} deg after {DEAD_RECKONING_STEPS} steps -> "
-          f"{args.out}")
+          f"truth: median {drift:.1f} deg after {DEAD_RECKONING_STEPS} steps, "
+          f"whole run (Euler) RMSE {attitude_rmse:.2f} deg, {position_rmse:.3f} m "
+          f"-> {args.out}")
     return 0
 
 

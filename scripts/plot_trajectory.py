@@ -1,0 +1,126 @@
+#!/usr/bin/python3
+"""Plots an estimated trajectory against the ground truth.
+
+    /usr/bin/python3 scripts/plot_trajectory.py EST.tum TRUTH.tum \
+        [--sigmas SIGMAS.csv] -o OUT.png
+
+EST.tum and TRUTH.tum: TUM trajectories ("t x y z qx qy qz qw", body-to-world,
+as `lieslam slam --output/--truth_output` write them), matched line by line.
+Left: top view (x, y) of both. Right: the six per-axis errors of the
+estimate in the tangent of the solve's perturbation, [phi rho] of
+Log(T_hat^{-1} T) (right, body frame) or Log(T T_hat^{-1}) (left, world
+frame), with the 3-sigma envelopes of SIGMAS.csv (`lieslam slam
+--sigma_output`, whose first line names the perturbation). Without
+--sigmas: right-perturbation errors, no envelopes. Needs Debian's
+python3-matplotlib, python3-numpy and python3-scipy.
+"""
+
+import argparse
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from scipy.spatial.transform import Rotation  # noqa: E402
+
+AXES = ["phi_x [deg]", "phi_y [deg]", "phi_z [deg]",
+        "rho_x [m]", "rho_y [m]", "rho_z [m]"]
+
+
+def load_tum(path):
+    data = np.loadtxt(path, ndmin=2)
+    if data.shape[1] != 8:
+        raise ValueError(f"{path}: expected 8 columns (t x y z qx qy qz qw)")
+    return data
+
+
+def load_sigmas(path):
+    with open(path) as f:
+        first = f.readline()
+    side = "left" if "left" in first else "right"
+    return side, np.loadtxt(path, delimiter=",", skiprows=2, ndmin=2)
+
+
+def so3_left_jacobian_inverse(phi):
+    theta = np.linalg.norm(phi)
+    k = np.array([[0, -phi[2], phi[1]], [phi[2], 0, -phi[0]],
+                  [-phi[1], phi[0], 0]])
+    if theta < 1e-6:
+        return np.eye(3) - 0.5 * k + k @ k / 12.0
+    return (np.eye(3) - 0.5 * k + (1.0 / theta**2 - (1.0 + np.cos(theta)) /
+                                   (2.0 * theta * np.sin(theta))) * k @ k)
+
+
+def tangent_errors(estimate, truth, side):
+    """Log of the SE(3) error per pose: [phi rho], docs/CONVENTIONS.md."""
+    errors = []
+    for e, t in zip(estimate, truth):
+        c_hat = Rotation.from_quat(e[4:8]).as_matrix()
+        c = Rotation.from_quat(t[4:8]).as_matrix()
+        if side == "right":
+            rotation = c_hat.T @ c
+            translation = c_hat.T @ (t[1:4] - e[1:4])
+        else:
+            rotation = c @ c_hat.T
+            translation = t[1:4] - rotation @ e[1:4]
+        phi = Rotation.from_matrix(rotation).as_rotvec()
+        errors.append(np.concatenate([phi, so3_left_jacobian_inverse(phi) @ translation]))
+    return np.array(errors)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("estimate")
+    parser.add_argument("truth")
+    parser.add_argument("--sigmas", help="lieslam slam --sigma_output CSV")
+    parser.add_argument("-o", "--output", required=True, help="PNG to write")
+    parser.add_argument("--title", default="")
+    args = parser.parse_args()
+    try:
+        estimate = load_tum(args.estimate)
+        truth = load_tum(args.truth)
+        if estimate.shape != truth.shape:
+            raise ValueError("estimate and truth have different lengths")
+        side, sigmas = ("right", None)
+        if args.sigmas:
+            side, sigmas = load_sigmas(args.sigmas)
+            if sigmas.shape != (len(estimate), 7):
+                raise ValueError(f"{args.sigmas}: expected t and 6 sigmas per pose")
+    except (OSError, ValueError) as e:
+        print(f"plot_trajectory: {e}", file=sys.stderr)
+        return 1
+    errors = tangent_errors(estimate, truth, side)
+    time = estimate[:, 0] - estimate[0, 0]
+    scale = np.array([180.0 / np.pi] * 3 + [1.0] * 3)
+
+    figure = plt.figure(figsize=(13, 6.5))
+    grid = figure.add_gridspec(3, 3, width_ratios=[1.4, 1, 1])
+    top = figure.add_subplot(grid[:, 0])
+    top.plot(truth[:, 1], truth[:, 2], "k-", lw=1.0, label="truth")
+    top.plot(estimate[:, 1], estimate[:, 2], "r-", lw=0.8, label="estimate")
+    top.set_xlabel("x [m]")
+    top.set_ylabel("y [m]")
+    top.set_aspect("equal", adjustable="datalim")
+    top.legend(loc="best")
+    top.set_title("top view" + (f": {args.title}" if args.title else ""))
+    for axis in range(6):
+        ax = figure.add_subplot(grid[axis % 3, 1 + axis // 3])
+        ax.plot(time, errors[:, axis] * scale[axis], "b-", lw=0.6, label="error")
+        if sigmas is not None:
+            envelope = 3.0 * sigmas[:, 1 + axis] * scale[axis]
+            ax.fill_between(time, -envelope, envelope, color="0.8",
+                            label="3 sigma")
+            inside = np.mean(np.abs(errors[:, axis]) <= 3.0 * sigmas[:, 1 + axis])
+            ax.set_title(f"{side} tangent, {100 * inside:.1f}% inside", fontsize=9)
+        ax.set_ylabel(AXES[axis])
+        if axis % 3 == 2:
+            ax.set_xlabel("time [s]")
+    figure.tight_layout()
+    figure.savefig(args.output, dpi=80)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,191 @@
+// The gyro-velocity batch SLAM: exact recovery on noise-free data, the
+// command line (simulate, slam, outputs, bad input), and the real Starry
+// Night data end to end (converter + a short window).
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "lieslam/gyro_velocity/batch_slam.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
+#include "lieslam/gyro_velocity/simulator.h"
+#include "testing/command_line.h"
+
+namespace lieslam::gyro_velocity {
+namespace {
+
+using testing::CommandResult;
+using testing::FileExists;
+using testing::MakeTestDirectory;
+using testing::ReadText;
+using testing::RunLieslam;
+using testing::WriteText;
+
+TEST(GyroVelocitySlam, NoiseFreeDataGivesTheTruth) {
+  SimulationOptions simulation;
+  simulation.duration = 3.0;
+  simulation.noise_scale = 0.0;
+  const Dataset data = Simulate(simulation);
+  for (const Perturbation side : {Perturbation::kLeft, Perturbation::kRight}) {
+    for (const MeasurementModel measurement :
+         {MeasurementModel::kStereo, MeasurementModel::kRelative}) {
+      SlamOptions options;
+      options.perturbation = side;
+      options.measurement = measurement;
+      options.landmarks = LandmarkMode::kEstimated;
+      SlamProblem problem(data, options, DeadReckon(data, options));
+      const SlamReport report = Solve(problem, options);
+      EXPECT_TRUE(report.converged);
+      // Noise-free data and dead reckoning from the true first pose: the
+      // start is the truth, and the solve keeps it (to rounding).
+      const Accuracy accuracy =
+          EvaluateAgainstTruth(data, options, report.estimate.poses, {});
+      EXPECT_LT(accuracy.attitude_max_deg, 1e-6);
+      EXPECT_LT(accuracy.position_max, 1e-8);
+    }
+  }
+}
+
+TEST(GyroVelocitySlam, NoisyDataIsConsistent) {
+  SimulationOptions simulation;
+  simulation.duration = 20.0;
+  const Dataset data = Simulate(simulation);
+  SlamOptions options;
+  const Trajectory dead_reckoning = DeadReckon(data, options);
+  SlamProblem problem(data, options, dead_reckoning);
+  const SlamReport report = Solve(problem, options);
+  ASSERT_TRUE(report.converged);
+  std::vector<Vector6d> sigmas;
+  ASSERT_TRUE(PoseSigmas(problem, &sigmas));
+  const Accuracy estimate =
+      EvaluateAgainstTruth(data, options, report.estimate.poses, sigmas);
+  const Accuracy drift =
+      EvaluateAgainstTruth(data, options, dead_reckoning.poses, {});
+  EXPECT_LT(estimate.position_rmse, 0.5 * drift.position_rmse);
+  // Data drawn from the model: 99.7% expected; 95% leaves room for the
+  // sample of 320 poses x 6 axes and the first-order covariance.
+  EXPECT_GT(estimate.within_3_sigma, 0.95);
+}
+
+class GyroVelocityCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = MakeTestDirectory();
+    log_ = dir_ + "/sim.log";
+    const CommandResult simulate = RunLieslam(
+        "simulate --model=gyro_velocity --duration=3 --out=" + log_, dir_);
+    ASSERT_EQ(simulate.exit_status, 0) << simulate.err;
+  }
+  std::string dir_, log_;
+};
+
+TEST_F(GyroVelocityCommand, SlamWritesTumAndSigmas) {
+  const std::string est = dir_ + "/est.tum", truth = dir_ + "/truth.tum",
+                    sigmas = dir_ + "/sigmas.csv";
+  const CommandResult slam = RunLieslam(
+      "slam --data=" + log_ + " --landmarks=estimated --window=2:40 "
+      "--perturbation=left --output=" + est + " --truth_output=" + truth +
+          " --sigma_output=" + sigmas,
+      dir_);
+  ASSERT_EQ(slam.exit_status, 0) << slam.out << slam.err;
+  EXPECT_NE(slam.out.find("poses 2:40 (39)"), std::string::npos) << slam.out;
+  EXPECT_NE(slam.out.find("within 3 sigma"), std::string::npos);
+  EXPECT_NE(slam.out.find("from the truth"), std::string::npos);
+  const std::string tum = ReadText(est);
+  EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 39);
+  const std::string truth_text = ReadText(truth);
+  EXPECT_EQ(std::count(truth_text.begin(), truth_text.end(), '\n'), 39);
+  EXPECT_EQ(ReadText(sigmas).rfind("# marginal sigmas of the left", 0), 0u);
+  // The truth file's first stamp is pose 2's time.
+  const Dataset data = ReadGyroVelocityLog(log_);
+  EXPECT_EQ(std::stod(truth_text), data.PoseTimes()[2]);
+}
+
+TEST_F(GyroVelocityCommand, NotConvergedIsReportedButUsable) {
+  const std::string est = dir_ + "/est.tum";
+  const CommandResult slam = RunLieslam(
+      "slam --data=" + log_ + " --max_iterations=1 --init=truth --output=" +
+          est,
+      dir_);
+  EXPECT_EQ(slam.exit_status, 0) << slam.err;
+  EXPECT_NE(slam.out.find("NOT CONVERGED"), std::string::npos) << slam.out;
+  EXPECT_TRUE(FileExists(est));
+}
+
+TEST_F(GyroVelocityCommand, BadInputExitsNonZeroAndWritesNothing) {
+  const std::string est = dir_ + "/est.tum";
+  const std::string text = ReadText(log_);
+  struct Case {
+    std::string from, to, message;
+  };
+  const Case cases[] = {
+      {"camera ", "camera 1 1 1 1", "'camera' needs 5 values, got 4"},
+      {"noise ", "noise 1 1 1 1 1 1 1 1 1 0", "noise variances must be positive"},
+      {"gyrovel ", "gyrovel 7 0.05 0 0 0 0 0 0", "gyrovel time 7 out of order"},
+      {"stereo ", "stereo 0 99 1 1 1 1", "landmark 99 out of range"},
+      {"true_pose 0", "true_pose 0 0 0 0 0 0 0 0", "quaternion is not unit"},
+      {"landmark 0", "landmark 0 0 x 0", "is not a finite number: 'x'"},
+  };
+  for (const Case& c : cases) {
+    const size_t at = text.find("\n" + c.from) + 1;
+    const std::string bad = text.substr(0, at) + c.to +
+                            text.substr(text.find('\n', at));
+    WriteText(dir_ + "/bad.log", bad);
+    const CommandResult slam =
+        RunLieslam("slam --data=" + dir_ + "/bad.log --output=" + est, dir_);
+    EXPECT_NE(slam.exit_status, 0) << c.to;
+    EXPECT_EQ(slam.err.rfind("slam: " + dir_ + "/bad.log:", 0), 0u) << slam.err;
+    EXPECT_NE(slam.err.find(c.message), std::string::npos) << slam.err;
+    EXPECT_EQ(std::count(slam.err.begin(), slam.err.end(), '\n'), 1) << slam.err;
+    EXPECT_FALSE(FileExists(est)) << c.to;
+  }
+  for (const std::string flags :
+       {"--window=5:2", "--window=0:100000", "--landmarks=some",
+        "--measurement=mono", "--init=chordal", "--approach=2"}) {
+    const CommandResult slam =
+        RunLieslam("slam --data=" + log_ + " " + flags + " --output=" + est, dir_);
+    EXPECT_NE(slam.exit_status, 0) << flags;
+    EXPECT_FALSE(FileExists(est)) << flags;
+  }
+}
+
+// The real data: converter (python3-scipy) on dataset3.mat, then solves of
+// 100 poses (the command with landmarks estimated; the library with known
+// landmarks, checked against dead reckoning and its 3-sigma bounds).
+TEST(StarryNight, ConvertAndSolveAWindow) {
+  const std::string mat = "../shared/data/starry_night/dataset3.mat";
+  ASSERT_TRUE(FileExists(mat)) << "run from the project root";
+  const std::string dir = MakeTestDirectory();
+  const std::string log = dir + "/starry_night.log";
+  ASSERT_EQ(std::system(("/usr/bin/python3 scripts/convert_starry_night.py " +
+                         mat + " " + log + " > " + dir + "/convert.txt")
+                            .c_str()),
+            0);
+  EXPECT_NE(ReadText(dir + "/convert.txt").find("1900 poses, 20 landmarks"),
+            std::string::npos);
+  const Dataset data = ReadGyroVelocityLog(log);
+  ASSERT_EQ(data.num_poses(), 1900);
+  const CommandResult slam = RunLieslam(
+      "slam --data=" + log + " --window=1215:1314 --landmarks=estimated", dir);
+  ASSERT_EQ(slam.exit_status, 0) << slam.out << slam.err;
+  SlamOptions options;
+  options.window = {1215, 1314};
+  SlamProblem problem(data, options, DeadReckon(data, options));
+  const SlamReport report = Solve(problem, options);
+  ASSERT_TRUE(report.converged);
+  std::vector<Vector6d> sigmas;
+  ASSERT_TRUE(PoseSigmas(problem, &sigmas));
+  const Accuracy accuracy =
+      EvaluateAgainstTruth(data, options, report.estimate.poses, sigmas);
+  const Accuracy drift = EvaluateAgainstTruth(
+      data, options, DeadReckon(data, options).poses, {});
+  EXPECT_LT(accuracy.position_rmse, 0.5 * drift.position_rmse);
+  EXPECT_LT(accuracy.attitude_rmse_deg, 0.5 * drift.attitude_rmse_deg);
+  // docs/RESULTS.md: 96 to 98% on the long runs; 100 poses x 6 axes.
+  EXPECT_GT(accuracy.within_3_sigma, 0.9);
+}
+
+}  // namespace
+}  // namespace lieslam::gyro_velocity
