@@ -137,6 +137,24 @@ TEST(MonteCarloTest, ResumeAfterAnInterruptionGivesTheSameFiles) {
   EXPECT_EQ(Lines(ReadText(dir + "/cut/trials.csv"))[1], rows[1]);
 }
 
+// Resuming with other parameters would mix two experiments in one file: it
+// is refused in one line, and the existing files are left as they were.
+TEST(MonteCarloTest, ResumeWithOtherParametersIsRefused) {
+  const std::string dir = MakeTestDirectory();
+  RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/run", dir);
+  const std::string trials = ReadText(dir + "/run/trials.csv");
+  const auto resumed = RunLieslam(
+      std::string(kTinySweep) + "--trials=3 --resume --out=" + dir + "/run",
+      dir);
+  EXPECT_NE(resumed.exit_status, 0);
+  EXPECT_NE(resumed.err.find(dir + "/run/run.json: --resume with different "
+                                   "parameters"),
+            std::string::npos)
+      << resumed.err;
+  EXPECT_EQ(Lines(resumed.err).size(), 1u) << resumed.err;
+  EXPECT_EQ(ReadText(dir + "/run/trials.csv"), trials);
+}
+
 TEST(MonteCarloTest, OnlyRerunsOneTrialAlone) {
   const std::string dir = MakeTestDirectory();
   RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/full", dir);
