@@ -11,19 +11,25 @@
 namespace lieslam::testing {
 
 // GradientChecker multiplies the ambient Jacobian by each manifold's
-// PlusJacobian and compares with forward differences in the ambient space,
-// whose truncation error at relative step 1e-7 is about 1e-7 of the
-// Jacobian's scale; 1e-6 (Ceres's own choice in its tests) keeps a margin of
-// 10. The error is measured per block against max(1, max |J|), as in
-// TangentJacobiansMatchNumeric: GradientChecker's own element-wise relative
-// error flags entries that are zero to rounding (1e-15 absolute on an entry
-// of 1e-9, e.g. at angles near zero), which says nothing about the Jacobian.
+// PlusJacobian and compares with numeric differences in the ambient space.
+// Ceres 2.1's GradientChecker differentiates with Ridders' extrapolation
+// (relative_step_size is not used), starting from a step of
+// ridders_relative_initial_step_size * |x| per coordinate. Its default, 1e-2,
+// can stop at a poor estimate on a stiff residual (1.7e-2 relative on a
+// stereo factor's landmark column, pixels ~ 1/z at z ~ 1 m, with steps of
+// 4 cm); from 1e-3 the extrapolation converges to about 1e-12 of the
+// Jacobian's scale on every factor here, so 1e-6 (Ceres's own choice in its
+// tests) keeps a wide margin. The error is measured per block against
+// max(1, max |J|), as in TangentJacobiansMatchNumeric: GradientChecker's own
+// element-wise relative error flags entries that are zero to rounding (1e-15
+// absolute on an entry of 1e-9, e.g. at angles near zero), which says
+// nothing about the Jacobian.
 inline ::testing::AssertionResult GradientCheckerPasses(
     const ceres::CostFunction& cost, const std::vector<double*>& parameters,
     const std::vector<const ceres::Manifold*>& manifolds) {
   constexpr double kTolerance = 1e-6;
   ceres::NumericDiffOptions numeric_options;
-  numeric_options.relative_step_size = 1e-7;
+  numeric_options.ridders_relative_initial_step_size = 1e-3;
   ceres::GradientChecker checker(&cost, &manifolds, numeric_options);
   ceres::GradientChecker::ProbeResults results;
   checker.Probe(parameters.data(), kTolerance, &results);
