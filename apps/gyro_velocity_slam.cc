@@ -280,14 +280,22 @@ int RunGyroVelocitySlam(const Dataset& data) {
 int RunGyroVelocityBench(const Dataset& data) {
   if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
   const SlamOptions options = GyroVelocityOptionsFromFlags();
-  const Trajectory start = StartInFrontOfCameras(
-      data, options, gyro_velocity::DeadReckon(data, options));
-  std::vector<double> wall;
+  const Trajectory dead_reckoning = gyro_velocity::DeadReckon(data, options);
+  // Each repeat times what `slam` does from dead reckoning: the start (with
+  // the relative-landmark pre-solve when a stereo start needs it) and the
+  // solve.
+  std::vector<double> total, solve;
   SlamReport last;
   for (int i = 0; i < FLAGS_repeats; ++i) {
+    const auto start_time = std::chrono::steady_clock::now();
+    const Trajectory start =
+        StartInFrontOfCameras(data, options, dead_reckoning);
     SlamProblem problem(data, options, start);
     last = gyro_velocity::Solve(problem, options);
-    wall.push_back(last.wall_time);
+    total.push_back(std::chrono::duration<double>(
+                        std::chrono::steady_clock::now() - start_time)
+                        .count());
+    solve.push_back(last.wall_time);
   }
   std::printf("bench-slam: gyro_velocity, landmarks %s, measurement %s, "
               "perturbation %s, error %s, solver %s, %zu poses, %d "
@@ -297,10 +305,11 @@ int RunGyroVelocityBench(const Dataset& data) {
               InvariantErrorName(options.error), FLAGS_solver.c_str(),
               last.estimate.poses.size(), last.iterations, last.final_cost,
               last.termination.c_str());
-  std::printf("median of %d: solve %.4f s; min %.4f s, max %.4f s\n",
-              FLAGS_repeats, Median(wall),
-              *std::min_element(wall.begin(), wall.end()),
-              *std::max_element(wall.begin(), wall.end()));
+  std::printf("median of %d: total %.4f s (start + build + solve; min %.4f s, "
+              "max %.4f s), of which the final solve %.4f s\n",
+              FLAGS_repeats, Median(total),
+              *std::min_element(total.begin(), total.end()),
+              *std::max_element(total.begin(), total.end()), Median(solve));
   return 0;
 }
 

@@ -212,20 +212,8 @@ Trajectory SlamProblem::estimate() const {
 }
 
 SlamReport Solve(SlamProblem& problem, const SlamOptions& options) {
-  ceres::Solver::Options ceres_options;
-  ceres_options.minimizer_type = ceres::TRUST_REGION;
-  // A chain of poses coupled to few landmarks: the sparse Cholesky of the
-  // normal equations, as for the IMU problems (src/imu_batch_slam.cc).
-  ceres_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  ceres_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-  ceres_options.max_num_iterations = options.max_iterations;
-  ceres_options.num_threads = options.threads;
-  // Tight enough that solves from different starts that reach the same
-  // minimum agree on its cost to far better than 1e-6 relative.
-  ceres_options.function_tolerance = 1e-12;
-  ceres_options.gradient_tolerance = 1e-14;
-  ceres_options.parameter_tolerance = 1e-12;
-  SetTrustRegionStrategy(options.solver, &ceres_options);
+  const ceres::Solver::Options ceres_options = BatchSlamSolverOptions(
+      options.solver, options.max_iterations, options.threads);
   ceres::Solver::Summary summary;
   const auto start = std::chrono::steady_clock::now();
   ceres::Solve(ceres_options, &problem.problem(), &summary);

@@ -289,25 +289,8 @@ Rmse EvaluateEstimate(const Estimate& estimate, const ImuDataset& data) {
 
 SolveReport Solve(SlamProblem& problem, const SolveOptions& options,
                   const ImuDataset& data) {
-  ceres::Solver::Options ceres_options;
-  ceres_options.minimizer_type = ceres::TRUST_REGION;
-  // The states form a block-tridiagonal chain coupled to few landmarks: a
-  // fill-reducing sparse Cholesky of the normal equations is the cheapest.
-  // Eigen's simplicial factorization suits this narrow band better than
-  // CHOLMOD's supernodal one (bench-slam, default scenario, interleaved
-  // runs: linear-solver time of a whole solve 0.085 s vs 0.120 s, same
-  // iterations), and every Ceres build has it.
-  ceres_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  ceres_options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
-  ceres_options.max_num_iterations = options.max_iterations;
-  ceres_options.num_threads = options.threads;
-  // Tight enough that the six exact approaches agree on the final cost to
-  // far better than 1e-6 relative (one Gauss-Newton step past these changes
-  // the cost by less than 1e-12 relative).
-  ceres_options.function_tolerance = 1e-12;
-  ceres_options.gradient_tolerance = 1e-14;
-  ceres_options.parameter_tolerance = 1e-12;
-  SetTrustRegionStrategy(options.solver, &ceres_options);
+  ceres::Solver::Options ceres_options = BatchSlamSolverOptions(
+      options.solver, options.max_iterations, options.threads);
   SolveReport report;
   std::unique_ptr<RecordingCallback> callback;
   if (options.record_iterations) {

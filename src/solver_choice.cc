@@ -29,4 +29,28 @@ void SetTrustRegionStrategy(SolverKind kind, ceres::Solver::Options* options) {
   }
 }
 
+ceres::Solver::Options BatchSlamSolverOptions(SolverKind kind,
+                                              int max_iterations, int threads) {
+  ceres::Solver::Options options;
+  options.minimizer_type = ceres::TRUST_REGION;
+  // The states form a block-tridiagonal chain coupled to few landmarks: a
+  // fill-reducing sparse Cholesky of the normal equations is the cheapest.
+  // Eigen's simplicial factorization suits this narrow band better than
+  // CHOLMOD's supernodal one (bench-slam, default scenario, interleaved
+  // runs: linear-solver time of a whole solve 0.085 s vs 0.120 s, same
+  // iterations), and every Ceres build has it.
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  options.max_num_iterations = max_iterations;
+  options.num_threads = threads;
+  // Tight enough that the six exact IMU approaches agree on the final cost to
+  // far better than 1e-6 relative (one Gauss-Newton step past these changes
+  // the cost by less than 1e-12 relative).
+  options.function_tolerance = 1e-12;
+  options.gradient_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-12;
+  SetTrustRegionStrategy(kind, &options);
+  return options;
+}
+
 }  // namespace lieslam

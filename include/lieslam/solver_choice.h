@@ -20,6 +20,13 @@ SolverKind ParseSolverKind(const std::string& name);
 // thesis.
 void SetTrustRegionStrategy(SolverKind kind, ceres::Solver::Options* options);
 
+// The Ceres options of the batch SLAM solves (IMU and gyro-velocity):
+// trust region of `kind`, sparse normal Cholesky with Eigen's simplicial
+// factorization, convergence tolerances tight enough that solves reaching
+// the same minimum agree on its cost to far better than 1e-6 relative.
+ceres::Solver::Options BatchSlamSolverOptions(SolverKind kind,
+                                              int max_iterations, int threads);
+
 }  // namespace lieslam
 
 #endif  // LIESLAM_SOLVER_CHOICE_H_

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/text_edit.h"
+
 #include "lieslam/gyro_velocity/batch_slam.h"
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/gyro_velocity/simulator.h"
@@ -87,22 +89,9 @@ std::string ErrorOf(const std::string& text) {
   return "no error";
 }
 
-// Replaces the first line starting with `record` by `replacement` (deletes
-// it when empty).
 std::string Edit(const std::string& text, const std::string& record,
                  const std::string& replacement) {
-  std::istringstream in(text);
-  std::ostringstream out;
-  bool done = false;
-  for (std::string line; std::getline(in, line);) {
-    if (!done && line.rfind(record, 0) == 0) {
-      done = true;
-      if (!replacement.empty()) out << replacement << "\n";
-      continue;
-    }
-    out << line << "\n";
-  }
-  return out.str();
+  return testing::ReplaceFirstLine(text, record, replacement);
 }
 
 int LineOf(const std::string& text, const std::string& record) {

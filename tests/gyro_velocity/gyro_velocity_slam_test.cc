@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -80,6 +81,24 @@ class GyroVelocityCommand : public ::testing::Test {
   }
   std::string dir_, log_;
 };
+
+TEST_F(GyroVelocityCommand, SimulateWritesTheInMemoryScenario) {
+  SimulationOptions options;
+  options.duration = 3.0;
+  const Dataset in_memory = Simulate(options);
+  const Dataset read = ReadGyroVelocityLog(log_);
+  std::ostringstream a, b;
+  WriteGyroVelocityLog(in_memory, a);
+  WriteGyroVelocityLog(read, b);
+  EXPECT_TRUE(a.str() == b.str());
+  SlamOptions slam;
+  slam.landmarks = LandmarkMode::kEstimated;
+  SlamProblem from_memory(in_memory, slam, DeadReckon(in_memory, slam));
+  SlamProblem from_file(read, slam, DeadReckon(read, slam));
+  const SlamReport x = Solve(from_memory, slam), y = Solve(from_file, slam);
+  EXPECT_EQ(x.final_cost, y.final_cost);
+  EXPECT_EQ(x.estimate.poses.back().vectors(), y.estimate.poses.back().vectors());
+}
 
 TEST_F(GyroVelocityCommand, SlamWritesTumAndSigmas) {
   const std::string est = dir_ + "/est.tum", truth = dir_ + "/truth.tum",

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/text_edit.h"
+
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/imu_log.h"
 #include "lieslam/imu/simulator.h"
@@ -80,18 +82,7 @@ std::string ErrorOf(const std::string& text) {
 
 std::string Edit(const std::string& text, const std::string& record,
                  const std::string& replacement) {
-  std::istringstream in(text);
-  std::ostringstream out;
-  bool done = false;
-  for (std::string line; std::getline(in, line);) {
-    if (!done && line.rfind(record, 0) == 0) {
-      done = true;
-      if (!replacement.empty()) out << replacement << "\n";
-      continue;
-    }
-    out << line << "\n";
-  }
-  return out.str();
+  return testing::ReplaceFirstLine(text, record, replacement);
 }
 
 class ImuLogBadInput : public ::testing::Test {
