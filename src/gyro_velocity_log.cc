@@ -36,8 +36,10 @@ Dataset ReadGyroVelocityLog(std::istream& in, const std::string& name) {
                      "an IMU log, not a gyro_velocity log");
   }
   Dataset data;
-  log_format::HeaderTracker header({"camera", "camera_in_vehicle", "noise",
-                                    "prior", "landmarks", "start_time"});
+  log_format::HeaderTracker header(
+      {"camera", "camera_in_vehicle", "noise", "prior", "landmarks",
+       "start_time"},
+      {"gyrovel", "stereo", "landmark", "true_pose"});
   double next_time = 0.0;
   while (reader.Next()) {
     const LineParser p = reader.record();
@@ -76,10 +78,6 @@ Dataset ReadGyroVelocityLog(std::istream& in, const std::string& name) {
         next_time = data.start_time;
       }
       continue;
-    }
-    if (type != "gyrovel" && type != "stereo" && type != "landmark" &&
-        type != "true_pose") {
-      p.Fail("unknown record '" + type + "'");
     }
     header.Data(p);
     if (type == "gyrovel") {

@@ -35,7 +35,8 @@ ImuDataset ReadImuLog(std::istream& in, const std::string& name) {
   }
   ImuDataset data;
   log_format::HeaderTracker header(
-      {"gravity", "noise", "prior", "landmarks", "start_time"});
+      {"gravity", "noise", "prior", "landmarks", "start_time"},
+      {"imu", "relpos", "true_state", "true_landmark"});
   double next_time = 0.0;
   while (reader.Next()) {
     const LineParser p = reader.record();
@@ -68,10 +69,6 @@ ImuDataset ReadImuLog(std::istream& in, const std::string& name) {
         next_time = data.start_time;
       }
       continue;
-    }
-    if (type != "imu" && type != "relpos" && type != "true_state" &&
-        type != "true_landmark") {
-      p.Fail("unknown record '" + type + "'");
     }
     header.Data(p);
     if (type == "imu") {

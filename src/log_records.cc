@@ -1,5 +1,6 @@
 #include "src/log_records.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -148,6 +149,10 @@ bool HeaderTracker::Header(const LineParser& p) {
 }
 
 void HeaderTracker::Data(const LineParser& p) {
+  if (std::find(data_types_.begin(), data_types_.end(), p.type()) ==
+      data_types_.end()) {
+    p.Fail("unknown record '" + p.type() + "'");
+  }
   if (in_body_) return;
   for (bool seen : seen_) {
     if (seen) continue;
@@ -158,13 +163,6 @@ void HeaderTracker::Data(const LineParser& p) {
     p.Fail("data record before the header (" + names + ") is complete");
   }
   in_body_ = true;
-}
-
-bool HeaderTracker::seen(const std::string& type) const {
-  for (size_t i = 0; i < types_.size(); ++i) {
-    if (types_[i] == type) return seen_[i];
-  }
-  return false;
 }
 
 double TimedStep(const LineParser& p, double* next_time) {

@@ -75,23 +75,28 @@ class RecordReader {
 // follows it. Version 1 logs are IMU logs.
 LogHeader ReadLogHeader(RecordReader& reader);
 
-// Header records come first, each exactly once; the first data record
-// requires all of them.
+// Header records come first, each exactly once; then the data records. The
+// first data record requires the whole header; any other record type is
+// unknown.
 class HeaderTracker {
  public:
-  explicit HeaderTracker(std::vector<std::string> header_types)
-      : types_(std::move(header_types)), seen_(types_.size(), false) {}
+  HeaderTracker(std::vector<std::string> header_types,
+                std::vector<std::string> data_types)
+      : types_(std::move(header_types)),
+        data_types_(std::move(data_types)),
+        seen_(types_.size(), false) {}
 
   // True if the record is a header record (checked: not after data, not
   // twice); false for any other record.
   bool Header(const LineParser& p);
-  // Call for every data record: the first one checks the header is complete.
+  // Call for every other record: fails for an unknown type and, at the first
+  // data record, for an incomplete header.
   void Data(const LineParser& p);
   bool in_body() const { return in_body_; }
-  bool seen(const std::string& type) const;
 
  private:
   const std::vector<std::string> types_;
+  const std::vector<std::string> data_types_;
   std::vector<bool> seen_;
   bool in_body_ = false;
 };
