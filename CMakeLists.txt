@@ -43,10 +43,17 @@ target_include_directories(lieslam_factors PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/lieslam>)
 target_link_libraries(lieslam_factors PUBLIC lieslam_lie)
 
+# CHOLMOD (SuiteSparse, Ceres's sparse Cholesky) for the stand-alone
+# factorization timing of the pose-graph benchmark.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+
 # Layer 3: problems, I/O, simulation, solvers.
 file(GLOB LIESLAM_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
 add_library(lieslam_core STATIC ${LIESLAM_CORE_SOURCES})
-target_link_libraries(lieslam_core PUBLIC lieslam_factors glog::glog)
+target_link_libraries(lieslam_core PUBLIC lieslam_factors glog::glog
+  PRIVATE ${CHOLMOD_LIBRARY} ${CMAKE_DL_LIBS})
+target_include_directories(lieslam_core PRIVATE ${CHOLMOD_INCLUDE_DIR})
 target_compile_definitions(lieslam_core PRIVATE
   LIESLAM_VERSION="${PROJECT_VERSION}")
 

@@ -16,8 +16,10 @@
 DEFINE_string(trajectory, "", "also write the optimized poses to this file");
 DEFINE_string(trajectory_format, "tum",
               "tum (id x y z qx qy qz qw) | kitti (3x4 [C t] row-major)");
-DEFINE_string(init, "file",
-              "initial guess: file (the file's vertices; chordal if it has "
+DEFINE_string(init, "chordal",
+              "initial guess: chordal (the default, except with "
+              "--max_iterations=0, which evaluates the file's vertices) | "
+              "file (the file's vertices; chordal if it has "
               "none) | spanning_tree (chain the measurements outward from the "
               "gauge) | chordal (rotations by chordal relaxation, then "
               "translations, both linear least squares) | compare (solve from "
@@ -72,13 +74,21 @@ bool ParseOptions(PoseGraphOptions* options, TrajectoryFormat* format) {
   } else if (FLAGS_robust != "none") {
     return bad("robust", FLAGS_robust, "none | huber | cauchy");
   }
-  if (FLAGS_init == "spanning_tree") {
+  // Evaluating the cost (--max_iterations=0) is of the file's vertices
+  // unless an initialization is asked for.
+  const bool init_is_default =
+      gflags::GetCommandLineFlagInfoOrDie("init").is_default;
+  if (FLAGS_max_iterations == 0 && init_is_default) {
+    options->initialization = Initialization::kFile;
+  } else if (FLAGS_init == "spanning_tree") {
     options->initialization = Initialization::kSpanningTree;
   } else if (FLAGS_init == "chordal") {
     options->initialization = Initialization::kChordal;
   } else if (FLAGS_init == "compare") {
     options->initialization = Initialization::kCompare;
-  } else if (FLAGS_init != "file") {
+  } else if (FLAGS_init == "file") {
+    options->initialization = Initialization::kFile;
+  } else {
     return bad("init", FLAGS_init, "file | spanning_tree | chordal | compare");
   }
   if (FLAGS_information == "lie") {

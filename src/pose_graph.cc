@@ -22,6 +22,7 @@
 #include "lieslam/lie/se2.h"
 #include "lieslam/lie/se3.h"
 #include "src/disjoint_sets.h"
+#include "src/normal_equations_timing.h"
 
 namespace lieslam {
 namespace {
@@ -570,15 +571,28 @@ PoseGraphSummary PoseGraph::Optimize() {
     summary.termination = "cost evaluated only (--max_iterations=0)";
     summary.total_seconds = summary.evaluation_seconds = seconds;
   } else {
+    const PoseGraphSolverSettings& settings = options_.settings;
     ceres::Solver::Options solver_options;
-    solver_options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+    solver_options.linear_solver_type = settings.linear_solver;
+    solver_options.preconditioner_type = settings.preconditioner;
+    solver_options.use_postordering = settings.use_postordering;
+    solver_options.jacobi_scaling = settings.jacobi_scaling;
+    solver_options.use_nonmonotonic_steps = settings.nonmonotonic_steps;
     solver_options.max_num_iterations = options_.max_iterations;
     solver_options.num_threads = options_.threads;
     solver_options.function_tolerance = kFunctionTolerance;
     solver_options.gradient_tolerance = kGradientTolerance;
     solver_options.parameter_tolerance = kParameterTolerance;
     solver_options.logging_type = ceres::SILENT;
+    // Before SetTrustRegionStrategy, which sets its own radius for
+    // kGaussNewton.
+    solver_options.initial_trust_region_radius =
+        settings.initial_trust_region_radius;
     SetTrustRegionStrategy(options_.solver, &solver_options);
+    // CHOLMOD's supernodal kernels run on OpenBLAS's threads when it is
+    // loaded; --threads bounds them too (two OpenBLAS threads on a busy
+    // 2-core machine are several times slower than one).
+    SetBlasThreads(options_.threads);
     ProgressPrinter progress;
     if (options_.progress) solver_options.callbacks.push_back(&progress);
     ceres::Solver::Summary ceres_summary;
@@ -592,6 +606,7 @@ PoseGraphSummary PoseGraph::Optimize() {
     summary.final_cost = ceres_summary.final_cost;
     // Ceres's iteration list starts with iteration 0, the initial point.
     summary.iterations = static_cast<int>(ceres_summary.iterations.size()) - 1;
+    summary.linear_solves = ceres_summary.num_linear_solves;
     summary.termination = std::string(ceres::TerminationTypeToString(
                               ceres_summary.termination_type)) +
                           ": " + ceres_summary.message;
@@ -627,6 +642,21 @@ PoseGraphSummary PoseGraph::Optimize() {
   }
   graph_.has_vertex_lines = true;
   return summary;
+}
+
+ceres::CRSMatrix PoseGraph::Jacobian() const {
+  Impl& m = *impl_;
+  ceres::Problem::EvaluateOptions evaluate_options;
+  evaluate_options.num_threads = options_.threads;
+  for (size_t i = 0; i < graph_.vertices.size(); ++i) {
+    double* block = m.Block(static_cast<int>(i));
+    if (!m.constant[i] && m.problem->HasParameterBlock(block)) {
+      evaluate_options.parameter_blocks.push_back(block);
+    }
+  }
+  ceres::CRSMatrix jacobian;
+  m.problem->Evaluate(evaluate_options, nullptr, nullptr, nullptr, &jacobian);
+  return jacobian;
 }
 
 const char* InitializationName(Initialization initialization) {

@@ -10,6 +10,9 @@
 #ifndef LIESLAM_POSE_GRAPH_H_
 #define LIESLAM_POSE_GRAPH_H_
 
+#include <ceres/crs_matrix.h>
+#include <ceres/types.h>
+
 #include <memory>
 #include <string>
 #include <utility>
@@ -32,10 +35,29 @@ enum class Initialization { kFile, kSpanningTree, kChordal, kCompare };
 const char* InitializationName(Initialization initialization);
 enum class TrajectoryFormat { kTum, kKitti };
 
+// Trust-region and linear-solver settings of pose-graph solves. The defaults
+// are the measured choice (docs/BENCHMARKS.md "Solver choices": fewest
+// factorizations to the same optimum on every bundled file); `lieslam
+// bench-pgo --bench_mode=strategies` measures the alternatives.
+struct PoseGraphSolverSettings {
+  // Levenberg-Marquardt's damping is diag(J^T J) / radius: from chordal
+  // (or any start within the basin) a large initial radius takes
+  // Gauss-Newton steps at once, and a rejected step still shrinks it.
+  double initial_trust_region_radius = 1e8;
+  bool jacobi_scaling = true;
+  bool nonmonotonic_steps = false;
+  ceres::LinearSolverType linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;
+  ceres::PreconditionerType preconditioner = ceres::JACOBI;
+  // Let CHOLMOD order the scalar normal equations (with a postordering)
+  // instead of Ceres's block AMD ordering.
+  bool use_postordering = false;
+};
+
 struct PoseGraphOptions {
   Perturbation perturbation = Perturbation::kRight;
   ErrorSide error_side = ErrorSide::kRight;
   SolverKind solver = SolverKind::kLevenbergMarquardt;
+  PoseGraphSolverSettings settings;
   // 0: only evaluate the cost at the initial estimate.
   int max_iterations = 100;
   int threads = 1;
@@ -74,6 +96,9 @@ struct PoseGraphSummary {
   double initial_cost = 0;
   double final_cost = 0;
   int iterations = 0;
+  // Factorizations (Levenberg-Marquardt: one per iteration; dogleg reuses
+  // the last one after a rejected step).
+  int linear_solves = 0;
   std::string termination;
   double total_seconds = 0;
   // Residual and Jacobian evaluation, and linear solves.
@@ -100,6 +125,11 @@ class PoseGraph {
 
   PoseGraphSummary Optimize();
   const G2oGraph& graph() const { return graph_; }
+  // The Jacobian of the whitened residuals with respect to the tangent
+  // spaces of the variable vertices (columns in vertex order, constant
+  // vertices left out) at the current estimate (after Optimize(), the
+  // solution): the system whose factorization the benchmark times.
+  ceres::CRSMatrix Jacobian() const;
 
  private:
   struct Impl;

@@ -1,0 +1,42 @@
+// Stand-alone timing of one Gauss-Newton linear system, for the pose-graph
+// performance model (`lieslam bench-pgo`, docs/BENCHMARKS.md): given the
+// Jacobian J of a solve, CHOLMOD forms J^T J, analyzes it once with the
+// chosen ordering, and factorizes it `runs` times (the median is reported).
+// The factorization time times the solver's linear solves is the "floor" of
+// a direct-method solve.
+#ifndef LIESLAM_SRC_NORMAL_EQUATIONS_TIMING_H_
+#define LIESLAM_SRC_NORMAL_EQUATIONS_TIMING_H_
+
+#include <ceres/crs_matrix.h>
+
+#include <string>
+
+namespace lieslam {
+
+enum class FillOrdering { kAmd, kMetis, kNesdis };
+const char* FillOrderingName(FillOrdering ordering);
+
+struct NormalEquationsTiming {
+  double normal_equations_seconds = 0;  // J^T J (cholmod_aat), median
+  double analyze_seconds = 0;           // ordering + symbolic, once
+  double factorize_seconds = 0;         // numeric factorization, median
+  double nonzeros_in_factor = 0;
+  double flops = 0;
+  bool supernodal = false;
+};
+
+// Throws std::runtime_error if J^T J is not positive definite.
+NormalEquationsTiming TimeNormalEquations(const ceres::CRSMatrix& jacobian,
+                                          FillOrdering ordering,
+                                          bool allow_supernodal, int runs);
+
+// The shared library that provides dgemm_ to this process (which BLAS
+// CHOLMOD's supernodal kernels run on), or "unknown".
+std::string BlasLibrary();
+
+// Sets OpenBLAS's thread count when OpenBLAS is loaded; no-op otherwise.
+void SetBlasThreads(int threads);
+
+}  // namespace lieslam
+
+#endif  // LIESLAM_SRC_NORMAL_EQUATIONS_TIMING_H_
