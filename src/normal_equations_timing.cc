@@ -10,15 +10,6 @@
 #include "lieslam/statistics.h"
 
 namespace lieslam {
-namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                       start)
-      .count();
-}
-
-}  // namespace
 
 const char* FillOrderingName(FillOrdering ordering) {
   switch (ordering) {

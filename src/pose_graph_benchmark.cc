@@ -15,12 +15,6 @@
 namespace lieslam {
 namespace {
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                       start)
-      .count();
-}
-
 // Solves `graph` once with `options`, timing the construction (which
 // includes the initialization).
 struct TimedSolve {

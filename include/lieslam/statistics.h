@@ -2,6 +2,7 @@
 #ifndef LIESLAM_STATISTICS_H_
 #define LIESLAM_STATISTICS_H_
 
+#include <chrono>
 #include <vector>
 
 namespace lieslam {
@@ -9,6 +10,9 @@ namespace lieslam {
 // The median (mean of the two middle values for an even count); values must
 // not be empty.
 double Median(std::vector<double> values);
+
+// Wall time since `start`, in seconds.
+double SecondsSince(std::chrono::steady_clock::time_point start);
 
 }  // namespace lieslam
 
