@@ -33,8 +33,11 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 // Solver stopping tolerances, tighter than Ceres's defaults (1e-6, 1e-10,
 // 1e-8) so that runs that differ only in the perturbation or in analytic vs
 // autodiff Jacobians stop at the same minimum to well below 1e-6 relative
-// in cost.
-constexpr double kFunctionTolerance = 1e-12;
+// in cost. The relative cost change 1e-10 (not 1e-12) spares the last
+// factorization on sphere2500 and parking-garage, whose last steps change
+// the cost by 5e-12 and 4e-11 relative; the final costs rise by at most 5e-11
+// relative on the bundled files (docs/BENCHMARKS.md "Solver choices").
+constexpr double kFunctionTolerance = 1e-10;
 constexpr double kGradientTolerance = 1e-12;
 constexpr double kParameterTolerance = 1e-12;
 

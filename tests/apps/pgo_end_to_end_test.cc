@@ -188,10 +188,10 @@ TEST(PgoInit, ChordalAndCompareOutput) {
     lowest =
         std::min(lowest, std::strtod(compare.out.c_str() + cost + 11, nullptr));
   }
-  // MIT from its file vertices stalls at the iteration limit (cost 570);
-  // chordal reaches the optimum 20.60 (docs/BENCHMARKS.md).
-  EXPECT_NE(compare.out.find("compare: kept chordal (lowest final cost)"),
-            std::string::npos)
+  // MIT from its file vertices ends in a wrong basin (cost 385); chordal
+  // and the spanning tree reach the optimum 20.60 (docs/BENCHMARKS.md),
+  // equal to the stopping tolerance, so either may be kept.
+  EXPECT_EQ(compare.out.find("compare: kept file"), std::string::npos)
       << compare.out;
   EXPECT_LT(RelativeDifference(FinalCost(compare), lowest), 1e-12);
   EXPECT_LT(RelativeDifference(FinalCost(compare), FinalCost(chordal)), 1e-9);

@@ -47,9 +47,10 @@ double LieCostAt(const G2oGraph& graph) {
 
 struct Expectation {
   const char* name;
-  // The defaults' iterations measured on 2026-12-13 (docs/BENCHMARKS.md),
-  // plus one; from the file's vertices smallGrid3D takes 10, and with
-  // Ceres's default radius 1e4 intel takes 12.
+  // The defaults' iterations under --information=lie measured on
+  // 2026-12-13 (6 and 3, docs/BENCHMARKS.md "Solver choices"), plus one;
+  // the start from the file's vertices (smallGrid3D) and Ceres's default
+  // radius 1e4 (intel) take several more.
   int max_iterations;
 };
 
@@ -80,7 +81,7 @@ TEST_P(PgoDefaultsTest, ReachTheCeresExampleCostQuickly) {
 
 INSTANTIATE_TEST_SUITE_P(
     SmallFiles, PgoDefaultsTest,
-    ::testing::Values(Expectation{"smallGrid3D", 8}, Expectation{"intel", 6}),
+    ::testing::Values(Expectation{"smallGrid3D", 7}, Expectation{"intel", 4}),
     [](const ::testing::TestParamInfo<Expectation>& info) {
       return std::string(info.param.name);
     });

@@ -258,7 +258,8 @@ TEST(ChordalInitialization, NoisyGraphStartsInTheBasinOfTheOptimum) {
   PoseGraph truth(from_truth, options);
   const double chordal_cost = chordal.Optimize().final_cost;
   const double truth_cost = truth.Optimize().final_cost;
-  // Both stop at the solver's tolerances (1e-12 relative cost change).
+  // Both stop at the solver's tolerances (1e-10 relative cost change; the
+  // costs are then within about that of the minimum).
   EXPECT_NEAR(chordal_cost, truth_cost, 1e-9 * truth_cost);
 }
 
