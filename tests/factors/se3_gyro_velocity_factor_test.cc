@@ -263,6 +263,61 @@ TEST(SE3ProcessModel, StepErrorIsJrTimesIncrementNoise) {
   }
 }
 
+// At zero residual the unwhitened Jacobians are the thesis's discrete error
+// transitions: left-invariant, right perturbation (the thesis's
+// dT = T^{-1} That is X = Xbar Exp(-d)): de/dd_k = exp(dt A), A = -ad(u)
+// (eq. 4.3), de/dd_{k+1} = -I; right-invariant, left perturbation:
+// A = 0 (eq. 4.8), de/dd_k = I, de/dd_{k+1} = -I. exp(dt A) is summed as a
+// series (|dt ad(u)| < 1, 40 terms: below 1e-30); 1e-12 is rounding.
+TEST(SE3GyroVelocityFactorThesis, ZeroResidualJacobiansAreErrorTransitions) {
+  std::mt19937 rng(67);
+  const Eigen::Vector3d gyro = RandomVector<3>(rng, 0.5);
+  const Eigen::Vector3d velocity = RandomVector<3>(rng, 0.5);
+  const double dt = 0.5;
+  const Vector6d variances = Vector6d::Constant(0.02);
+  const SE3d pose_k = RandomElement<SE3d>(rng, AngleRegime::kRandom, 2.0);
+  const SE3d pose_next = PropagateGyroVelocity(pose_k, gyro, velocity, dt);
+  Eigen::VectorXd x_k = Ambient(pose_k);
+  Eigen::VectorXd x_next = Ambient(pose_next);
+  const double* parameters[] = {x_k.data(), x_next.data()};
+
+  const Matrix6d a_dt = -SE3d::ad(GyroVelocityIncrement(gyro, velocity, dt));
+  Matrix6d transition = Matrix6d::Identity();
+  Matrix6d term = Matrix6d::Identity();
+  for (int n = 1; n < 40; ++n) {
+    term = term * a_dt / n;
+    transition += term;
+  }
+
+  const auto unwhitened = [&](const ceres::CostFunction& factor,
+                              const Matrix6d& whitening, auto manifold_tag,
+                              Matrix6d* j_k, Matrix6d* j_next) {
+    using Manifold = decltype(manifold_tag);
+    RowMajorMatrix<double, 6, 7> a[2];
+    double* ptrs[] = {a[0].data(), a[1].data()};
+    Vector6d residual;
+    ASSERT_TRUE(factor.Evaluate(parameters, residual.data(), ptrs));
+    EXPECT_LT(residual.norm(), 1e-12);
+    *j_k = whitening.inverse() * a[0] * Manifold::PlusJacobianAt(pose_k);
+    *j_next = whitening.inverse() * a[1] * Manifold::PlusJacobianAt(pose_next);
+  };
+  Matrix6d j_k, j_next;
+  const SE3GyroVelocityFactor<InvariantError::kLeft, Perturbation::kRight>
+      left(gyro, velocity, dt, variances);
+  unwhitened(left, left.sqrt_information(), RightPerturbation<SE3d>(), &j_k,
+             &j_next);
+  EXPECT_LT((j_k - transition).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((j_next + Matrix6d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+
+  const SE3GyroVelocityFactor<InvariantError::kRight, Perturbation::kLeft>
+      right(gyro, velocity, dt, variances);
+  const Matrix6d right_whitening =
+      right.sqrt_information() * pose_next.Inverse().Adjoint();
+  unwhitened(right, right_whitening, LeftPerturbation<SE3d>(), &j_k, &j_next);
+  EXPECT_LT((j_k - Matrix6d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((j_next + Matrix6d::Identity()).cwiseAbs().maxCoeff(), 1e-12);
+}
+
 TEST(SE3GyroVelocityFactorInput, RejectsBadStepAndVariances) {
   using Factor = SE3GyroVelocityFactor<InvariantError::kLeft,
                                        Perturbation::kRight>;

@@ -11,6 +11,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "lieslam/lie/rotation_math.h"
 #include "testing/gradient_check.h"
 #include "testing/jacobian_check.h"
 #include "testing/point_factor_checks.h"
@@ -122,6 +123,43 @@ TEST(StereoCameraFactorWhitening, PixelVariances) {
     const double expected =
         ((o.pixels - g).array().square() / o.variances.array()).sum();
     EXPECT_NEAR(residual.squaredNorm(), expected, 1e-12 * expected);
+  }
+}
+
+// The thesis's measurement Jacobian (4.16), dg/dd for T = Exp(-d) Tbar,
+//   H = G [-C_bc^T Cbar^T p^, C_bc^T Cbar^T],
+// is exactly -dg/dd of the +d left perturbation, so the factor's left tangent
+// Jacobian of r = S (y - g) is S H; 1e-12 relative is rounding.
+TEST(StereoCameraFactorThesis, Eq416IsTheLeftPoseJacobian) {
+  std::mt19937 rng(86);
+  const LeftPerturbation<SE3d> manifold;
+  for (int trial = 0; trial < 5; ++trial) {
+    Observation o = RandomObservation(rng, AngleRegime::kRandom);
+    const StereoCameraFactor<Perturbation::kLeft> factor(o.camera, o.pixels,
+                                                         o.variances);
+    Eigen::VectorXd x = Ambient(o.pose);
+    const double* parameters[] = {x.data(), o.landmark.data()};
+    Vector4d residual;
+    RowMajorMatrix<double, 4, 7> j_pose;
+    double* jacobians[] = {j_pose.data(), nullptr};
+    ASSERT_TRUE(factor.Evaluate(parameters, residual.data(), jacobians));
+    const Eigen::Matrix<double, 4, 6> tangent =
+        j_pose * manifold.PlusJacobianAt(o.pose);
+
+    const Eigen::Matrix3d c_bc_t =
+        o.camera.camera_in_vehicle.rotation().transpose();
+    const Eigen::Matrix3d c_ab_t = o.pose.rotation().transpose();
+    const Eigen::Vector3d r_c =
+        c_bc_t * (c_ab_t * (o.landmark - o.pose.vector(0)) -
+                  o.camera.camera_in_vehicle.vector(0));
+    Eigen::Matrix<double, 3, 6> d_rc;
+    d_rc << -c_bc_t * c_ab_t * rotation::Skew<double>(o.landmark),
+        c_bc_t * c_ab_t;
+    const Eigen::Matrix<double, 4, 6> thesis =
+        o.variances.cwiseSqrt().cwiseInverse().asDiagonal() *
+        o.camera.ProjectJacobian(r_c) * d_rc;
+    EXPECT_LT((tangent - thesis).cwiseAbs().maxCoeff(),
+              1e-12 * thesis.cwiseAbs().maxCoeff());
   }
 }
 

@@ -1,28 +1,14 @@
 // Exp, Log, Ad, Jl, Jr and the manifold Jacobians allocate nothing on the
 // heap (fixed-size Eigen types only): this binary counts calls to the global
-// operator new while they run.
+// operator new while they run (testing/allocation_counter.h).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <random>
 
 #include "lieslam/lie/manifold.h"
+#include "testing/allocation_counter.h"
 #include "testing/groups.h"
 #include "testing/random_states.h"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  ++g_allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace lieslam {
 namespace {
@@ -42,7 +28,7 @@ TYPED_TEST(NoAllocationTest, GroupOperationsDoNotAllocate) {
   const RightPerturbation<G> right;
   const LeftPerturbation<G> left;
 
-  const long before = g_allocations.load();
+  const long before = testing::AllocationCount();
   const G x = G::Exp(xi);
   typename G::Tangent sum = x.Log();
   typename G::Jacobian product = x.Adjoint() * G::Jl(xi) * G::Jr(xi) *
@@ -55,7 +41,7 @@ TYPED_TEST(NoAllocationTest, GroupOperationsDoNotAllocate) {
   right.Minus(ambient, ambient, tangent_jacobian);
   RightPerturbation<G>::template TangentToAmbient<G::kDof>(x, product,
                                                            ambient_jacobian);
-  const long after = g_allocations.load();
+  const long after = testing::AllocationCount();
 
   EXPECT_EQ(after - before, 0);
   // Keep the results observable so that nothing is optimized away.

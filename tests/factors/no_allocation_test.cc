@@ -1,0 +1,101 @@
+// Evaluate() of the SE(3) gyro-velocity and stereo factors, and the stereo
+// camera model with the pseudo-measurement, allocate nothing on the heap:
+// this binary counts calls to the global operator new while they run
+// (testing/allocation_counter.h).
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "factors/se3_gyro_velocity_factor.h"
+#include "factors/stereo_camera_factor.h"
+#include "lieslam/stereo_camera.h"
+#include "testing/allocation_counter.h"
+#include "testing/point_factor_checks.h"
+#include "testing/random_states.h"
+#include "testing/stereo_scene.h"
+
+namespace lieslam {
+namespace {
+
+using testing::AllocationCount;
+using testing::AngleRegime;
+using testing::RandomElement;
+
+template <InvariantError kE, Perturbation kP>
+long ProcessEvaluateAllocations(std::mt19937& rng) {
+  const SE3GyroVelocityFactor<kE, kP> factor(
+      Eigen::Vector3d(0.1, -0.2, 0.3), Eigen::Vector3d(1.0, 0.1, 0.0), 0.1,
+      Vector6d::Constant(0.01));
+  double x_k[7], x_next[7], residual[6], j_k[42], j_next[42];
+  RandomElement<SE3d>(rng, AngleRegime::kRandom).ToArray(x_k);
+  RandomElement<SE3d>(rng, AngleRegime::kRandom).ToArray(x_next);
+  const double* parameters[] = {x_k, x_next};
+  double* jacobians[] = {j_k, j_next};
+  const long before = AllocationCount();
+  EXPECT_TRUE(factor.Evaluate(parameters, residual, jacobians));
+  EXPECT_TRUE(factor.Evaluate(parameters, residual, nullptr));
+  return AllocationCount() - before;
+}
+
+TEST(FactorNoAllocation, GyroVelocityEvaluate) {
+  std::mt19937 rng(101);
+  EXPECT_EQ((ProcessEvaluateAllocations<InvariantError::kLeft,
+                                        Perturbation::kLeft>(rng)),
+            0);
+  EXPECT_EQ((ProcessEvaluateAllocations<InvariantError::kLeft,
+                                        Perturbation::kRight>(rng)),
+            0);
+  EXPECT_EQ((ProcessEvaluateAllocations<InvariantError::kRight,
+                                        Perturbation::kLeft>(rng)),
+            0);
+  EXPECT_EQ((ProcessEvaluateAllocations<InvariantError::kRight,
+                                        Perturbation::kRight>(rng)),
+            0);
+}
+
+template <Perturbation kP>
+long StereoEvaluateAllocations(std::mt19937& rng) {
+  const StereoCamera camera = testing::RandomStereoCamera(rng);
+  const SE3d pose = RandomElement<SE3d>(rng, AngleRegime::kRandom);
+  Eigen::Vector3d landmark = (pose * camera.camera_in_vehicle)
+                                 .Act(testing::RandomPointInFront(rng));
+  const StereoCameraFactor<kP> factor(camera, Vector4d(300, 200, 280, 201),
+                                      Vector4d::Constant(36.0));
+  double x[7], residual[4], j_pose[28], j_landmark[12];
+  pose.ToArray(x);
+  const double* parameters[] = {x, landmark.data()};
+  double* jacobians[] = {j_pose, j_landmark};
+  const long before = AllocationCount();
+  EXPECT_TRUE(factor.Evaluate(parameters, residual, jacobians));
+  EXPECT_TRUE(factor.Evaluate(parameters, residual, nullptr));
+  return AllocationCount() - before;
+}
+
+TEST(FactorNoAllocation, StereoEvaluate) {
+  std::mt19937 rng(102);
+  EXPECT_EQ(StereoEvaluateAllocations<Perturbation::kLeft>(rng), 0);
+  EXPECT_EQ(StereoEvaluateAllocations<Perturbation::kRight>(rng), 0);
+}
+
+TEST(FactorNoAllocation, StereoCameraModel) {
+  std::mt19937 rng(103);
+  const StereoCamera camera = testing::RandomStereoCamera(rng);
+  const Eigen::Vector3d point = testing::RandomPointInFront(rng);
+  const long before = AllocationCount();
+  const Vector4d pixels = camera.Project(point);
+  const Eigen::Matrix<double, 4, 3> j_project = camera.ProjectJacobian(point);
+  Eigen::Vector3d triangulated;
+  Eigen::Matrix<double, 3, 4> j_triangulate;
+  const bool ok = camera.Triangulate(pixels, &triangulated, &j_triangulate);
+  RelativeLandmarkMeasurement m;
+  const bool ok_relative = RelativeLandmarkFromStereo(
+      camera, pixels, Vector4d::Constant(36.0), &m);
+  const long after = AllocationCount();
+  EXPECT_EQ(after - before, 0);
+  EXPECT_TRUE(ok && ok_relative);
+  EXPECT_TRUE(std::isfinite(j_project.sum() + j_triangulate.sum() +
+                            m.sqrt_information.sum()));
+}
+
+}  // namespace
+}  // namespace lieslam
