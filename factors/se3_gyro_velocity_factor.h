@@ -46,10 +46,6 @@ namespace lieslam {
 // Which invariant error of the thesis the process residual uses.
 enum class InvariantError { kLeft, kRight };
 
-inline const char* InvariantErrorName(InvariantError error) {
-  return error == InvariantError::kLeft ? "left" : "right";
-}
-
 template <InvariantError kError, Perturbation kSide>
 class SE3GyroVelocityFactor final
     : public ceres::SizedCostFunction<6, SE3d::kNumParameters,
