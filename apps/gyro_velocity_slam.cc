@@ -222,7 +222,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
                   : "",
               FLAGS_landmarks.c_str(), FLAGS_measurement.c_str(),
               PerturbationName(options.perturbation),
-              InvariantErrorName(options.error), FLAGS_robust.c_str(),
+              FLAGS_error.c_str(), FLAGS_robust.c_str(),
               from_truth ? "truth" : "dead_reckoning");
   const SlamReport report = gyro_velocity::Solve(problem, options);
   std::printf("cost %.12g -> %.12g after %d iterations (%s), %.3f s\n",
@@ -302,7 +302,7 @@ int RunGyroVelocityBench(const Dataset& data) {
               "iterations, cost %.12g (%s)\n",
               FLAGS_landmarks.c_str(), FLAGS_measurement.c_str(),
               PerturbationName(options.perturbation),
-              InvariantErrorName(options.error), FLAGS_solver.c_str(),
+              FLAGS_error.c_str(), FLAGS_solver.c_str(),
               last.estimate.poses.size(), last.iterations, last.final_cost,
               last.termination.c_str());
   std::printf("median of %d: total %.4f s (start + build + solve; min %.4f s, "
