@@ -18,16 +18,14 @@ DEFINE_string(bench_datasets,
               "sphere2500,parking-garage,smallGrid3D,intel,MIT,manhattan",
               "comma-separated dataset names (NAME.g2o in --bench_dir)");
 DEFINE_int32(bench_runs, 5, "runs per configuration (the median is reported)");
-// Defined by lieslam pgo (apps/pgo_command.cc); the benchmark honours it.
-DECLARE_string(init);
 
 namespace lieslam::app {
 namespace {
 
 int RunBenchPgoCommand(int argc, char** /*argv*/) {
   if (argc != 1 || FLAGS_bench_runs < 1 || FLAGS_max_iterations < 1 ||
-      (FLAGS_init != "file" && FLAGS_init != "spanning_tree" &&
-       FLAGS_init != "chordal")) {
+      (!FLAGS_init.empty() && FLAGS_init != "file" &&
+       FLAGS_init != "spanning_tree" && FLAGS_init != "chordal")) {
     std::fprintf(stderr,
                  "usage: lieslam bench-pgo [--bench_dir=DIR] "
                  "[--bench_datasets=A,B] [--bench_runs=N>=1] "

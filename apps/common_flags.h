@@ -15,5 +15,6 @@ DECLARE_string(robust);
 DECLARE_double(robust_width);
 DECLARE_uint64(seed);
 DECLARE_string(data);
+DECLARE_string(init);
 
 #endif  // LIESLAM_APPS_COMMON_FLAGS_H_

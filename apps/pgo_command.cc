@@ -16,13 +16,6 @@
 DEFINE_string(trajectory, "", "also write the optimized poses to this file");
 DEFINE_string(trajectory_format, "tum",
               "tum (id x y z qx qy qz qw) | kitti (3x4 [C t] row-major)");
-DEFINE_string(init, "file",
-              "initial guess: file (the file's vertices; chordal if it has "
-              "none) | spanning_tree (chain the measurements outward from the "
-              "gauge) | chordal (rotations by chordal relaxation, then "
-              "translations, both linear least squares) | compare (solve from "
-              "each of file, spanning_tree and chordal, print each final "
-              "cost, keep the lowest)");
 DEFINE_string(information, "g2o",
               "g2o (match g2o's cost to second order) | lie (the file's "
               "matrix on lieslam's error, blocks reordered)");
@@ -78,7 +71,7 @@ bool ParseOptions(PoseGraphOptions* options, TrajectoryFormat* format) {
     options->initialization = Initialization::kChordal;
   } else if (FLAGS_init == "compare") {
     options->initialization = Initialization::kCompare;
-  } else if (FLAGS_init != "file") {
+  } else if (FLAGS_init != "file" && !FLAGS_init.empty()) {
     return bad("init", FLAGS_init, "file | spanning_tree | chordal | compare");
   }
   if (FLAGS_information == "lie") {

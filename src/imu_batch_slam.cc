@@ -171,6 +171,11 @@ Perturbation ApproachPerturbation(int approach) {
                                         : Perturbation::kRight;
 }
 
+Eigen::Vector3d LandmarkFromMeasurement(const ExtendedPoseBiasd& x,
+                                        const LandmarkMeasurement& m) {
+  return x.vector(epb::kPosition) + x.rotation() * m.position;
+}
+
 Estimate DeadReckon(const ImuDataset& data, const ExtendedPoseBiasd& x0) {
   Estimate estimate;
   estimate.states.reserve(data.num_states());
@@ -184,9 +189,8 @@ Estimate DeadReckon(const ImuDataset& data, const ExtendedPoseBiasd& x0) {
   for (const LandmarkMeasurement& m : data.measurements) {
     if (seen[m.landmark]) continue;
     seen[m.landmark] = true;
-    const ExtendedPoseBiasd& x = estimate.states[m.state];
     estimate.landmarks[m.landmark] =
-        x.vector(epb::kPosition) + x.rotation() * m.position;
+        LandmarkFromMeasurement(estimate.states[m.state], m);
   }
   return estimate;
 }

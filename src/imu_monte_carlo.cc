@@ -572,11 +572,16 @@ std::vector<PlannedTrial> PlanTrials(const MonteCarloConfig& config) {
   return plan;
 }
 
-TrialResult RunTrial(const MonteCarloConfig& config, const PlannedTrial& trial) {
+SimulationOptions TrialScenario(const MonteCarloConfig& config,
+                                const PlannedTrial& trial) {
   SimulationOptions scenario = config.scenario;
   scenario.noise = NoiseAtLevel(scenario.noise, trial.key.sweep, trial.level);
   scenario.seed = TrialSeed(config.seed, trial.key);
-  const ImuDataset data = Simulate(scenario);
+  return scenario;
+}
+
+TrialResult RunTrial(const MonteCarloConfig& config, const PlannedTrial& trial) {
+  const ImuDataset data = Simulate(TrialScenario(config, trial));
   SolveOptions options;
   options.solver = config.solver;
   options.max_iterations = config.max_iterations;

@@ -41,6 +41,10 @@ struct Estimate {
   std::vector<Eigen::Vector3d> landmarks;
 };
 
+// r + C y: where measurement m puts its landmark seen from state x.
+Eigen::Vector3d LandmarkFromMeasurement(const ExtendedPoseBiasd& x,
+                                        const LandmarkMeasurement& m);
+
 // Dead reckoning X_k = M(X_{k-1}) from x0, and every landmark at
 // r_k + C_k y of its first observation through the dead-reckoned pose
 // (landmarks never observed stay at the origin).

@@ -90,6 +90,11 @@ struct PlannedTrial {
 // Every trial of the configuration, in key order (sweep, level, trial).
 std::vector<PlannedTrial> PlanTrials(const MonteCarloConfig& config);
 
+// The scenario of one trial: config.scenario with the swept noise at the
+// trial's level and the seed TrialSeed(config.seed, trial.key).
+SimulationOptions TrialScenario(const MonteCarloConfig& config,
+                                const PlannedTrial& trial);
+
 struct IterationResult {
   double cost = 0.0;
   Rmse rmse;

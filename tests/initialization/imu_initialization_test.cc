@@ -1,0 +1,191 @@
+// Initialization of the IMU batch SLAM: incremental initialization on
+// noise-free data lands on the truth, --init=compare keeps the lowest final
+// cost and reports the truth-started cost, runs are deterministic, and the
+// slam command's --init and --window_length flags.
+#include "lieslam/imu/initialization.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "lieslam/imu/simulator.h"
+#include "testing/command_line.h"
+
+namespace lieslam::imu {
+namespace {
+
+Estimate Truth(const ImuDataset& data) {
+  return {data.true_states, data.true_landmarks};
+}
+
+SimulationOptions ShortScenario() {
+  SimulationOptions scenario;
+  scenario.duration = 3.0;
+  return scenario;
+}
+
+// A start that dead reckoning gets wrong under Levenberg-Marquardt: 10 s
+// with the gyro noise at the top of the Table 5.3 sweep (seed 3 of seeds
+// 1-6, all alike).
+SimulationOptions LargeGyroNoiseScenario() {
+  SimulationOptions scenario;
+  scenario.noise.gyro = 1.0;
+  scenario.seed = 3;
+  return scenario;
+}
+
+InitializationOptions Options(int approach, const std::string& window) {
+  InitializationOptions options;
+  options.approach = approach;
+  // The slam command's default solver. From a far start Gauss-Newton (no
+  // trust region) converges where Levenberg-Marquardt does not within 100
+  // iterations (docs/BENCHMARKS.md, "Initialization: IMU batch SLAM").
+  options.solve.solver = SolverKind::kLevenbergMarquardt;
+  options.solve.record_iterations = false;
+  options.window = ParseWindowLength(window);
+  return options;
+}
+
+TEST(IncrementalInitialization, NoiseFreeDataLandsExactlyOnTheTruth) {
+  SimulationOptions scenario = ShortScenario();
+  scenario.noise_scale = 0.0;
+  const ImuDataset data = Simulate(scenario);
+  for (int approach : {1, 3}) {
+    int windows = 0;
+    const Estimate initial =
+        InitializeIncrementallyImu(data, Options(approach, "0.5s"), &windows);
+    EXPECT_EQ(windows, 7);  // 301 states: six of 50, then the last one
+    // Noise-free data: dead reckoning from the exact prior is the truth up
+    // to the rounding of 300 propagations, and each window solve keeps it.
+    EXPECT_LT(EstimateDistance(initial, Truth(data)), 1e-9) << approach;
+    const StrategyRun run =
+        RunStrategy(InitStrategy::kIncremental, data, Options(approach, "0.5s"));
+    EXPECT_LT(EstimateDistance(run.report.estimate, Truth(data)), 1e-9);
+    EXPECT_LT(run.report.final_cost, 1e-16);
+  }
+}
+
+TEST(IncrementalInitialization, WindowsOfStatesAndOfSecondsAgree) {
+  // 100 Hz: 50 states and 0.5 s give the same windows, so the same estimate.
+  const ImuDataset data = Simulate(ShortScenario());
+  int by_states = 0, by_seconds = 0;
+  const Estimate a =
+      InitializeIncrementallyImu(data, Options(1, "50"), &by_states);
+  const Estimate b =
+      InitializeIncrementallyImu(data, Options(1, "0.5s"), &by_seconds);
+  EXPECT_EQ(by_states, by_seconds);
+  EXPECT_EQ(EstimateDistance(a, b), 0.0);
+}
+
+TEST(IncrementalInitialization, ReachesTheTruthStartedOptimumWhereDeadReckoningFails) {
+  const ImuDataset data = Simulate(LargeGyroNoiseScenario());
+  const Comparison c = CompareInitializations(data, Options(1, "1s"));
+  ASSERT_TRUE(c.truth.has_value());
+  const double truth_cost = c.truth->report.final_cost;
+  ASSERT_EQ(c.runs[0].strategy, InitStrategy::kDeadReckoning);
+  ASSERT_EQ(c.runs[1].strategy, InitStrategy::kIncremental);
+  EXPECT_FALSE(ReachesOptimum(c.runs[0].report.final_cost, truth_cost));
+  EXPECT_TRUE(ReachesOptimum(c.runs[1].report.final_cost, truth_cost));
+  EXPECT_EQ(c.kept, 1);
+}
+
+TEST(CompareInitializations, KeepsTheLowestFinalCost) {
+  // Both starts reach the same optimum here, to rounding: whichever is kept
+  // is the lower (the large-noise case above, where they differ, keeps the
+  // incremental start).
+  const ImuDataset data = Simulate(ShortScenario());
+  const Comparison c = CompareInitializations(data, Options(3, "1s"));
+  ASSERT_EQ(c.runs.size(), 2u);
+  for (const StrategyRun& run : c.runs) {
+    EXPECT_LE(c.runs[c.kept].report.final_cost, run.report.final_cost);
+  }
+}
+
+TEST(CompareInitializations, WithoutTruthHasNoTruthRun) {
+  ImuDataset data = Simulate(ShortScenario());
+  data.true_states.clear();
+  data.true_landmarks.clear();
+  const Comparison c = CompareInitializations(data, Options(1, "1s"));
+  EXPECT_FALSE(c.truth.has_value());
+  EXPECT_THROW(RunStrategy(InitStrategy::kTruth, data, Options(1, "1s")),
+               std::invalid_argument);
+}
+
+TEST(CompareInitializations, IsDeterministic) {
+  SimulationOptions scenario = ShortScenario();
+  scenario.noise.gyro = 1.0;
+  const ImuDataset data = Simulate(scenario);
+  const Comparison a = CompareInitializations(data, Options(1, "1s"));
+  const Comparison b = CompareInitializations(data, Options(1, "1s"));
+  EXPECT_EQ(a.kept, b.kept);
+  for (size_t i = 0; i < a.runs.size(); ++i) {
+    EXPECT_EQ(a.runs[i].report.final_cost, b.runs[i].report.final_cost);
+    EXPECT_EQ(a.runs[i].report.iterations, b.runs[i].report.iterations);
+    EXPECT_EQ(EstimateDistance(a.runs[i].report.estimate,
+                               b.runs[i].report.estimate),
+              0.0);
+  }
+  EXPECT_EQ(a.truth->report.final_cost, b.truth->report.final_cost);
+}
+
+TEST(RelativeCostDifference, IsSignedAndRelativeToTheTruthCost) {
+  EXPECT_DOUBLE_EQ(RelativeCostDifference(101.0, 100.0), 0.01);
+  EXPECT_DOUBLE_EQ(RelativeCostDifference(99.0, 100.0), -0.01);
+  EXPECT_TRUE(ReachesOptimum(100.0 + 1e-5, 100.0));
+  EXPECT_FALSE(ReachesOptimum(100.0 + 1e-3, 100.0));
+  EXPECT_TRUE(ReachesOptimum(90.0, 100.0));
+  EXPECT_FALSE(ReachesOptimum(std::nan(""), 100.0));
+}
+
+TEST(ParseInitStrategy, ReadsTheThreeStartsAndRejectsOthers) {
+  EXPECT_EQ(ParseInitStrategy("dead_reckoning"), InitStrategy::kDeadReckoning);
+  EXPECT_EQ(ParseInitStrategy("incremental"), InitStrategy::kIncremental);
+  EXPECT_EQ(ParseInitStrategy("truth"), InitStrategy::kTruth);
+  EXPECT_THROW(ParseInitStrategy("chordal"), std::invalid_argument);
+}
+
+using testing::MakeTestDirectory;
+using testing::RunLieslam;
+
+TEST(SlamCommand, CompareReportsEveryStartAndTheTruthCost) {
+  const std::string dir = MakeTestDirectory();
+  const testing::CommandResult r =
+      RunLieslam("slam --duration=2 --init=compare", dir);
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  for (const char* text :
+       {"init dead_reckoning ", "init incremental ", "init truth ",
+        "dead_reckoning vs truth start: relative cost difference",
+        "incremental vs truth start: relative cost difference",
+        " (lowest final cost)", "final cost "}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text << "\n" << r.out;
+  }
+}
+
+TEST(SlamCommand, IncrementalAndTruthStartsRun) {
+  const std::string dir = MakeTestDirectory();
+  for (const char* init : {"incremental --window_length=50", "truth"}) {
+    const testing::CommandResult r =
+        RunLieslam(std::string("slam --duration=2 --init=") + init, dir);
+    EXPECT_EQ(r.exit_status, 0) << init << r.err;
+    EXPECT_NE(r.out.find("RMSE: attitude"), std::string::npos) << init;
+  }
+}
+
+TEST(SlamCommand, RejectsBadInitAndWindowLength) {
+  const std::string dir = MakeTestDirectory();
+  const testing::CommandResult bad_init =
+      RunLieslam("slam --duration=1 --init=chordal", dir);
+  EXPECT_NE(bad_init.exit_status, 0);
+  EXPECT_NE(bad_init.err.find("--init must be"), std::string::npos)
+      << bad_init.err;
+  const testing::CommandResult bad_window =
+      RunLieslam("slam --duration=1 --init=incremental --window_length=0s", dir);
+  EXPECT_NE(bad_window.exit_status, 0);
+  EXPECT_NE(bad_window.err.find("--window_length must be"), std::string::npos)
+      << bad_window.err;
+}
+
+}  // namespace
+}  // namespace lieslam::imu
