@@ -1,8 +1,10 @@
-// lieslam slam: one approach of the thesis on a simulated scenario or a log;
-// prints the cost and RMSE of every iteration and the final evaluation. The
-// initial estimate comes from --init; --init=compare solves from every
-// truth-free start, keeps the lowest final cost and, when the data has
-// ground truth, reports the cost reached from the truth.
+// lieslam slam: one approach of the thesis on a simulated scenario or an IMU
+// log, printing the cost and RMSE of every iteration and the final
+// evaluation; or, for a gyro-velocity log, the SE(3) stereo problem
+// (apps/gyro_velocity_slam.h). The initial estimate comes from --init;
+// --init=compare solves from every truth-free start, keeps the lowest final
+// cost and, when the data has ground truth, reports the cost reached from the
+// truth.
 #include <gflags/gflags.h>
 
 #include <cstdio>
@@ -12,7 +14,9 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/gyro_velocity_slam.h"
 #include "apps/imu_scenario.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/initialization.h"
 
@@ -66,6 +70,10 @@ void PrintStrategyLine(const imu::StrategyRun& run) {
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
+    if (IsGyroVelocityLog()) {
+      return RunGyroVelocitySlam(
+          gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
+    }
     RejectUnusedCommonFlags();
     const std::string init = FLAGS_init.empty() ? "dead_reckoning" : FLAGS_init;
     const bool compare = init == "compare";
@@ -123,5 +131,6 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
 
 LIESLAM_REGISTER_COMMAND(kSlam, "slam",
                          "batch IMU + landmark SLAM, one approach (--approach, "
-                         "--jacobians, --init, --data or the simulate flags)",
+                         "--jacobians, --init, --data or the simulate flags); "
+                         "SE(3) stereo SLAM on a gyro_velocity --data log",
                          lieslam::app::RunSlamCommand);
