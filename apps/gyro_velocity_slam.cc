@@ -11,11 +11,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "apps/common_flags.h"
+#include "lieslam/gyro_velocity/incremental_initialization.h"
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/log.h"
 #include "lieslam/io/tum.h"
@@ -36,8 +38,8 @@ DEFINE_string(truth_output, "",
 DEFINE_string(sigma_output, "",
               "gyro_velocity logs: write CSV t and the 6 marginal sigmas of "
               "every pose (tangent of --perturbation)");
-// Defined in apps/pgo_command.cc; shared with pgo.
-DECLARE_string(init);
+// Defined in apps/slam_command.cc.
+DECLARE_string(window_length);
 DECLARE_string(error);
 DECLARE_int32(repeats);
 
@@ -76,13 +78,18 @@ gyro_velocity::Window ParseWindow(const std::string& text) {
   return window;
 }
 
-// True when --init asks for the truth start; the default (pgo's "file",
-// never given) and dead_reckoning mean dead reckoning.
-bool InitFromTruth() {
-  const bool given = !gflags::GetCommandLineFlagInfoOrDie("init").is_default;
-  if (!given || FLAGS_init == "dead_reckoning") return false;
-  if (FLAGS_init == "truth") return true;
-  BadFlag("init", FLAGS_init, "dead_reckoning | truth (gyro_velocity logs)");
+enum class Init { kDeadReckoning, kIncremental, kTruth, kCompare };
+
+// --init; empty (not given) means dead reckoning.
+Init ParseInit() {
+  if (FLAGS_init.empty() || FLAGS_init == "dead_reckoning") {
+    return Init::kDeadReckoning;
+  }
+  if (FLAGS_init == "incremental") return Init::kIncremental;
+  if (FLAGS_init == "truth") return Init::kTruth;
+  if (FLAGS_init == "compare") return Init::kCompare;
+  BadFlag("init", FLAGS_init,
+          "dead_reckoning | incremental | truth | compare (gyro_velocity logs)");
 }
 
 void PrintAccuracy(const char* label, const Accuracy& a) {
@@ -197,7 +204,9 @@ SlamOptions GyroVelocityOptionsFromFlags() {
 
 int RunGyroVelocitySlam(const Dataset& data) {
   const SlamOptions options = GyroVelocityOptionsFromFlags();
-  const bool from_truth = InitFromTruth();
+  const Init init = ParseInit();
+  const WindowLength window_length = ParseWindowLength(FLAGS_window_length);
+  const bool from_truth = init == Init::kTruth;
   if (from_truth && !data.has_truth()) {
     throw std::invalid_argument("--init=truth, but the log has no true_pose");
   }
@@ -205,10 +214,56 @@ int RunGyroVelocitySlam(const Dataset& data) {
     throw std::invalid_argument("--truth_output, but the log has no true_pose");
   }
   const Trajectory dead_reckoning = gyro_velocity::DeadReckon(data, options);
-  const Trajectory start =
-      from_truth ? gyro_velocity::TruthStart(data, options)
-                 : StartInFrontOfCameras(data, options, dead_reckoning);
-  SlamProblem problem(data, options, start);
+  // The starts to solve from; with --init=compare every truth-free one, and
+  // the lowest final cost is kept (ties keep the first).
+  std::vector<std::pair<std::string, Trajectory>> starts;
+  if (from_truth) {
+    starts.emplace_back("truth", gyro_velocity::TruthStart(data, options));
+  }
+  if (init == Init::kDeadReckoning || init == Init::kCompare) {
+    starts.emplace_back("dead_reckoning",
+                        StartInFrontOfCameras(data, options, dead_reckoning));
+  }
+  if (init == Init::kIncremental || init == Init::kCompare) {
+    int windows = 0;
+    const auto init_start = std::chrono::steady_clock::now();
+    const Trajectory incremental = gyro_velocity::InitializeIncrementally(
+        data, options, window_length, &windows);
+    std::printf("incremental initialization: %d windows of %s, %.3f s\n",
+                windows, WindowLengthText(window_length).c_str(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                              init_start)
+                    .count());
+    starts.emplace_back("incremental",
+                        StartInFrontOfCameras(data, options, incremental));
+  }
+  std::unique_ptr<SlamProblem> kept;
+  SlamReport report;
+  std::string kept_name;
+  for (const auto& [name, start] : starts) {
+    auto problem = std::make_unique<SlamProblem>(data, options, start);
+    const SlamReport solved = gyro_velocity::Solve(*problem, options);
+    if (starts.size() > 1) {
+      std::printf("init %-14s final cost %.12g, %d iterations (%s), %.3f s\n",
+                  name.c_str(), solved.final_cost, solved.iterations,
+                  solved.termination.c_str(), solved.wall_time);
+      if (data.has_truth()) {
+        PrintAccuracy(("  " + name + ":").c_str(),
+                      gyro_velocity::EvaluateAgainstTruth(
+                          data, options, solved.estimate.poses, {}));
+      }
+    }
+    if (!kept || (std::isfinite(solved.final_cost) &&
+                  !(solved.final_cost >= report.final_cost))) {
+      kept = std::move(problem);
+      report = solved;
+      kept_name = name;
+    }
+  }
+  if (starts.size() > 1) {
+    std::printf("kept %s (lowest final cost)\n", kept_name.c_str());
+  }
+  SlamProblem& problem = *kept;
   const gyro_velocity::Window window = problem.window();
   std::printf("gyro_velocity: poses %d:%d (%d), %d stereo measurements%s, "
               "landmarks %s, measurement %s, perturbation %s, error %s, "
@@ -223,8 +278,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
               FLAGS_landmarks.c_str(), FLAGS_measurement.c_str(),
               PerturbationName(options.perturbation),
               InvariantErrorName(options.error), FLAGS_robust.c_str(),
-              from_truth ? "truth" : "dead_reckoning");
-  const SlamReport report = gyro_velocity::Solve(problem, options);
+              kept_name.c_str());
   std::printf("cost %.12g -> %.12g after %d iterations (%s), %.3f s\n",
               report.initial_cost, report.final_cost, report.iterations,
               report.termination.c_str(), report.wall_time);
@@ -258,9 +312,12 @@ int RunGyroVelocitySlam(const Dataset& data) {
       SlamProblem truth_problem(data, options,
                                 gyro_velocity::TruthStart(data, options));
       const SlamReport truth = gyro_velocity::Solve(truth_problem, options);
-      std::printf("final cost from dead reckoning %.12g, from the truth %.12g "
+      PrintAccuracy("from the truth:", gyro_velocity::EvaluateAgainstTruth(
+                                           data, options, truth.estimate.poses, {}));
+      std::printf("final cost from %s %.12g, from the truth %.12g "
                   "(%s), relative difference %.3e\n",
-                  report.final_cost, truth.final_cost, truth.termination.c_str(),
+                  kept_name.c_str(), report.final_cost, truth.final_cost,
+                  truth.termination.c_str(),
                   std::abs(report.final_cost - truth.final_cost) /
                       std::abs(truth.final_cost));
     }

@@ -19,6 +19,13 @@
 
 namespace lieslam {
 
+// Iteration cap of each window solve: a window only has to land in the
+// right basin, the whole-problem solve converges. On the top gyro-noise IMU
+// scenario the solver's tight tolerances take 11-13 iterations per window;
+// 4 gave the same final costs and iterations (seeds 2-4), 2 left one whole
+// solve at 100 iterations without convergence.
+constexpr int kWindowMaxIterations = 5;
+
 // A window length: a number of states, or seconds of the problem's clock.
 struct WindowLength {
   enum class Unit { kStates, kSeconds };

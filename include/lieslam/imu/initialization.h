@@ -37,12 +37,8 @@ struct InitializationOptions {
   // same solver, iterations and threads without per-iteration records.
   SolveOptions solve;
   WindowLength window = ParseWindowLength(kDefaultWindowLength);
-  // Iteration cap of each window solve: a window only has to land in the
-  // right basin, the whole-problem solve converges. The solver's tight
-  // tolerances take 11-13 iterations per window on the top gyro-noise
-  // scenario; 4 gave the same final costs and iteration counts on seeds
-  // 2-4, 2 left one whole solve at 100 iterations without convergence.
-  int window_max_iterations = 5;
+  // Iteration cap of each window solve (see kWindowMaxIterations).
+  int window_max_iterations = kWindowMaxIterations;
 };
 
 // Incremental initialization of the IMU problem: windows of states solved

@@ -1,0 +1,115 @@
+#include "lieslam/gyro_velocity/incremental_initialization.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "lieslam/se3_process_model.h"
+
+namespace lieslam::gyro_velocity {
+namespace {
+
+// State k is log pose window.first + k. "The problem holding the factors of
+// states < end" is the SlamProblem of the poses window.first..first+end-1,
+// rebuilt for each window solve; its gauge prior (GaugePrior of the window's
+// first pose) is the same for every window.
+class GyroVelocityIncrementalProblem final : public IncrementalProblem {
+ public:
+  GyroVelocityIncrementalProblem(const Dataset& data, const SlamOptions& options)
+      : data_(data),
+        options_(options),
+        window_(ResolveWindow(data, options)),
+        times_(data.PoseTimes()),
+        placed_(data.num_landmarks, false) {
+    options_.max_iterations =
+        std::min(options.max_iterations, kWindowMaxIterations);
+    estimate_.poses.resize(window_.last - window_.first + 1);
+    estimate_.landmarks = options.landmarks == LandmarkMode::kKnown
+                              ? data.known_landmarks
+                              : std::vector<Eigen::Vector3d>(
+                                    data.num_landmarks, Eigen::Vector3d::Zero());
+  }
+
+  int num_states() const override {
+    return static_cast<int>(estimate_.poses.size());
+  }
+  double state_time(int k) const override { return times_[window_.first + k]; }
+
+  void DeadReckon(int begin, int end) override {
+    for (int k = begin; k < end; ++k) {
+      if (k == 0) {
+        estimate_.poses[0] = GaugePrior(data_, window_).mean;
+        continue;
+      }
+      const Input& input = data_.inputs[window_.first + k - 1];
+      estimate_.poses[k] = PropagateGyroVelocity(
+          estimate_.poses[k - 1], input.gyro, input.velocity, input.dt);
+    }
+  }
+
+  void InitializeLandmarks(int begin, int end) override {
+    if (options_.landmarks == LandmarkMode::kKnown) return;
+    const auto in_range = [&](const StereoMeasurement& m, int state) {
+      return m.pose < window_.first + state;
+    };
+    const auto first = std::partition_point(
+        data_.measurements.begin(), data_.measurements.end(),
+        [&](const StereoMeasurement& m) { return in_range(m, begin); });
+    for (auto m = first; m != data_.measurements.end() && in_range(*m, end);
+         ++m) {
+      Eigen::Vector3d point_in_camera;
+      if (placed_[m->landmark] ||
+          !data_.camera.Triangulate(m->pixels, &point_in_camera)) {
+        continue;
+      }
+      estimate_.landmarks[m->landmark] =
+          (estimate_.poses[m->pose - window_.first] *
+           data_.camera.camera_in_vehicle)
+              .Act(point_in_camera);
+      placed_[m->landmark] = true;
+    }
+  }
+
+  void AddFactorsBefore(int end) override { end_ = end; }
+
+  void SolveCurrent() override {
+    SlamOptions options = options_;
+    options.window = {window_.first, window_.first + end_ - 1};
+    Trajectory initial;
+    initial.poses.assign(estimate_.poses.begin(),
+                         estimate_.poses.begin() + end_);
+    initial.landmarks = estimate_.landmarks;
+    if (options.measurement == MeasurementModel::kStereo &&
+        CountBehindCamera(data_, options, initial) > 0) {
+      options.measurement = MeasurementModel::kRelative;
+    }
+    SlamProblem problem(data_, options, initial);
+    const SlamReport report = Solve(problem, options);
+    std::copy(report.estimate.poses.begin(), report.estimate.poses.end(),
+              estimate_.poses.begin());
+    estimate_.landmarks = report.estimate.landmarks;
+  }
+
+  const Trajectory& estimate() const { return estimate_; }
+
+ private:
+  const Dataset& data_;
+  SlamOptions options_;
+  const Window window_;
+  const std::vector<double> times_;
+  std::vector<bool> placed_;
+  Trajectory estimate_;
+  int end_ = 0;
+};
+
+}  // namespace
+
+Trajectory InitializeIncrementally(const Dataset& data,
+                                   const SlamOptions& options,
+                                   const WindowLength& length, int* windows) {
+  GyroVelocityIncrementalProblem problem(data, options);
+  const int count = lieslam::InitializeIncrementally(problem, length);
+  if (windows != nullptr) *windows = count;
+  return problem.estimate();
+}
+
+}  // namespace lieslam::gyro_velocity
