@@ -78,6 +78,12 @@ gyro_velocity::Window ParseWindow(const std::string& text) {
   return window;
 }
 
+// main dropped the factor header's InvariantErrorName (unused there) while
+// branch logged printed it; the name is kept here, where it is printed.
+const char* InvariantErrorName(InvariantError error) {
+  return error == InvariantError::kLeft ? "left" : "right";
+}
+
 enum class Init { kDeadReckoning, kIncremental, kTruth, kCompare };
 
 // --init; empty (not given) means dead reckoning.

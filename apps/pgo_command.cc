@@ -65,14 +65,25 @@ bool ParseOptions(PoseGraphOptions* options, TrajectoryFormat* format) {
   } else if (FLAGS_robust != "none") {
     return bad("robust", FLAGS_robust, "none | huber | cauchy");
   }
-  if (FLAGS_init == "spanning_tree") {
+  // Evaluating the cost (--max_iterations=0) is of the file's vertices
+  // unless an initialization is asked for.
+  const bool init_is_default =
+      gflags::GetCommandLineFlagInfoOrDie("init").is_default;
+  // --init is shared with slam (apps/common_flags.cc); pgo's default is
+  // chordal.
+  const std::string init = FLAGS_init.empty() ? "chordal" : FLAGS_init;
+  if (FLAGS_max_iterations == 0 && init_is_default) {
+    options->initialization = Initialization::kFile;
+  } else if (init == "spanning_tree") {
     options->initialization = Initialization::kSpanningTree;
-  } else if (FLAGS_init == "chordal") {
+  } else if (init == "chordal") {
     options->initialization = Initialization::kChordal;
-  } else if (FLAGS_init == "compare") {
+  } else if (init == "compare") {
     options->initialization = Initialization::kCompare;
-  } else if (FLAGS_init != "file" && !FLAGS_init.empty()) {
-    return bad("init", FLAGS_init, "file | spanning_tree | chordal | compare");
+  } else if (init == "file") {
+    options->initialization = Initialization::kFile;
+  } else {
+    return bad("init", init, "file | spanning_tree | chordal | compare");
   }
   if (FLAGS_information == "lie") {
     options->information = InformationSemantics::kLie;
