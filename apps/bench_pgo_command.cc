@@ -26,8 +26,6 @@ DEFINE_string(bench_mode, "model",
               "(trust region, scaling, initialization, residual, linear "
               "solver) | factorization (stand-alone CHOLMOD per ordering) | "
               "factors (analytic/autodiff, left/right, 1/2 threads)");
-// Defined by lieslam pgo (apps/pgo_command.cc); the benchmark honours it.
-DECLARE_string(init);
 
 namespace lieslam::app {
 namespace {
@@ -49,13 +47,15 @@ void PrintRow(const Row& row, std::string (*line)(const Row&)) {
 }
 
 int RunBenchPgoCommand(int argc, char** /*argv*/) {
+  // --init is shared with pgo and slam (apps/common_flags.cc); chordal is
+  // pgo's default.
+  const std::string init = FLAGS_init.empty() ? "chordal" : FLAGS_init;
   const bool known_mode =
       FLAGS_bench_mode == "model" || FLAGS_bench_mode == "strategies" ||
       FLAGS_bench_mode == "factorization" || FLAGS_bench_mode == "factors";
   if (argc != 1 || !known_mode || FLAGS_bench_runs < 1 ||
       FLAGS_max_iterations < 1 || FLAGS_threads < 1 ||
-      (FLAGS_init != "file" && FLAGS_init != "spanning_tree" &&
-       FLAGS_init != "chordal")) {
+      (init != "file" && init != "spanning_tree" && init != "chordal")) {
     std::fprintf(stderr,
                  "usage: lieslam bench-pgo "
                  "[--bench_mode=model|strategies|factorization|factors] "
@@ -69,9 +69,9 @@ int RunBenchPgoCommand(int argc, char** /*argv*/) {
   options.runs = FLAGS_bench_runs;
   options.base.max_iterations = FLAGS_max_iterations;
   options.base.threads = FLAGS_threads;
-  if (FLAGS_init == "spanning_tree") {
+  if (init == "spanning_tree") {
     options.base.initialization = Initialization::kSpanningTree;
-  } else if (FLAGS_init == "chordal") {
+  } else if (init == "chordal") {
     options.base.initialization = Initialization::kChordal;
   }
   std::stringstream names(FLAGS_bench_datasets);

@@ -16,15 +16,6 @@
 DEFINE_string(trajectory, "", "also write the optimized poses to this file");
 DEFINE_string(trajectory_format, "tum",
               "tum (id x y z qx qy qz qw) | kitti (3x4 [C t] row-major)");
-DEFINE_string(init, "chordal",
-              "initial guess: chordal (the default, except with "
-              "--max_iterations=0, which evaluates the file's vertices) | "
-              "file (the file's vertices; chordal if it has "
-              "none) | spanning_tree (chain the measurements outward from the "
-              "gauge) | chordal (rotations by chordal relaxation, then "
-              "translations, both linear least squares) | compare (solve from "
-              "each of file, spanning_tree and chordal, print each final "
-              "cost, keep the lowest)");
 DEFINE_string(information, "g2o",
               "g2o (match g2o's cost to second order) | lie (the file's "
               "matrix on lieslam's error, blocks reordered)");
@@ -78,18 +69,21 @@ bool ParseOptions(PoseGraphOptions* options, TrajectoryFormat* format) {
   // unless an initialization is asked for.
   const bool init_is_default =
       gflags::GetCommandLineFlagInfoOrDie("init").is_default;
+  // --init is shared with slam (apps/common_flags.cc); pgo's default is
+  // chordal.
+  const std::string init = FLAGS_init.empty() ? "chordal" : FLAGS_init;
   if (FLAGS_max_iterations == 0 && init_is_default) {
     options->initialization = Initialization::kFile;
-  } else if (FLAGS_init == "spanning_tree") {
+  } else if (init == "spanning_tree") {
     options->initialization = Initialization::kSpanningTree;
-  } else if (FLAGS_init == "chordal") {
+  } else if (init == "chordal") {
     options->initialization = Initialization::kChordal;
-  } else if (FLAGS_init == "compare") {
+  } else if (init == "compare") {
     options->initialization = Initialization::kCompare;
-  } else if (FLAGS_init == "file") {
+  } else if (init == "file") {
     options->initialization = Initialization::kFile;
   } else {
-    return bad("init", FLAGS_init, "file | spanning_tree | chordal | compare");
+    return bad("init", init, "file | spanning_tree | chordal | compare");
   }
   if (FLAGS_information == "lie") {
     options->information = InformationSemantics::kLie;
