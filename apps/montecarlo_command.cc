@@ -78,7 +78,11 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
         jacobians_given ? FLAGS_jacobians : "exact,thesis");
     config.solver = ParseSolverKind(FLAGS_solver);
     config.solver_name = FLAGS_solver;
-    config.max_iterations = FLAGS_max_iterations;
+    // The shared --max_iterations defaults to 100; a sweep keeps its own
+    // budget (MonteCarloConfig::max_iterations) unless the flag is given.
+    if (!gflags::GetCommandLineFlagInfoOrDie("max_iterations").is_default) {
+      config.max_iterations = FLAGS_max_iterations;
+    }
     config.seed = FLAGS_seed;
     config.nees = FLAGS_nees;
     imu::MonteCarloRunOptions options;

@@ -473,6 +473,20 @@ void WriteResults(const std::string& dir, std::vector<TrialResult> trials,
   WriteWholeFile(dir + "/run.json", run_json);
 }
 
+// An earlier solve of `result` whose problem is identical to that of
+// (mode, approach), or null.
+const SolveResult* SameExactProblem(const TrialResult& result,
+                                    JacobianMode mode, int approach) {
+  if (mode != JacobianMode::kExact) return nullptr;
+  for (const SolveResult& solve : result.solves) {
+    if (solve.mode == JacobianMode::kExact &&
+        ApproachPerturbation(solve.approach) == ApproachPerturbation(approach)) {
+      return &solve;
+    }
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 const char* NoiseSweepName(NoiseSweep sweep) {
@@ -586,6 +600,18 @@ TrialResult RunTrial(const MonteCarloConfig& config, const PlannedTrial& trial) 
   result.planned = trial;
   for (JacobianMode mode : config.modes) {
     for (int approach : config.approaches) {
+      // In exact mode the problem depends only on the approach's manifold
+      // (Approaches 1, 2, 4, 5 build the same factors on the right
+      // perturbation, 3 and 6 on the left; THEORY.md, "What this means for
+      // lieslam"), so Ceres computes the same iterates bit for bit: solve
+      // each manifold once and copy its rows, time included
+      // (docs/MONTE_CARLO.md, "Exact mode").
+      if (const SolveResult* same = SameExactProblem(result, mode, approach)) {
+        SolveResult copy = *same;
+        copy.approach = approach;
+        result.solves.push_back(std::move(copy));
+        continue;
+      }
       const std::unique_ptr<SlamProblem> problem =
           BuildProblem(approach, mode, data, Initialize(data));
       const SolveReport report = Solve(*problem, options, data);

@@ -152,6 +152,44 @@ TEST(MonteCarloTest, OnlyRerunsOneTrialAlone) {
   }
 }
 
+// RunTrial solves each exact-mode manifold once and copies the rows to the
+// other approaches on it; that is only right if separate solves of those
+// approaches agree bit for bit, at every iteration, also at a noise level
+// where the solves do not converge.
+TEST(MonteCarloTest, ExactApproachesOnOneManifoldGiveIdenticalSolves) {
+  for (double gyro_noise : {0.05, 1.0}) {
+    SimulationOptions scenario;
+    scenario.duration = 2.0;
+    scenario.num_landmarks = 4;
+    scenario.noise.gyro = gyro_noise;
+    scenario.seed = 11;
+    const ImuDataset data = Simulate(scenario);
+    SolveOptions options;
+    options.max_iterations = 30;
+    std::vector<SolveReport> reports;
+    for (int approach = 1; approach <= kNumApproaches; ++approach) {
+      reports.push_back(RunApproach(approach, JacobianMode::kExact, data, options));
+    }
+    for (int approach = 1; approach <= kNumApproaches; ++approach) {
+      const int first = ApproachPerturbation(approach) == Perturbation::kRight ? 1 : 3;
+      const SolveReport& a = reports[first - 1];
+      const SolveReport& b = reports[approach - 1];
+      EXPECT_EQ(a.final_cost, b.final_cost) << approach << " " << gyro_noise;
+      EXPECT_EQ(a.iterations, b.iterations) << approach << " " << gyro_noise;
+      EXPECT_EQ(EstimateDistance(a.estimate, b.estimate), 0.0) << approach;
+      ASSERT_EQ(a.history.size(), b.history.size()) << approach;
+      for (size_t i = 0; i < a.history.size(); ++i) {
+        EXPECT_EQ(a.history[i].cost, b.history[i].cost) << approach << " " << i;
+        EXPECT_EQ(a.history[i].rmse.position, b.history[i].rmse.position)
+            << approach << " " << i;
+        EXPECT_EQ(a.history[i].rmse.attitude_deg,
+                  b.history[i].rmse.attitude_deg)
+            << approach << " " << i;
+      }
+    }
+  }
+}
+
 // Wilson-Hilferty against chi2_inv(0.025 | 0.975, 30) = 16.7908, 46.9792.
 TEST(MonteCarloTest, AverageNeesBoundsAreChiSquareQuantiles) {
   const auto [lower, upper] = AverageNeesBounds(15, 2);

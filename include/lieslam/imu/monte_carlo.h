@@ -77,7 +77,10 @@ struct MonteCarloConfig {
                                      JacobianMode::kThesis};
   SolverKind solver = SolverKind::kGaussNewton;
   std::string solver_name = "gauss_newton";
-  int max_iterations = 100;
+  // Gauss-Newton converges in about 12 iterations at the base noises; 30
+  // leaves room to show slower convergence, and a solve not converged by
+  // then is counted as not converged (docs/MONTE_CARLO.md, "Convergence").
+  int max_iterations = 30;
   std::uint64_t seed = 1;
   // Compute the NEES of the final state (costs a ceres::Covariance per solve).
   bool nees = false;
