@@ -1,8 +1,12 @@
 // lieslam bench-slam: solve time of one approach on the scenario, median of
-// --repeats runs, with Ceres's breakdown (evaluation vs linear solve). Each
-// run builds the problem from the same initial estimate; iteration recording
-// is off, so only Ceres's own work is timed.
+// --repeats runs, with Ceres's breakdown (evaluation vs linear solve) and the
+// process CPU time (the honest figure on a shared machine). Each run builds
+// the problem from the same initial estimate; iteration recording is off, so
+// only Ceres's own work is timed. --scaling runs the scenario at 1x, 10x and
+// 100x --duration (the default 10 s: 1e3, 1e4 and 1e5 states) and prints one
+// table row per length.
 #include <gflags/gflags.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -13,45 +17,114 @@
 #include "apps/common_flags.h"
 #include "apps/imu_scenario.h"
 #include "lieslam/imu/batch_slam.h"
+#include "lieslam/imu/simulator.h"
 #include "lieslam/statistics.h"
 
 DECLARE_int32(approach);
 DECLARE_string(jacobians);
 DEFINE_int32(repeats, 5, "bench-slam: number of timed solves (median reported)");
+DEFINE_bool(scaling, false,
+            "bench-slam: run the scenario at 1x, 10x and 100x --duration and "
+            "print time per iteration");
 
 namespace lieslam::app {
 namespace {
+
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+struct BenchResult {
+  imu::SolveReport last;
+  double wall = 0.0;        // medians over the repeats, s
+  double cpu = 0.0;
+  double evaluation = 0.0;
+  double linear = 0.0;
+  double min_wall = 0.0;
+  double max_wall = 0.0;
+};
+
+BenchResult Bench(const imu::ImuDataset& data) {
+  const imu::JacobianMode mode = imu::ParseJacobianMode(FLAGS_jacobians);
+  const imu::SolveOptions options = SolveOptionsFromFlags(false);
+  const imu::Estimate initial = imu::Initialize(data);
+  std::vector<double> wall, cpu, evaluation, linear;
+  BenchResult result;
+  for (int i = 0; i < FLAGS_repeats; ++i) {
+    const auto problem = imu::BuildProblem(FLAGS_approach, mode, data, initial);
+    const double cpu_start = ProcessCpuSeconds();
+    result.last = imu::Solve(*problem, options, data);
+    cpu.push_back(ProcessCpuSeconds() - cpu_start);
+    wall.push_back(result.last.wall_time);
+    evaluation.push_back(result.last.evaluation_time);
+    linear.push_back(result.last.linear_solver_time);
+  }
+  result.wall = Median(wall);
+  result.cpu = Median(cpu);
+  result.evaluation = Median(evaluation);
+  result.linear = Median(linear);
+  result.min_wall = *std::min_element(wall.begin(), wall.end());
+  result.max_wall = *std::max_element(wall.begin(), wall.end());
+  return result;
+}
+
+void PrintOne(const imu::ImuDataset& data) {
+  const BenchResult r = Bench(data);
+  std::printf("bench-slam: approach %d, jacobians %s, solver %s, %d states, "
+              "%d landmarks, %zu measurements, %d iterations, cost %.12g\n",
+              FLAGS_approach, FLAGS_jacobians.c_str(), FLAGS_solver.c_str(),
+              data.num_states(), data.num_landmarks, data.measurements.size(),
+              r.last.iterations, r.last.final_cost);
+  std::printf("median of %d: solve %.4f s (evaluation %.4f s, linear solver "
+              "%.4f s, other %.4f s), CPU %.4f s; min %.4f s, max %.4f s\n",
+              FLAGS_repeats, r.wall, r.evaluation, r.linear,
+              r.wall - r.evaluation - r.linear, r.cpu, r.min_wall, r.max_wall);
+}
+
+// Time per iteration divides by the Ceres iterations (each one evaluates the
+// residuals and Jacobians once and solves one linear system).
+void PrintScaling() {
+  std::printf("bench-slam --scaling: approach %d, jacobians %s, solver %s, "
+              "median of %d\n",
+              FLAGS_approach, FLAGS_jacobians.c_str(), FLAGS_solver.c_str(),
+              FLAGS_repeats);
+  std::printf("| states | landmarks | measurements | iterations | total s | "
+              "per iteration ms | CPU per iteration ms | evaluation s | "
+              "linear solver s | final cost |\n|---|---|---|---|---|---|---|"
+              "---|---|---|\n");
+  imu::SimulationOptions scenario = ScenarioFromFlags();
+  const double base_duration = scenario.duration;
+  for (double factor : {1.0, 10.0, 100.0}) {
+    scenario.duration = base_duration * factor;
+    const imu::ImuDataset data = imu::Simulate(scenario);
+    const BenchResult r = Bench(data);
+    const int iterations = std::max(1, r.last.iterations);
+    std::printf("| %d | %d | %zu | %d | %.3f | %.2f | %.2f | %.3f | %.3f | "
+                "%.10g |\n",
+                data.num_states(), data.num_landmarks, data.measurements.size(),
+                r.last.iterations, r.wall, 1e3 * r.wall / iterations,
+                1e3 * r.cpu / iterations, r.evaluation, r.linear,
+                r.last.final_cost);
+    std::fflush(stdout);
+  }
+}
 
 int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
     RejectUnusedCommonFlags();
     if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
-    const imu::ImuDataset data = LoadOrSimulate();
-    const imu::JacobianMode mode = imu::ParseJacobianMode(FLAGS_jacobians);
-    const imu::SolveOptions options = SolveOptionsFromFlags(false);
-    const imu::Estimate initial = imu::Initialize(data);
-    std::vector<double> wall, evaluation, linear;
-    imu::SolveReport last;
-    for (int i = 0; i < FLAGS_repeats; ++i) {
-      const auto problem =
-          imu::BuildProblem(FLAGS_approach, mode, data, initial);
-      last = imu::Solve(*problem, options, data);
-      wall.push_back(last.wall_time);
-      evaluation.push_back(last.evaluation_time);
-      linear.push_back(last.linear_solver_time);
+    imu::ParseJacobianMode(FLAGS_jacobians);
+    if (FLAGS_scaling) {
+      if (!FLAGS_data.empty()) {
+        throw std::invalid_argument("--scaling simulates its data; no --data");
+      }
+      PrintScaling();
+    } else {
+      PrintOne(LoadOrSimulate());
     }
-    std::printf("bench-slam: approach %d, jacobians %s, solver %s, %d states, "
-                "%d landmarks, %zu measurements, %d iterations, cost %.12g\n",
-                FLAGS_approach, imu::JacobianModeName(mode), FLAGS_solver.c_str(),
-                data.num_states(), data.num_landmarks, data.measurements.size(),
-                last.iterations, last.final_cost);
-    std::printf("median of %d: solve %.4f s (evaluation %.4f s, linear solver "
-                "%.4f s, other %.4f s); min %.4f s, max %.4f s\n",
-                FLAGS_repeats, Median(wall), Median(evaluation), Median(linear),
-                Median(wall) - Median(evaluation) - Median(linear),
-                *std::min_element(wall.begin(), wall.end()),
-                *std::max_element(wall.begin(), wall.end()));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench-slam: %s\n", e.what());
@@ -64,5 +137,6 @@ int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
 
 LIESLAM_REGISTER_COMMAND(kBenchSlam, "bench-slam",
                          "time one approach on the scenario (median of "
-                         "--repeats), with Ceres's time breakdown",
+                         "--repeats), with Ceres's time breakdown; --scaling "
+                         "at 1e3, 1e4, 1e5 states",
                          lieslam::app::RunBenchSlamCommand);
