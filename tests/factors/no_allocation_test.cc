@@ -1,13 +1,17 @@
-// Evaluate() of the SE(3) gyro-velocity and stereo factors, and the stereo
+// Evaluate() of the SE(3) gyro-velocity and stereo factors, of every factor
+// of the IMU batch SLAM (six approaches, both Jacobian modes), and the stereo
 // camera model with the pseudo-measurement, allocate nothing on the heap:
 // this binary counts calls to the global operator new while they run
 // (testing/allocation_counter.h).
 #include <gtest/gtest.h>
 
 #include <random>
+#include <vector>
 
 #include "factors/se3_gyro_velocity_factor.h"
 #include "factors/stereo_camera_factor.h"
+#include "lieslam/imu/batch_slam.h"
+#include "lieslam/imu/simulator.h"
 #include "lieslam/stereo_camera.h"
 #include "testing/allocation_counter.h"
 #include "testing/point_factor_checks.h"
@@ -95,6 +99,55 @@ TEST(FactorNoAllocation, StereoCameraModel) {
   EXPECT_TRUE(ok && ok_relative);
   EXPECT_TRUE(std::isfinite(j_project.sum() + j_triangulate.sum() +
                             m.sqrt_information.sum()));
+}
+
+// Every residual block's cost function of the IMU batch SLAM evaluated with
+// all its Jacobians; buffers and block lists are set up before counting.
+TEST(FactorNoAllocation, ImuSlamFactorsEvaluate) {
+  imu::SimulationOptions scenario;
+  scenario.duration = 0.5;
+  scenario.num_landmarks = 3;
+  const imu::ImuDataset data = imu::Simulate(scenario);
+  const imu::Estimate initial = imu::Initialize(data);
+  struct Call {
+    const ceres::CostFunction* cost = nullptr;
+    std::vector<double*> parameters;
+    std::vector<double> residuals;
+    std::vector<std::vector<double>> jacobians;
+    std::vector<double*> jacobian_pointers;
+  };
+  for (imu::JacobianMode mode :
+       {imu::JacobianMode::kExact, imu::JacobianMode::kThesis}) {
+    for (int approach = 1; approach <= imu::kNumApproaches; ++approach) {
+      const auto slam = imu::BuildProblem(approach, mode, data, initial);
+      std::vector<ceres::ResidualBlockId> blocks;
+      slam->problem().GetResidualBlocks(&blocks);
+      std::vector<Call> calls(blocks.size());
+      for (size_t i = 0; i < blocks.size(); ++i) {
+        Call& call = calls[i];
+        call.cost = slam->problem().GetCostFunctionForResidualBlock(blocks[i]);
+        slam->problem().GetParameterBlocksForResidualBlock(blocks[i],
+                                                           &call.parameters);
+        call.residuals.resize(call.cost->num_residuals());
+        for (int size : call.cost->parameter_block_sizes()) {
+          call.jacobians.emplace_back(size * call.cost->num_residuals());
+        }
+        for (std::vector<double>& j : call.jacobians) {
+          call.jacobian_pointers.push_back(j.data());
+        }
+      }
+      bool ok = true;
+      const long before = AllocationCount();
+      for (Call& call : calls) {
+        ok = call.cost->Evaluate(call.parameters.data(), call.residuals.data(),
+                                 call.jacobian_pointers.data()) &&
+             ok;
+      }
+      EXPECT_EQ(AllocationCount() - before, 0)
+          << "approach " << approach << " " << imu::JacobianModeName(mode);
+      EXPECT_TRUE(ok);
+    }
+  }
 }
 
 }  // namespace
