@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "testing/text_edit.h"
+
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/imu_log.h"
 #include "lieslam/imu/simulator.h"
@@ -45,6 +47,14 @@ TEST(ImuLog, RoundTripIsBitExact) {
   EXPECT_EQ(read.prior.sigma, data.prior.sigma);
 }
 
+TEST(ImuLog, VersionTwoWithModelImuReadsLikeVersionOne) {
+  const ImuDataset data = Simulate(SmallScenario());
+  std::string text = ToText(data);
+  text.replace(0, text.find('\n'), "lieslam-log 2\nmodel imu");
+  std::istringstream in(text);
+  EXPECT_TRUE(ToText(ReadImuLog(in, "mem")) == ToText(data));
+}
+
 TEST(ImuLog, SolveFromTheLogEqualsTheInMemorySolve) {
   const ImuDataset data = Simulate(SmallScenario());
   std::istringstream in(ToText(data));
@@ -72,18 +82,7 @@ std::string ErrorOf(const std::string& text) {
 
 std::string Edit(const std::string& text, const std::string& record,
                  const std::string& replacement) {
-  std::istringstream in(text);
-  std::ostringstream out;
-  bool done = false;
-  for (std::string line; std::getline(in, line);) {
-    if (!done && line.rfind(record, 0) == 0) {
-      done = true;
-      if (!replacement.empty()) out << replacement << "\n";
-      continue;
-    }
-    out << line << "\n";
-  }
-  return out.str();
+  return testing::ReplaceFirstLine(text, record, replacement);
 }
 
 class ImuLogBadInput : public ::testing::Test {
@@ -92,11 +91,14 @@ class ImuLogBadInput : public ::testing::Test {
 };
 
 TEST_F(ImuLogBadInput, MissingOrWrongVersion) {
-  EXPECT_EQ(ErrorOf(""), "bad.log: empty file (no 'lieslam-log 1')");
-  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 2")),
-            "bad.log:1: unsupported log version 2 (this reader: 1)");
+  EXPECT_EQ(ErrorOf(""), "bad.log: empty file (no 'lieslam-log' version)");
+  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 3")),
+            "bad.log:1: unsupported log version 3 (this reader: 1, 2)");
   EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "")),
-            "bad.log:1: first record must be 'lieslam-log 1'");
+            "bad.log:1: first record must be 'lieslam-log VERSION'");
+  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 2")),
+            "bad.log:2: the record after 'lieslam-log 2' must be 'model imu' "
+            "or 'model gyro_velocity'");
 }
 
 TEST_F(ImuLogBadInput, MalformedValues) {
