@@ -37,7 +37,8 @@ DEFINE_string(truth_output, "",
               "gyro_velocity logs: write the ground truth of the window as TUM");
 DEFINE_string(sigma_output, "",
               "gyro_velocity logs: write CSV t and the 6 marginal sigmas of "
-              "every pose (tangent of --perturbation)");
+              "every pose (attitude about the body axes, position along the "
+              "world axes)");
 // Defined in apps/slam_command.cc.
 DECLARE_string(window_length);
 DECLARE_string(error);
@@ -105,12 +106,13 @@ void PrintAccuracy(const char* label, const Accuracy& a) {
 }
 
 void WriteSigmas(const std::string& path, const std::vector<double>& stamps,
-                 const std::vector<Vector6d>& sigmas, Perturbation side) {
+                 const std::vector<Vector6d>& sigmas) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
-  out << "# marginal sigmas of the " << PerturbationName(side)
-      << " perturbation's tangent [phi rho] (rad, m)\n"
-      << "t,phi_x,phi_y,phi_z,rho_x,rho_y,rho_z\n";
+  out << "# marginal sigmas of the attitude error about the body axes (rad) "
+         "and the position error along the world axes (m)\n"
+      << "t,attitude_x,attitude_y,attitude_z,position_x,position_y,"
+         "position_z\n";
   char buffer[32];
   for (size_t i = 0; i < sigmas.size(); ++i) {
     std::snprintf(buffer, sizeof(buffer), "%.17g", stamps[i]);
@@ -291,7 +293,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
   }
   std::vector<Vector6d> sigmas;
   const auto covariance_start = std::chrono::steady_clock::now();
-  if (gyro_velocity::PoseSigmas(problem, &sigmas)) {
+  if (gyro_velocity::PoseSigmas(problem, options.perturbation, &sigmas)) {
     std::printf("marginal covariance of %d poses: %.3f s\n", problem.num_poses(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() -
                                               covariance_start)
@@ -329,7 +331,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
                                data.true_poses.begin() + window.last + 1));
   }
   if (!FLAGS_sigma_output.empty() && !sigmas.empty()) {
-    WriteSigmas(FLAGS_sigma_output, stamps, sigmas, options.perturbation);
+    WriteSigmas(FLAGS_sigma_output, stamps, sigmas);
   }
   return 0;
 }

@@ -7,11 +7,10 @@
 EST.tum and TRUTH.tum: TUM trajectories ("t x y z qx qy qz qw", body-to-world,
 as `lieslam slam --output/--truth_output` write them), matched line by line.
 Left: top view (x, y) of both. Right: the six per-axis errors of the
-estimate in the tangent of the solve's perturbation, [phi rho] of
-Log(T_hat^{-1} T) (right, body frame) or Log(T T_hat^{-1}) (left, world
-frame), with the 3-sigma envelopes of SIGMAS.csv (`lieslam slam
---sigma_output`, whose first line names the perturbation). Without
---sigmas: right-perturbation errors, no envelopes. Needs Debian's
+estimate, attitude Log(C_hat^T C) about the body axes and position r - r_hat
+along the world axes (the axes `lieslam slam` counts its 3-sigma share in,
+the same for both perturbations), with the 3-sigma envelopes of SIGMAS.csv
+(`lieslam slam --sigma_output`) when given. Needs Debian's
 python3-matplotlib, python3-numpy and python3-scipy.
 """
 
@@ -25,8 +24,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
-AXES = ["phi_x [deg]", "phi_y [deg]", "phi_z [deg]",
-        "rho_x [m]", "rho_y [m]", "rho_z [m]"]
+AXES = ["attitude x [deg]", "attitude y [deg]", "attitude z [deg]",
+        "position x [m]", "position y [m]", "position z [m]"]
 
 
 def load_tum(path):
@@ -37,36 +36,17 @@ def load_tum(path):
 
 
 def load_sigmas(path):
-    with open(path) as f:
-        first = f.readline()
-    side = "left" if "left" in first else "right"
-    return side, np.loadtxt(path, delimiter=",", skiprows=2, ndmin=2)
+    return np.loadtxt(path, delimiter=",", skiprows=2, ndmin=2)
 
 
-def so3_left_jacobian_inverse(phi):
-    theta = np.linalg.norm(phi)
-    k = np.array([[0, -phi[2], phi[1]], [phi[2], 0, -phi[0]],
-                  [-phi[1], phi[0], 0]])
-    if theta < 1e-6:
-        return np.eye(3) - 0.5 * k + k @ k / 12.0
-    return (np.eye(3) - 0.5 * k + (1.0 / theta**2 - (1.0 + np.cos(theta)) /
-                                   (2.0 * theta * np.sin(theta))) * k @ k)
-
-
-def tangent_errors(estimate, truth, side):
-    """Log of the SE(3) error per pose: [phi rho], docs/CONVENTIONS.md."""
+def axis_errors(estimate, truth):
+    """Attitude about the body axes and position along the world axes."""
     errors = []
     for e, t in zip(estimate, truth):
         c_hat = Rotation.from_quat(e[4:8]).as_matrix()
         c = Rotation.from_quat(t[4:8]).as_matrix()
-        if side == "right":
-            rotation = c_hat.T @ c
-            translation = c_hat.T @ (t[1:4] - e[1:4])
-        else:
-            rotation = c @ c_hat.T
-            translation = t[1:4] - rotation @ e[1:4]
-        phi = Rotation.from_matrix(rotation).as_rotvec()
-        errors.append(np.concatenate([phi, so3_left_jacobian_inverse(phi) @ translation]))
+        phi = Rotation.from_matrix(c_hat.T @ c).as_rotvec()
+        errors.append(np.concatenate([phi, t[1:4] - e[1:4]]))
     return np.array(errors)
 
 
@@ -83,15 +63,15 @@ def main():
         truth = load_tum(args.truth)
         if estimate.shape != truth.shape:
             raise ValueError("estimate and truth have different lengths")
-        side, sigmas = ("right", None)
+        sigmas = None
         if args.sigmas:
-            side, sigmas = load_sigmas(args.sigmas)
+            sigmas = load_sigmas(args.sigmas)
             if sigmas.shape != (len(estimate), 7):
                 raise ValueError(f"{args.sigmas}: expected t and 6 sigmas per pose")
     except (OSError, ValueError) as e:
         print(f"plot_trajectory: {e}", file=sys.stderr)
         return 1
-    errors = tangent_errors(estimate, truth, side)
+    errors = axis_errors(estimate, truth)
     time = estimate[:, 0] - estimate[0, 0]
     scale = np.array([180.0 / np.pi] * 3 + [1.0] * 3)
 
@@ -113,7 +93,7 @@ def main():
             ax.fill_between(time, -envelope, envelope, color="0.8",
                             label="3 sigma")
             inside = np.mean(np.abs(errors[:, axis]) <= 3.0 * sigmas[:, 1 + axis])
-            ax.set_title(f"{side} tangent, {100 * inside:.1f}% inside", fontsize=9)
+            ax.set_title(f"{100 * inside:.1f}% inside 3 sigma", fontsize=9)
         ax.set_ylabel(AXES[axis])
         if axis % 3 == 2:
             ax.set_xlabel("time [s]")

@@ -233,7 +233,16 @@ SlamReport Solve(SlamProblem& problem, const SlamOptions& options) {
   return report;
 }
 
-bool PoseSigmas(SlamProblem& problem, std::vector<Vector6d>* sigmas) {
+Vector6d PoseAxisError(const SE3d& estimate, const SE3d& truth) {
+  Vector6d error;
+  error.head<3>() = rotation::LogQuaternion<double>(
+      estimate.quaternion().conjugate() * truth.quaternion());
+  error.tail<3>() = truth.vector(0) - estimate.vector(0);
+  return error;
+}
+
+bool PoseSigmas(SlamProblem& problem, Perturbation side,
+                std::vector<Vector6d>* sigmas) {
   ceres::Covariance::Options covariance_options;
   covariance_options.num_threads = 1;
   ceres::Covariance covariance(covariance_options);
@@ -243,13 +252,27 @@ bool PoseSigmas(SlamProblem& problem, std::vector<Vector6d>* sigmas) {
   }
   if (!covariance.Compute(blocks, &problem.problem())) return false;
   sigmas->clear();
-  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> block;
+  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> tangent_covariance;
   for (int i = 0; i < problem.num_poses(); ++i) {
     if (!covariance.GetCovarianceBlockInTangentSpace(
-            problem.pose(i), problem.pose(i), block.data())) {
+            problem.pose(i), problem.pose(i), tangent_covariance.data())) {
       return false;
     }
-    sigmas->push_back(block.diagonal().cwiseSqrt());
+    const SE3d estimate{SE3d::ViewType<ConstMap>(problem.pose(i))};
+    Matrix6d tangent_to_axes = Matrix6d::Zero();
+    if (side == Perturbation::kRight) {
+      tangent_to_axes.topLeftCorner<3, 3>().setIdentity();
+      tangent_to_axes.bottomRightCorner<3, 3>() = estimate.rotation();
+    } else {
+      tangent_to_axes.topLeftCorner<3, 3>() = estimate.rotation().transpose();
+      tangent_to_axes.bottomLeftCorner<3, 3>() =
+          -rotation::Skew<double>(estimate.vector(0));
+      tangent_to_axes.bottomRightCorner<3, 3>().setIdentity();
+    }
+    sigmas->push_back(
+        (tangent_to_axes * tangent_covariance * tangent_to_axes.transpose())
+            .diagonal()
+            .cwiseSqrt());
   }
   return true;
 }
@@ -262,22 +285,15 @@ Accuracy EvaluateAgainstTruth(const Dataset& data, const SlamOptions& options,
   double attitude_sum = 0.0, position_sum = 0.0;
   int inside = 0;
   for (size_t i = 0; i < poses.size(); ++i) {
-    const SE3d& truth = data.true_poses[window.first + i];
-    const double attitude =
-        rotation::LogQuaternion<double>(poses[i].quaternion().conjugate() *
-                                        truth.quaternion())
-            .norm() *
-        180.0 / M_PI;
-    const double position = (poses[i].vector(0) - truth.vector(0)).norm();
+    const Vector6d error =
+        PoseAxisError(poses[i], data.true_poses[window.first + i]);
+    const double attitude = error.head<3>().norm() * 180.0 / M_PI;
+    const double position = error.tail<3>().norm();
     attitude_sum += attitude * attitude;
     position_sum += position * position;
     accuracy.attitude_max_deg = std::max(accuracy.attitude_max_deg, attitude);
     accuracy.position_max = std::max(accuracy.position_max, position);
     if (sigmas.empty()) continue;
-    const Vector6d error =
-        options.perturbation == Perturbation::kRight
-            ? RightPerturbation<SE3d>::MinusOf(truth, poses[i])
-            : LeftPerturbation<SE3d>::MinusOf(truth, poses[i]);
     inside += (error.cwiseAbs().array() <= 3.0 * sigmas[i].array()).count();
   }
   const double n = std::max<size_t>(1, poses.size());

@@ -59,7 +59,7 @@ TEST(GyroVelocitySlam, NoisyDataIsConsistent) {
   const SlamReport report = Solve(problem, options);
   ASSERT_TRUE(report.converged);
   std::vector<Vector6d> sigmas;
-  ASSERT_TRUE(PoseSigmas(problem, &sigmas));
+  ASSERT_TRUE(PoseSigmas(problem, options.perturbation, &sigmas));
   const Accuracy estimate =
       EvaluateAgainstTruth(data, options, report.estimate.poses, sigmas);
   const Accuracy drift =
@@ -68,6 +68,34 @@ TEST(GyroVelocitySlam, NoisyDataIsConsistent) {
   // Data drawn from the model: 99.7% expected; 95% leaves room for the
   // sample of 320 poses x 6 axes and the first-order covariance.
   EXPECT_GT(estimate.within_3_sigma, 0.95);
+}
+
+// Both perturbations describe the same posterior; PoseSigmas maps each
+// tangent covariance to the physical axes of PoseAxisError, so the sigmas
+// must agree to first order. The residual difference is second order in the
+// posterior spread (sigmas of a few mrad and mm here), hence 2%; mapping the
+// left tangent without its lever-arm term -r_hat^ phi misses by far more
+// (the trajectory runs metres from the world origin).
+TEST(GyroVelocitySlam, PoseSigmasDoNotDependOnThePerturbation) {
+  SimulationOptions simulation;
+  simulation.duration = 20.0;
+  const Dataset data = Simulate(simulation);
+  std::vector<Vector6d> sigmas[2];
+  int k = 0;
+  for (const Perturbation side : {Perturbation::kLeft, Perturbation::kRight}) {
+    SlamOptions options;
+    options.perturbation = side;
+    SlamProblem problem(data, options, DeadReckon(data, options));
+    ASSERT_TRUE(Solve(problem, options).converged);
+    ASSERT_TRUE(PoseSigmas(problem, side, &sigmas[k++]));
+  }
+  ASSERT_EQ(sigmas[0].size(), sigmas[1].size());
+  for (size_t i = 0; i < sigmas[0].size(); ++i) {
+    for (int a = 0; a < 6; ++a) {
+      EXPECT_NEAR(sigmas[0][i](a), sigmas[1][i](a), 0.02 * sigmas[1][i](a))
+          << "pose " << i << " axis " << a;
+    }
+  }
 }
 
 class GyroVelocityCommand : public ::testing::Test {
@@ -195,7 +223,7 @@ TEST(StarryNight, ConvertAndSolveAWindow) {
   const SlamReport report = Solve(problem, options);
   ASSERT_TRUE(report.converged);
   std::vector<Vector6d> sigmas;
-  ASSERT_TRUE(PoseSigmas(problem, &sigmas));
+  ASSERT_TRUE(PoseSigmas(problem, options.perturbation, &sigmas));
   const Accuracy accuracy =
       EvaluateAgainstTruth(data, options, report.estimate.poses, sigmas);
   const Accuracy drift = EvaluateAgainstTruth(

@@ -134,11 +134,21 @@ struct SlamReport {
 
 SlamReport Solve(SlamProblem& problem, const SlamOptions& options);
 
-// Marginal standard deviations of every pose of the window in the tangent of
-// the problem's manifold ([phi rho], right: body frame, left: world frame),
-// from ceres::Covariance on the diagonal 6x6 blocks only. False if Ceres
-// cannot compute them (rank-deficient problem).
-bool PoseSigmas(SlamProblem& problem, std::vector<Vector6d>* sigmas);
+// The per-axis error of a pose estimate in physical axes, the same for both
+// perturbations: [Log(C_hat^T C); r - r_hat], attitude about the estimate's
+// body axes (rad) and position along the world axes (m).
+Vector6d PoseAxisError(const SE3d& estimate, const SE3d& truth);
+
+// Marginal standard deviations of every pose of the window in the axes of
+// PoseAxisError, from ceres::Covariance on the diagonal 6x6 tangent blocks P
+// only, as sqrt(diag(A P A^T)) with A the first-order map from the manifold's
+// tangent to those axes (right: d_phi_b = phi, d_r = C_hat rho; left:
+// d_phi_b = C_hat^T phi, d_r = rho - r_hat^ phi). The tangent coordinates
+// themselves are not used: the left tangent's rho mixes attitude into
+// position through the lever arm r_hat, which depends on where the world
+// origin is. False if Ceres cannot compute them (rank-deficient problem).
+bool PoseSigmas(SlamProblem& problem, Perturbation side,
+                std::vector<Vector6d>* sigmas);
 
 // Errors of an estimate of the window against the ground truth.
 struct Accuracy {
@@ -146,9 +156,8 @@ struct Accuracy {
   double attitude_max_deg = 0.0;
   double position_rmse = 0.0;      // |r_hat - r|, m
   double position_max = 0.0;
-  // Of the 6 per-axis tangent errors of every pose, the manifold's
-  // Minus(truth, estimate), the fraction inside 3 of its sigmas (NaN without
-  // sigmas).
+  // Of the 6 per-axis errors of every pose (PoseAxisError), the fraction
+  // inside 3 of their sigmas (PoseSigmas; NaN without sigmas).
   double within_3_sigma = 0.0;
 };
 
