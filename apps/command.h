@@ -19,6 +19,19 @@ struct Command {
 
 std::vector<Command>& Commands();
 
+// Exit statuses of every command (README "Exit status").
+constexpr int kExitSuccess = 0;
+// Bad input (FILE:LINE: message), a problem found singular before solving,
+// or a failed write.
+constexpr int kExitFailure = 1;
+// Bad command line: unknown command, flag value or argument count.
+constexpr int kExitUsage = 2;
+// The solver stopped before converging (iteration or time limit); the last
+// estimate was written where an output was asked for, marked as such.
+constexpr int kExitNotConverged = 3;
+// Stopped by SIGINT after writing what was complete (128 + SIGINT).
+constexpr int kExitInterrupted = 130;
+
 struct CommandRegistration {
   explicit CommandRegistration(Command command) {
     Commands().push_back(std::move(command));

@@ -53,13 +53,14 @@ imu::ImuDataset LoadOrSimulate() {
   return imu::Simulate(ScenarioFromFlags());
 }
 
-void RejectUnusedCommonFlags() {
+void RejectUnusedCommonFlags(bool writes_output) {
   for (const char* name : {"perturbation", "robust", "robust_width", "output"}) {
+    if (writes_output && std::string(name) == "output") continue;
     if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
       throw std::invalid_argument(
           std::string("--") + name +
-          " is not used by the IMU commands (the approach fixes the "
-          "perturbation; no robust loss or output file yet)");
+          " is not used by this command (the approach fixes the "
+          "perturbation; no robust loss; only slam writes --output)");
     }
   }
 }

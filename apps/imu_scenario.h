@@ -17,8 +17,9 @@ imu::ImuDataset LoadOrSimulate();
 // std::invalid_argument for an unknown solver).
 imu::SolveOptions SolveOptionsFromFlags(bool record_iterations);
 // Throws std::invalid_argument if a shared flag the IMU solve commands do not
-// use was given (--perturbation: the approach fixes it; --robust, --output).
-void RejectUnusedCommonFlags();
+// use was given (--perturbation: the approach fixes it; --robust; --output
+// unless the command writes one).
+void RejectUnusedCommonFlags(bool writes_output = false);
 // Process-wide allocator setting for commands that run many solves.
 void KeepSolverBuffersMapped();
 

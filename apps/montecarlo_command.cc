@@ -4,6 +4,8 @@
 #include <gflags/gflags.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
@@ -37,6 +39,19 @@ DEFINE_string(only, "", "montecarlo: run one trial, SWEEP:LEVEL_INDEX:TRIAL");
 
 namespace lieslam::app {
 namespace {
+
+// Set by the first SIGINT: RunMonteCarlo starts no further trial and returns
+// once the running ones are written. The handler then restores the default
+// action, so a second SIGINT stops the process at once (the rows on disk
+// stay complete: each is one write).
+std::atomic<bool> interrupt_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free,
+              "set from a signal handler");
+
+extern "C" void RequestStop(int signal_number) {
+  interrupt_requested.store(true);
+  std::signal(signal_number, SIG_DFL);
+}
 
 void ParseShard(const std::string& text, int* index, int* count) {
   const size_t slash = text.find('/');
@@ -89,11 +104,22 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
     if (!FLAGS_only.empty()) options.only = imu::ParseTrialKey(FLAGS_only);
     options.progress = stderr;
     options.progress_is_terminal = ::isatty(::fileno(stderr)) == 1;
-    imu::RunMonteCarlo(config, options);
-    return 0;
+    options.stop = &interrupt_requested;
+    std::signal(SIGINT, RequestStop);
+    const imu::MonteCarloRunStatus status = imu::RunMonteCarlo(config, options);
+    std::signal(SIGINT, SIG_DFL);
+    if (!status.finished) {
+      std::fprintf(stderr,
+                   "montecarlo: interrupted: %zu of %zu trials written to %s; "
+                   "rerun with --resume to finish\n",
+                   status.trials_written, status.trials_planned,
+                   FLAGS_out.c_str());
+      return kExitInterrupted;
+    }
+    return kExitSuccess;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "montecarlo: %s\n", e.what());
-    return 1;
+    return kExitFailure;
   }
 }
 
@@ -102,10 +128,10 @@ int RunMergeCommand(int argc, char** argv) {
     if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
     imu::MergeMonteCarlo(std::vector<std::string>(argv + 1, argv + argc),
                          FLAGS_out);
-    return 0;
+    return kExitSuccess;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "montecarlo-merge: %s\n", e.what());
-    return 1;
+    return kExitFailure;
   }
 }
 

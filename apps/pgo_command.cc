@@ -118,11 +118,11 @@ bool ParseOptions(PoseGraphOptions* options, TrajectoryFormat* format) {
 int RunPgoCommand(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: lieslam pgo INPUT.g2o [--flags]\n");
-    return 2;
+    return kExitUsage;
   }
   PoseGraphOptions options;
   TrajectoryFormat format = TrajectoryFormat::kTum;
-  if (!ParseOptions(&options, &format)) return 2;
+  if (!ParseOptions(&options, &format)) return kExitUsage;
   try {
     std::printf("input: %s\n", argv[1]);
     std::printf("factors: %s, perturbation %s, error %s, information %s\n",
@@ -141,15 +141,27 @@ int RunPgoCommand(int argc, char** argv) {
     for (const std::string& line : SummaryLines(summary)) {
       std::printf("%s\n", line.c_str());
     }
-    if (!FLAGS_output.empty()) WriteG2oFile(optimized, FLAGS_output);
+    const std::string status = ConvergenceLine(summary);
+    if (!FLAGS_output.empty()) {
+      WriteG2oFile(optimized, FLAGS_output, status);
+    }
     if (!FLAGS_trajectory.empty()) {
-      WriteTrajectory(optimized, FLAGS_trajectory, format);
+      WriteTrajectory(optimized, FLAGS_trajectory, format, status);
+    }
+    if (!summary.converged) {
+      std::fprintf(stderr, "lieslam pgo: not converged (%s)%s\n",
+                   summary.termination.c_str(),
+                   FLAGS_output.empty() && FLAGS_trajectory.empty()
+                       ? ""
+                       : "; the output holds the last estimate, marked "
+                         "'converged: no'");
+      return kExitNotConverged;
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "%s\n", error.what());
-    return 1;
+    return kExitFailure;
   }
-  return 0;
+  return kExitSuccess;
 }
 
 }  // namespace

@@ -1,14 +1,20 @@
 // lieslam slam: one approach of the thesis on a simulated scenario or a log;
-// prints the cost and RMSE of every iteration and the final evaluation.
+// prints the cost and RMSE of every iteration and the final evaluation, and
+// with --output writes the estimate as CSV.
 #include <gflags/gflags.h>
 
 #include <cstdio>
 #include <exception>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "apps/imu_scenario.h"
 #include "lieslam/imu/batch_slam.h"
+#include "lieslam/io/atomic_file.h"
+#include "lieslam/io/input_error.h"
 
 DEFINE_int32(approach, 1, "approach of thesis Chapter 5, 1..6");
 DEFINE_string(jacobians, "exact",
@@ -18,15 +24,67 @@ DEFINE_string(jacobians, "exact",
 namespace lieslam::app {
 namespace {
 
+// --output: one row per state and per landmark, every double with %.17g;
+// `converged` is 1 or 0 on every row (0: the last estimate of a solve that
+// hit its iteration limit). Landmark rows fill the position columns only.
+void WriteEstimateCsv(const imu::Estimate& estimate, bool converged,
+                      const std::string& path) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "type,index,converged,qx,qy,qz,qw,vx,vy,vz,px,py,pz,bgx,bgy,bgz,bax,"
+         "bay,baz\n";
+  char buffer[32];
+  const auto number = [&buffer](double x) {
+    std::snprintf(buffer, sizeof(buffer), "%.17g", x);
+    return std::string(buffer);
+  };
+  for (size_t k = 0; k < estimate.states.size(); ++k) {
+    const ExtendedPoseBiasd& x = estimate.states[k];
+    out << "state," << k << ',' << converged;
+    const Eigen::Vector4d q = x.quaternion().coeffs();
+    for (int i = 0; i < 4; ++i) out << ',' << number(q(i));
+    for (int i = 0; i < 12; ++i) out << ',' << number(x.vectors()(i));
+    out << '\n';
+  }
+  for (size_t j = 0; j < estimate.landmarks.size(); ++j) {
+    const Eigen::Vector3d& p = estimate.landmarks[j];
+    out << "landmark," << j << ',' << converged << ",,,,,,,,"
+        << number(p.x()) << ',' << number(p.y()) << ',' << number(p.z())
+        << ",,,,,,\n";
+  }
+  file.Commit();
+}
+
+// Throws InputError ("DATA: landmark ...") for landmarks that nothing
+// measures: a singular problem, refused before solving.
+void RejectUnconstrainedLandmarks(imu::SlamProblem& problem,
+                                  const imu::ImuDataset& data) {
+  const std::vector<int> free = imu::UnconstrainedLandmarks(problem);
+  if (free.empty()) return;
+  std::string list;
+  for (size_t k = 0; k < free.size() && k < 5; ++k) {
+    list += (k ? ", " : "") + std::to_string(free[k]);
+  }
+  if (free.size() > 5) list += ", ...";
+  throw InputError(FLAGS_data.empty() ? "simulated data" : FLAGS_data, 0,
+                   std::to_string(free.size()) + " of " +
+                       std::to_string(data.num_landmarks) +
+                       " landmarks have no measurement (" + list +
+                       "): their positions are unconstrained and the problem "
+                       "is singular");
+}
+
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
-    RejectUnusedCommonFlags();
+    RejectUnusedCommonFlags(/*writes_output=*/true);
     const imu::ImuDataset data = LoadOrSimulate();
     const imu::SolveOptions options = SolveOptionsFromFlags(true);
     const imu::JacobianMode mode = imu::ParseJacobianMode(FLAGS_jacobians);
-    const imu::SolveReport report =
-        imu::RunApproach(FLAGS_approach, mode, data, options);
+    const std::unique_ptr<imu::SlamProblem> problem = imu::BuildProblem(
+        FLAGS_approach, mode, data, imu::Initialize(data));
+    RejectUnconstrainedLandmarks(*problem, data);
+    const imu::SolveReport report = imu::Solve(*problem, options, data);
     std::printf("approach %d, jacobians %s, solver %s: %d states, %d landmarks\n",
                 FLAGS_approach, imu::JacobianModeName(mode), FLAGS_solver.c_str(),
                 data.num_states(), data.num_landmarks);
@@ -51,10 +109,22 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
                   e.attitude_deg, e.velocity, e.position, e.gyro_bias,
                   e.accel_bias, e.landmark);
     }
-    return report.converged ? 0 : 1;
+    std::printf("converged: %s\n", report.converged ? "yes" : "no");
+    if (!FLAGS_output.empty()) {
+      WriteEstimateCsv(report.estimate, report.converged, FLAGS_output);
+    }
+    if (!report.converged) {
+      std::fprintf(stderr, "slam: not converged (%s after %d iterations)%s\n",
+                   report.termination.c_str(), report.iterations,
+                   FLAGS_output.empty()
+                       ? ""
+                       : "; --output holds the last estimate, converged = 0");
+      return kExitNotConverged;
+    }
+    return kExitSuccess;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slam: %s\n", e.what());
-    return 1;
+    return kExitFailure;
   }
 }
 
@@ -63,5 +133,6 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
 
 LIESLAM_REGISTER_COMMAND(kSlam, "slam",
                          "batch IMU + landmark SLAM, one approach (--approach, "
-                         "--jacobians, --data or the simulate flags)",
+                         "--jacobians, --data or the simulate flags; --output "
+                         "writes the estimate as CSV)",
                          lieslam::app::RunSlamCommand);

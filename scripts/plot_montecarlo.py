@@ -34,6 +34,18 @@ LEVEL_LABELS = {
 }
 
 
+def save_figure(fig, path):
+    """Writes the PNG to a temporary file beside `path` and renames it, so that
+    an interrupted run never leaves a half-written figure."""
+    temporary = f"{path}.tmp.{os.getpid()}"
+    try:
+        fig.savefig(temporary, dpi=80, format="png")
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+
+
 def line_style(jacobians):
     return "-" if jacobians == "exact" else "--"
 
@@ -70,7 +82,7 @@ def main():
         axes[0][0].legend(fontsize=7, ncol=2)
         fig.suptitle(f"lieslam montecarlo: mean RMSE against {sweep} noise")
         fig.tight_layout()
-        fig.savefig(os.path.join(directory, f"{sweep}_rmse.png"), dpi=80)
+        save_figure(fig, os.path.join(directory, f"{sweep}_rmse.png"))
         plt.close(fig)
 
         top = max(float(r["level"]) for r in sweep_rows)
@@ -96,7 +108,7 @@ def main():
         ax.legend(fontsize=7, ncol=2)
         ax.set_title(f"convergence at {sweep} noise {top:g}")
         fig.tight_layout()
-        fig.savefig(os.path.join(directory, f"{sweep}_convergence.png"), dpi=80)
+        save_figure(fig, os.path.join(directory, f"{sweep}_convergence.png"))
         plt.close(fig)
 
         plot_nees(directory, sweep, sweep_rows, series)
@@ -125,7 +137,7 @@ def plot_nees(directory, sweep, sweep_rows, series):
     ax.legend(fontsize=7, ncol=2)
     ax.set_title(f"consistency against {sweep} noise (15 DOF)")
     fig.tight_layout()
-    fig.savefig(os.path.join(directory, f"{sweep}_nees.png"), dpi=80)
+    save_figure(fig, os.path.join(directory, f"{sweep}_nees.png"))
     plt.close(fig)
 
 

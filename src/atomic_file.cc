@@ -1,5 +1,6 @@
 #include "lieslam/io/atomic_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -38,6 +39,32 @@ void AtomicFile::Commit() {
                              std::strerror(errno) + ")");
   }
   committed_ = true;
+}
+
+AppendFile::AppendFile(const std::string& path)
+    : path_(path),
+      descriptor_(::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC,
+                         0666)) {
+  if (descriptor_ < 0) {
+    throw std::runtime_error(path_ + ": cannot open for appending (" +
+                             std::strerror(errno) + ")");
+  }
+}
+
+AppendFile::~AppendFile() { ::close(descriptor_); }
+
+void AppendFile::Append(const std::string& text) {
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n =
+        ::write(descriptor_, text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      throw std::runtime_error(path_ + ": write failed (" +
+                               std::strerror(errno) + ")");
+    }
+    written += static_cast<size_t>(n);
+  }
 }
 
 }  // namespace lieslam

@@ -152,11 +152,11 @@ class LineParser {
     char* end = nullptr;
     const long value = std::strtol(field.c_str(), &end, 10);
     if (end == field.c_str() || *end != '\0') {
-      Fail("expected an integer id, found '" + field + "'");
+      Fail("expected an integer id, found '" + PrintableField(field) + "'");
     }
-    if (errno == ERANGE || value < std::numeric_limits<int>::min() ||
-        value > std::numeric_limits<int>::max()) {
-      Fail("id '" + field + "' out of range");
+    if (errno == ERANGE || value < 0 || value > kMaxG2oId) {
+      Fail("id '" + PrintableField(field) + "' out of range 0.." +
+           std::to_string(kMaxG2oId));
     }
     return static_cast<int>(value);
   }
@@ -165,9 +165,11 @@ class LineParser {
     char* end = nullptr;
     const double value = std::strtod(field.c_str(), &end);
     if (end == field.c_str() || *end != '\0') {
-      Fail("expected a number, found '" + field + "'");
+      Fail("expected a number, found '" + PrintableField(field) + "'");
     }
-    if (!std::isfinite(value)) Fail("non-finite number '" + field + "'");
+    if (!std::isfinite(value)) {
+      Fail("non-finite number '" + PrintableField(field) + "'");
+    }
     return value;
   }
 
@@ -200,7 +202,7 @@ class LineParser {
                     int expected) const {
     const int found = static_cast<int>(fields.size()) - 1;
     if (found != expected) {
-      Fail(fields[0] + " needs " + std::to_string(expected) +
+      Fail(PrintableField(fields[0]) + " needs " + std::to_string(expected) +
            " fields after the tag, found " + std::to_string(found));
     }
   }
@@ -273,6 +275,12 @@ G2oGraph ReadG2o(const std::string& path, const G2oReadOptions& options,
                  std::vector<std::string>* warnings) {
   std::ifstream file(path);
   if (!file) throw InputError(path, 0, "cannot open file");
+  return ReadG2o(file, path, options, warnings);
+}
+
+G2oGraph ReadG2o(std::istream& file, const std::string& path,
+                 const G2oReadOptions& options,
+                 std::vector<std::string>* warnings) {
   G2oGraph graph;
   graph.path = path;
   std::map<int, size_t> vertex_index;
@@ -352,14 +360,16 @@ G2oGraph ReadG2o(const std::string& path, const G2oReadOptions& options,
       }
     } else if (options.ignore_unknown_tags) {
       auto it = std::find_if(ignored.begin(), ignored.end(),
-                             [&](const auto& p) { return p.first == tag; });
+                             [&](const auto& p) {
+                               return p.first == PrintableField(tag);
+                             });
       if (it == ignored.end()) {
-        ignored.push_back({tag, {line_number, 1}});
+        ignored.push_back({PrintableField(tag), {line_number, 1}});
       } else {
         ++it->second.count;
       }
     } else {
-      parser.Fail("unknown tag '" + tag +
+      parser.Fail("unknown tag '" + PrintableField(tag) +
                   "' (--ignore_unknown_tags skips such lines)");
     }
   }

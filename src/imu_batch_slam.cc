@@ -341,6 +341,22 @@ SolveReport RunApproach(int approach, JacobianMode mode, const ImuDataset& data,
   return Solve(*problem, options, data);
 }
 
+std::vector<int> UnconstrainedLandmarks(SlamProblem& slam) {
+  ceres::Problem& problem = slam.problem();
+  std::vector<int> unconstrained;
+  std::vector<ceres::ResidualBlockId> residuals;
+  for (int j = 0; j < slam.num_landmarks(); ++j) {
+    double* block = slam.landmark(j);
+    residuals.clear();
+    if (problem.HasParameterBlock(block)) {
+      if (problem.IsParameterBlockConstant(block)) continue;
+      problem.GetResidualBlocksForParameterBlock(block, &residuals);
+    }
+    if (residuals.empty()) unconstrained.push_back(j);
+  }
+  return unconstrained;
+}
+
 double EstimateDistance(const Estimate& a, const Estimate& b) {
   double distance = 0.0;
   for (size_t k = 0; k < a.states.size(); ++k) {

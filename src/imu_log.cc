@@ -19,6 +19,10 @@ constexpr const char* kMagic = "lieslam-log";
 // tolerance (s): 17-digit text is exact to ~1e-16 relative, so any real gap
 // or overlap in logged time stamps is far above it.
 constexpr double kTimeTolerance = 1e-9;
+// The 'landmarks' header sizes the estimate (3 doubles each) before any
+// measurement is read; a limit keeps a corrupt or hostile header from
+// allocating gigabytes. Simulated and logged problems have hundreds.
+constexpr int kMaxLandmarks = 1000000;
 
 class LineParser {
  public:
@@ -32,7 +36,7 @@ class LineParser {
 
   void ExpectCount(size_t values) const {
     if (tokens_.size() != values + 1) {
-      Fail("'" + tokens_[0] + "' needs " + std::to_string(values) +
+      Fail("'" + PrintableField(tokens_[0]) + "' needs " + std::to_string(values) +
            " values, got " + std::to_string(tokens_.size() - 1));
     }
   }
@@ -45,7 +49,7 @@ class LineParser {
     if (end == token.c_str() || *end != '\0' || errno == ERANGE ||
         !std::isfinite(value)) {
       Fail("value " + std::to_string(i) + " of '" + tokens_[0] +
-           "' is not a finite number: '" + token + "'");
+           "' is not a finite number: '" + PrintableField(token) + "'");
     }
     return value;
   }
@@ -58,7 +62,8 @@ class LineParser {
     if (end == token.c_str() || *end != '\0' || errno == ERANGE || value < 0 ||
         value > 1000000000L) {
       Fail("value " + std::to_string(i) + " of '" + tokens_[0] +
-           "' is not a non-negative integer: '" + token + "'");
+           "' is not a non-negative integer: '" + PrintableField(token) +
+           "'");
     }
     return static_cast<int>(value);
   }
@@ -127,7 +132,8 @@ ImuDataset ReadImuLog(std::istream& in, const std::string& name) {
       if (type != kMagic) p.Fail("first record must be 'lieslam-log 1'");
       p.ExpectCount(1);
       if (p.Int(1) != kLogVersion) {
-        p.Fail("unsupported log version " + tokens[1] + " (this reader: 1)");
+        p.Fail("unsupported log version " + PrintableField(tokens[1]) +
+               " (this reader: 1)");
       }
       has_version = true;
       continue;
@@ -166,6 +172,10 @@ ImuDataset ReadImuLog(std::istream& in, const std::string& name) {
       once(has_landmarks);
       p.ExpectCount(1);
       data.num_landmarks = p.Int(1);
+      if (data.num_landmarks > kMaxLandmarks) {
+        p.Fail("landmarks " + tokens[1] + " exceeds the limit of " +
+               std::to_string(kMaxLandmarks));
+      }
     } else if (type == "start_time") {
       once(has_start);
       p.ExpectCount(1);
@@ -227,7 +237,7 @@ ImuDataset ReadImuLog(std::istream& in, const std::string& name) {
         data.true_landmarks.push_back(p.Vector(2));
       }
     } else {
-      p.Fail("unknown record '" + type + "'");
+      p.Fail("unknown record '" + PrintableField(type) + "'");
     }
   }
   if (!has_version) throw InputError(name, 0, "empty file (no 'lieslam-log 1')");

@@ -608,8 +608,8 @@ TrialResult RunTrial(const MonteCarloConfig& config, const PlannedTrial& trial) 
   return result;
 }
 
-void RunMonteCarlo(const MonteCarloConfig& config,
-                   const MonteCarloRunOptions& options) {
+MonteCarloRunStatus RunMonteCarlo(const MonteCarloConfig& config,
+                                  const MonteCarloRunOptions& options) {
   if (options.shard_count < 1 || options.shard_index < 0 ||
       options.shard_index >= options.shard_count) {
     throw std::invalid_argument("--shard must be I/N with 0 <= I < N");
@@ -669,8 +669,8 @@ void RunMonteCarlo(const MonteCarloConfig& config,
     WriteWholeFile(dir + "/run.json", run_json);
     std::remove((dir + "/summary.csv").c_str());
   }
-  std::ofstream trial_file(dir + "/trials.csv", std::ios::app);
-  std::ofstream iteration_file(dir + "/iterations.csv", std::ios::app);
+  AppendFile trial_file(dir + "/trials.csv");
+  AppendFile iteration_file(dir + "/iterations.csv");
 
   // Workers take trials in plan order; finished trials are appended in that
   // order too (buffered until their predecessors finish), so the files never
@@ -690,6 +690,7 @@ void RunMonteCarlo(const MonteCarloConfig& config,
         std::lock_guard<std::mutex> lock(mutex);
         if (!error.empty()) return;
       }
+      if (options.stop != nullptr && options.stop->load()) return;
       std::optional<TrialResult> result;
       std::string failure;
       try {
@@ -704,12 +705,17 @@ void RunMonteCarlo(const MonteCarloConfig& config,
       }
       results[i] = std::move(result);
       ++finished;
-      while (flushed < results.size() && results[flushed]) {
-        // Iterations first: a trial whose trials.csv rows are complete has
-        // all its iteration rows.
-        iteration_file << IterationRows(*results[flushed]) << std::flush;
-        trial_file << TrialRows(*results[flushed]) << std::flush;
-        ++flushed;
+      try {
+        while (flushed < results.size() && results[flushed]) {
+          // Iterations first: a trial whose trials.csv rows are complete has
+          // all its iteration rows.
+          iteration_file.Append(IterationRows(*results[flushed]));
+          trial_file.Append(TrialRows(*results[flushed]));
+          ++flushed;
+        }
+      } catch (const std::exception& e) {
+        if (error.empty()) error = e.what();
+        return;
       }
       const auto now = std::chrono::steady_clock::now();
       if (options.progress != nullptr &&
@@ -733,10 +739,13 @@ void RunMonteCarlo(const MonteCarloConfig& config,
   for (int t = 0; t < options.threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (!error.empty()) throw std::runtime_error(error);
-  trial_file.close();
-  iteration_file.close();
+  if (flushed < results.size()) {
+    return {false, done.size() + flushed, done.size() + mine.size()};
+  }
   for (std::optional<TrialResult>& r : results) done.push_back(std::move(*r));
+  const size_t total = done.size();
   WriteResults(dir, std::move(done), config.max_iterations, run_json);
+  return {true, total, total};
 }
 
 void MergeMonteCarlo(const std::vector<std::string>& shard_dirs,

@@ -568,6 +568,7 @@ PoseGraphSummary PoseGraph::Optimize() {
             .count();
     summary.initial_cost = summary.final_cost = cost;
     summary.termination = "cost evaluated only (--max_iterations=0)";
+    summary.converged = true;
     summary.total_seconds = summary.evaluation_seconds = seconds;
   } else {
     ceres::Solver::Options solver_options;
@@ -595,6 +596,7 @@ PoseGraphSummary PoseGraph::Optimize() {
     summary.termination = std::string(ceres::TerminationTypeToString(
                               ceres_summary.termination_type)) +
                           ": " + ceres_summary.message;
+    summary.converged = ceres_summary.termination_type == ceres::CONVERGENCE;
     summary.total_seconds = ceres_summary.total_time_in_seconds;
     summary.evaluation_seconds =
         ceres_summary.residual_evaluation_time_in_seconds +
@@ -703,6 +705,7 @@ std::vector<std::string> SummaryLines(const PoseGraphSummary& s) {
   lines.push_back(buffer);
   lines.push_back("iterations: " + std::to_string(s.iterations));
   lines.push_back("termination: " + s.termination);
+  lines.push_back(ConvergenceLine(s));
   std::snprintf(buffer, sizeof(buffer),
                 "time: total %.6f s, evaluation (residuals and Jacobians) "
                 "%.6f s, linear solver %.6f s",
@@ -728,14 +731,21 @@ std::vector<std::string> SummaryLines(const PoseGraphSummary& s) {
   return lines;
 }
 
-void WriteG2oFile(const G2oGraph& graph, const std::string& path) {
+std::string ConvergenceLine(const PoseGraphSummary& summary) {
+  return std::string("converged: ") + (summary.converged ? "yes" : "no") +
+         " (" + summary.termination + ")";
+}
+
+void WriteG2oFile(const G2oGraph& graph, const std::string& path,
+                  const std::string& status) {
   AtomicFile file(path);
+  if (!status.empty()) file.stream() << "# " << status << '\n';
   WriteG2o(graph, file.stream());
   file.Commit();
 }
 
 void WriteTrajectory(const G2oGraph& graph, const std::string& path,
-                     TrajectoryFormat format) {
+                     TrajectoryFormat format, const std::string& status) {
   std::vector<const G2oVertex*> poses;
   for (const G2oVertex& v : graph.vertices) {
     if (IsPose(v.type)) poses.push_back(&v);
@@ -745,6 +755,9 @@ void WriteTrajectory(const G2oGraph& graph, const std::string& path,
       [](const G2oVertex* a, const G2oVertex* b) { return a->id < b->id; });
   AtomicFile file(path);
   std::ostream& out = file.stream();
+  if (format == TrajectoryFormat::kTum && !status.empty()) {
+    out << "# " << status << '\n';
+  }
   char buffer[64];
   const auto number = [&buffer](double x) {
     std::snprintf(buffer, sizeof(buffer), "%.17g", x);

@@ -24,7 +24,8 @@ endfunction()
 file(GLOB folders RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(folder ${folders})
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${folder} AND NOT folder STREQUAL "testing"
-     AND NOT folder STREQUAL "corpus" AND NOT folder STREQUAL "install")
+     AND NOT folder STREQUAL "corpus" AND NOT folder STREQUAL "install"
+     AND NOT folder STREQUAL "fuzz")
     lieslam_add_test_folder(${folder})
   endif()
 endforeach()

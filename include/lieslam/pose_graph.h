@@ -75,6 +75,11 @@ struct PoseGraphSummary {
   double final_cost = 0;
   int iterations = 0;
   std::string termination;
+  // Ceres stopped with CONVERGENCE, or max_iterations = 0 asked for the cost
+  // only (nothing to converge); false when an iteration or time limit
+  // stopped it (NO_CONVERGENCE): the estimate is the last one, not a
+  // minimum.
+  bool converged = false;
   double total_seconds = 0;
   // Residual and Jacobian evaluation, and linear solves.
   double evaluation_seconds = 0;
@@ -123,13 +128,20 @@ PoseGraphSummary OptimizeG2o(const std::string& path,
 // The summary as printed by `lieslam pgo`, one line per item.
 std::vector<std::string> SummaryLines(const PoseGraphSummary& summary);
 
-// Atomic writers (temporary file + rename).
-void WriteG2oFile(const G2oGraph& graph, const std::string& path);
+// "converged: yes (TERMINATION: message)" or "converged: no (...)", the
+// line that SummaryLines prints and the writers put in their files.
+std::string ConvergenceLine(const PoseGraphSummary& summary);
+
+// Atomic writers (temporary file + rename). A non-empty `status` (one line,
+// ConvergenceLine) is written first as a '#' comment, which g2o readers and
+// TUM tools skip; KITTI files have no comment syntax and omit it.
+void WriteG2oFile(const G2oGraph& graph, const std::string& path,
+                  const std::string& status);
 // TUM: "id x y z qx qy qz qw" (the vertex id stands in for the time stamp);
 // KITTI: the 3x4 matrix [C t] row-major. Poses sorted by id; 2D poses get
 // z = 0 and a rotation about z.
 void WriteTrajectory(const G2oGraph& graph, const std::string& path,
-                     TrajectoryFormat format);
+                     TrajectoryFormat format, const std::string& status);
 
 }  // namespace lieslam
 

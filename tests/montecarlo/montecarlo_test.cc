@@ -1,10 +1,17 @@
 // lieslam montecarlo on a tiny sweep (2 levels x 2 trials x 6 approaches x 2
 // Jacobian modes, a 1 s scenario): reproducible files whatever the thread
 // count, shards merged equal to one run, --resume after an interruption, and
-// --only rerunning one trial.
+// --only rerunning one trial; and a run killed by SIGINT or SIGKILL.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -136,6 +143,100 @@ TEST(MonteCarloTest, ResumeAfterAnInterruptionGivesTheSameFiles) {
   // The first trial was kept, not redone: its wall times are unchanged.
   EXPECT_EQ(Lines(ReadText(dir + "/cut/trials.csv"))[1], rows[1]);
 }
+
+// Starts "$LIESLAM_BINARY ARGS" (split at spaces, output to `log`) and
+// returns its process id.
+pid_t Spawn(const std::string& args, const std::string& log) {
+  const char* binary = std::getenv("LIESLAM_BINARY");
+  EXPECT_NE(binary, nullptr);
+  std::vector<std::string> words = {binary};
+  std::istringstream split(args);
+  for (std::string word; split >> word;) words.push_back(word);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Every line ends with '\n' and has as many fields as the header.
+void ExpectCompleteRows(const std::string& path) {
+  const std::string text = ReadText(path);
+  ASSERT_FALSE(text.empty()) << path;
+  EXPECT_EQ(text.back(), '\n') << path << " ends mid-line";
+  const std::vector<std::string> lines = Lines(text);
+  const auto fields = [](const std::string& line) {
+    return std::count(line.begin(), line.end(), ',');
+  };
+  for (const std::string& line : lines) {
+    EXPECT_EQ(fields(line), fields(lines[0])) << path << ": " << line;
+  }
+}
+
+// A run killed (SIGINT, or SIGKILL) once a few trials are on disk: what it
+// wrote is complete rows, and --resume finishes it with the uninterrupted
+// run's files (apart from the wall-time columns).
+class MonteCarloInterruptTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(MonteCarloInterruptTest, LeavesCompleteRowsAndResumeFinishes) {
+  const int signal_number = GetParam();
+  // 4 levels x 2 trials x 2 solves (Approaches 1 and 3, exact Jacobians):
+  // about 0.5 s in Release, so that there is a middle to interrupt.
+  const std::string sweep =
+      "montecarlo --sweep=gyro --levels=0.05:0.05:0.2 --trials=2 "
+      "--approaches=1,3 --jacobians=exact --duration=1 --num_landmarks=4 "
+      "--seed=7 --threads=1 ";
+  const std::string dir = MakeTestDirectory();
+  RunOrFail(sweep + "--out=" + dir + "/full", dir);
+  const std::string cut = dir + "/cut";
+  const pid_t pid = Spawn(sweep + "--out=" + cut, dir + "/cut.log");
+  ASSERT_GT(pid, 0);
+  // Wait for the first trial's 2 rows (after the header), then signal.
+  int status = 0;
+  bool exited = false;
+  for (int polls = 0; polls < 20000; ++polls) {
+    if (Lines(ReadText(cut + "/trials.csv")).size() >= 3) break;
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    ::usleep(500);
+  }
+  ASSERT_FALSE(exited) << "the run ended before it could be interrupted";
+  ASSERT_EQ(::kill(pid, signal_number), 0);
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  if (signal_number == SIGINT) {
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_NE(ReadText(dir + "/cut.log")
+                  .find("; rerun with --resume to finish"),
+              std::string::npos)
+        << ReadText(dir + "/cut.log");
+  } else {
+    ASSERT_TRUE(WIFSIGNALED(status));
+  }
+  EXPECT_FALSE(FileExists(cut + "/summary.csv"));
+  ExpectCompleteRows(cut + "/trials.csv");
+  ExpectCompleteRows(cut + "/iterations.csv");
+  const size_t kept = Lines(ReadText(cut + "/trials.csv")).size();
+  EXPECT_LT(kept, Lines(ReadText(dir + "/full/trials.csv")).size());
+  RunOrFail(sweep + "--resume --out=" + cut, dir);
+  ExpectSameResults(dir + "/full", cut);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, MonteCarloInterruptTest,
+                         ::testing::Values(SIGINT, SIGKILL),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == SIGINT ? "SIGINT"
+                                                                   : "SIGKILL");
+                         });
 
 TEST(MonteCarloTest, OnlyRerunsOneTrialAlone) {
   const std::string dir = MakeTestDirectory();

@@ -143,6 +143,12 @@ SolveReport RunApproach(int approach, JacobianMode mode, const ImuDataset& data,
                         const SolveOptions& options);
 
 // max over states of |Log(a_k^{-1} b_k)|_inf and over landmarks of
+// Landmarks that no residual of the problem involves (never measured) and
+// that are not held constant: their position is unconstrained, the problem
+// singular. Ascending indices; empty when the problem is well posed in this
+// sense. Counts every measurement type the problem holds.
+std::vector<int> UnconstrainedLandmarks(SlamProblem& problem);
+
 // |a_j - b_j|_inf: how far apart two estimates are.
 double EstimateDistance(const Estimate& a, const Estimate& b);
 

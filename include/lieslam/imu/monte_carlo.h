@@ -8,6 +8,7 @@
 #ifndef LIESLAM_IMU_MONTE_CARLO_H_
 #define LIESLAM_IMU_MONTE_CARLO_H_
 
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 #include <optional>
@@ -136,13 +137,27 @@ struct MonteCarloRunOptions {
   // a second: redrawn in place on a terminal, else as plain lines.
   std::FILE* progress = nullptr;
   bool progress_is_terminal = false;
+  // When it becomes true (a SIGINT handler sets it), no further trial
+  // starts; the trials running finish and are written if their
+  // predecessors are, and the run returns unfinished.
+  const std::atomic<bool>* stop = nullptr;
+};
+
+struct MonteCarloRunStatus {
+  // All of this run's trials done and summary.csv written; false when
+  // MonteCarloRunOptions::stop ended the run early (--resume finishes it).
+  bool finished = false;
+  // Trials in trials.csv and trials this shard plans.
+  size_t trials_written = 0;
+  size_t trials_planned = 0;
 };
 
 // Runs the trials and writes trials.csv, iterations.csv, summary.csv and
-// run.json into options.out_dir (created if missing). Throws
+// run.json into options.out_dir (created if missing); rows are appended as
+// trials finish, one write per file per trial (AppendFile). Throws
 // std::runtime_error / std::invalid_argument with a one-line message.
-void RunMonteCarlo(const MonteCarloConfig& config,
-                   const MonteCarloRunOptions& options);
+MonteCarloRunStatus RunMonteCarlo(const MonteCarloConfig& config,
+                                  const MonteCarloRunOptions& options);
 
 // Merges the output directories of the shards of one run into out_dir,
 // identical to the unsharded run's output. Throws if the shards come from

@@ -29,6 +29,29 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// A file that grows by whole records while a long run goes on (Monte Carlo
+// rows): each Append() is one write(2) of its complete text on an O_APPEND
+// descriptor, retried only for the unwritten rest, with no user-space
+// buffer; so a SIGINT or SIGKILL between appends leaves only complete lines,
+// and one during a write at most a partial last line, which the readers of
+// such files drop.
+class AppendFile {
+ public:
+  // Opens `path` (created if missing) for appending; throws
+  // std::runtime_error("PATH: cannot open ...").
+  explicit AppendFile(const std::string& path);
+  ~AppendFile();
+  AppendFile(const AppendFile&) = delete;
+  AppendFile& operator=(const AppendFile&) = delete;
+
+  // Throws std::runtime_error("PATH: write failed ...").
+  void Append(const std::string& text);
+
+ private:
+  std::string path_;
+  int descriptor_;
+};
+
 }  // namespace lieslam
 
 #endif  // LIESLAM_IO_ATOMIC_FILE_H_

@@ -90,10 +90,20 @@ struct G2oReadOptions {
 // repaired matrices) are appended to `warnings`.
 G2oGraph ReadG2o(const std::string& path, const G2oReadOptions& options,
                  std::vector<std::string>* warnings);
+// The same from a stream; `path` names it in messages (the fuzz target's
+// entry point).
+G2oGraph ReadG2o(std::istream& in, const std::string& path,
+                 const G2oReadOptions& options,
+                 std::vector<std::string>* warnings);
 
 // Writes offsets, vertices, FIX and edges, in that order (each in file
 // order), every double with %.17g.
 void WriteG2o(const G2oGraph& graph, std::ostream& out);
+
+// Vertex, offset and FIX ids must lie in 0..kMaxG2oId: real files number
+// their vertices from 0, and a limit well inside int keeps id arithmetic and
+// anything indexed by id sane.
+constexpr int kMaxG2oId = 999999999;
 
 // Relative tolerance of a quaternion's norm: renormalized silently within
 // it, an error beyond.

@@ -1,0 +1,115 @@
+// Replays the hostile-input corpus tests/corpus/{g2o,log} through the
+// command-line tool: every FILE must fail with exit status 1, print exactly
+// the one line in FILE.expected ("FILE:LINE: what is wrong", FILE as given
+// on the command line), write no output file and print no NaN. Also checks
+// that the corpus holds every failure class of issue 7 for both readers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "testing/command_line.h"
+
+namespace lieslam {
+namespace {
+
+using testing::FileExists;
+using testing::MakeTestDirectory;
+using testing::ReadText;
+using testing::RunLieslam;
+
+constexpr const char* kCorpus = "tests/corpus";
+
+// Inputs of one reader, sorted (the tests run from the project root).
+std::vector<std::string> CorpusFiles(const std::string& reader,
+                                     const std::string& extension) {
+  std::vector<std::string> files;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(kCorpus) + "/" + reader)) {
+    if (entry.path().extension() == extension) {
+      files.push_back(entry.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string Stem(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
+}
+
+// Whether `text`, without the echoed input path (nan.g2o), prints a NaN.
+bool HasNan(std::string text, const std::string& input) {
+  for (size_t at; (at = text.find(input)) != std::string::npos;) {
+    text.erase(at, input.size());
+  }
+  std::transform(text.begin(), text.end(), text.begin(), ::tolower);
+  return text.find("nan") != std::string::npos;
+}
+
+// `command` is the tool's command line up to the input and the output flag;
+// `prefix` what the command puts before the reader's message.
+void ReplayCorpus(const std::string& reader, const std::string& extension,
+                  const std::string& command, const std::string& prefix) {
+  const std::vector<std::string> files = CorpusFiles(reader, extension);
+  ASSERT_FALSE(files.empty());
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    const std::string dir = MakeTestDirectory();
+    const std::string output = dir + "/output";
+    const testing::CommandResult result =
+        RunLieslam(command + file + " --output=" + output, dir);
+    ASSERT_TRUE(FileExists(file + ".expected"));
+    EXPECT_EQ(result.err, prefix + ReadText(file + ".expected"));
+    EXPECT_EQ(result.exit_status, 1);
+    EXPECT_FALSE(FileExists(output));
+    EXPECT_FALSE(HasNan(result.out, file)) << result.out;
+  }
+}
+
+TEST(HostileCorpus, EveryG2oFileFailsWithItsMessage) {
+  ReplayCorpus("g2o", ".g2o", "pgo ", "");
+}
+
+TEST(HostileCorpus, EveryLogFileFailsWithItsMessage) {
+  ReplayCorpus("log", ".log", "slam --data=", "slam: ");
+}
+
+TEST(HostileCorpus, CoversEveryFailureClassForBothReaders) {
+  const std::vector<std::string> common = {
+      "truncated_line", "extra_fields",   "nan",
+      "inf",            "huge_id",        "negative_id",
+      "duplicate_id",   "unknown_tag",    "binary_garbage",
+      "empty",          "huge_header",    "zero_quaternion",
+      "unknown_landmark", "unconstrained_landmark"};
+  const auto stems = [](const std::string& reader, const std::string& ext) {
+    std::vector<std::string> names;
+    for (const std::string& f : CorpusFiles(reader, ext)) {
+      names.push_back(Stem(f));
+    }
+    return names;
+  };
+  const std::vector<std::string> g2o = stems("g2o", ".g2o");
+  const std::vector<std::string> log = stems("log", ".log");
+  const auto has = [](const std::vector<std::string>& names,
+                      const std::string& name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+  };
+  for (const std::string& name : common) {
+    EXPECT_TRUE(has(g2o, name)) << "g2o: " << name;
+    EXPECT_TRUE(has(log, name)) << "log: " << name;
+  }
+  // The classes each format words its own way: missing vertices / states,
+  // an information matrix that is not SPD / noise sigmas that are not
+  // positive; time stamps exist in logs only.
+  EXPECT_TRUE(has(g2o, "missing_vertex"));
+  EXPECT_TRUE(has(g2o, "information_not_spd"));
+  EXPECT_TRUE(has(log, "missing_state"));
+  EXPECT_TRUE(has(log, "noise_not_positive"));
+  EXPECT_TRUE(has(log, "non_monotonic_time"));
+}
+
+}  // namespace
+}  // namespace lieslam
