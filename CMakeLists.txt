@@ -16,6 +16,22 @@ if(LIESLAM_SANITIZE)
     -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(LIESLAM_FUZZ
+  "Build the libFuzzer targets of tests/fuzz with ASan and UBSan (clang only)"
+  OFF)
+if(LIESLAM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LIESLAM_FUZZ=ON needs clang for libFuzzer, but the "
+      "compiler is ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER}: configure a "
+      "separate build directory with -DCMAKE_CXX_COMPILER=clang++-14 "
+      "(scripts/fuzz.sh does)")
+  endif()
+  # Coverage instrumentation everywhere; the fuzzer's main only in the
+  # targets (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+    -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(GNUInstallDirs)
 
@@ -47,6 +63,11 @@ target_link_libraries(lieslam_factors PUBLIC lieslam_lie)
 file(GLOB LIESLAM_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
 add_library(lieslam_core STATIC ${LIESLAM_CORE_SOURCES})
 target_link_libraries(lieslam_core PUBLIC lieslam_factors glog::glog)
+if(LIESLAM_SANITIZE)
+  # The instrumented static libraries need the sanitizer runtimes in every
+  # program that links them, downstream projects included (exported).
+  target_link_options(lieslam_core INTERFACE -fsanitize=address,undefined)
+endif()
 target_compile_definitions(lieslam_core PRIVATE
   LIESLAM_VERSION="${PROJECT_VERSION}")
 
@@ -64,6 +85,9 @@ target_link_libraries(lieslam_cli PRIVATE lieslam_core gflags)
 if(LIESLAM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(LIESLAM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Installation and the CMake package config (find_package(lieslam)).

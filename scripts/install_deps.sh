@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # Installs lieslam's build and test dependencies from Debian 12 packages.
 # The one list of packages, used by the README's set-up command and by CI.
+# clang-14 and its runtimes (libFuzzer) serve scripts/fuzz.sh only; the
+# sanitizer build of CI uses g++'s own ASan/UBSan.
 set -euo pipefail
 packages=(
   cmake g++ make
   libceres-dev libeigen3-dev libsuitesparse-dev libgoogle-glog-dev
   libgflags-dev libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy python3-matplotlib
+  clang-14 libclang-rt-14-dev
 )
 as_root=()
 if [ "$(id -u)" -ne 0 ]; then as_root=(sudo); fi
