@@ -286,6 +286,12 @@ TEST(PgoTrajectory, TumAndKittiFormats) {
     std::istringstream lines(testing::ReadText(path));
     std::string line;
     int count = 0;
+    // TUM files start with the solve's status as a comment; KITTI has no
+    // comment syntax.
+    if (std::string(format) == "tum") {
+      ASSERT_TRUE(std::getline(lines, line));
+      EXPECT_EQ(line.rfind("# converged: yes (", 0), 0u) << line;
+    }
     while (std::getline(lines, line)) {
       // Single spaces, no empty field (so no double or trailing space).
       const std::vector<std::string> fields = Split(line);

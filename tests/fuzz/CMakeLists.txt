@@ -1,6 +1,12 @@
 # libFuzzer targets (LIESLAM_FUZZ=ON, clang): run them with scripts/fuzz.sh.
+# Each target compiles only its reader's sources (not all of lieslam_core),
+# so that a fresh build-fuzz takes a minute; a reader that comes to call
+# another file of src/ adds it here (the link error names the symbol).
+set(reader_sources_g2o_fuzz ${PROJECT_SOURCE_DIR}/src/g2o.cc)
+set(reader_sources_imu_log_fuzz ${PROJECT_SOURCE_DIR}/src/imu_log.cc
+  ${PROJECT_SOURCE_DIR}/src/atomic_file.cc)
 foreach(target g2o_fuzz imu_log_fuzz)
-  add_executable(${target} ${target}.cc)
-  target_link_libraries(${target} PRIVATE lieslam_core)
+  add_executable(${target} ${target}.cc ${reader_sources_${target}})
+  target_link_libraries(${target} PRIVATE lieslam_lie glog::glog)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
