@@ -359,12 +359,11 @@ G2oGraph ReadG2o(std::istream& file, const std::string& path,
         fix_lines.emplace_back(parser.Int(fields[k]), line_number);
       }
     } else if (options.ignore_unknown_tags) {
+      const std::string shown = PrintableField(tag);
       auto it = std::find_if(ignored.begin(), ignored.end(),
-                             [&](const auto& p) {
-                               return p.first == PrintableField(tag);
-                             });
+                             [&](const auto& p) { return p.first == shown; });
       if (it == ignored.end()) {
-        ignored.push_back({PrintableField(tag), {line_number, 1}});
+        ignored.push_back({shown, {line_number, 1}});
       } else {
         ++it->second.count;
       }
