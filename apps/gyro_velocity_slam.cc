@@ -1,6 +1,7 @@
-// Exit status of `lieslam slam` on a gyro-velocity log: 0 when the solve
-// converged or stopped at --max_iterations (then "NOT CONVERGED" and Ceres's
-// reason are printed, and the outputs are written: the estimate is usable,
+// Exit status of `lieslam slam` on a gyro-velocity log (README, "Exit
+// status"): 0 when the solve converged; 3 when it stopped at
+// --max_iterations (then "NOT CONVERGED" and Ceres's reason are printed, and
+// the outputs are written, the estimate marked "# converged: no": usable,
 // only not optimal); 1 when Ceres failed outright, for bad input and for bad
 // flags (nothing written).
 #include "apps/gyro_velocity_slam.h"
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/command.h"
 #include "apps/common_flags.h"
 #include "lieslam/gyro_velocity/incremental_initialization.h"
 #include "lieslam/io/atomic_file.h"
@@ -286,7 +288,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
               report.termination.c_str(), report.wall_time);
   if (report.failed) {
     std::fprintf(stderr, "slam: the solve failed: %s\n", report.message.c_str());
-    return 1;
+    return kExitFailure;
   }
   if (!report.converged) {
     std::printf("NOT CONVERGED: %s\n", report.message.c_str());
@@ -324,7 +326,12 @@ int RunGyroVelocitySlam(const Dataset& data) {
                       std::abs(truth.final_cost));
     }
   }
-  if (!FLAGS_output.empty()) WriteTum(FLAGS_output, stamps, report.estimate.poses);
+  const std::string status = std::string("converged: ") +
+                             (report.converged ? "yes" : "no") + " (" +
+                             report.termination + ")";
+  if (!FLAGS_output.empty()) {
+    WriteTum(FLAGS_output, stamps, report.estimate.poses, status);
+  }
   if (!FLAGS_truth_output.empty()) {
     WriteTum(FLAGS_truth_output, stamps,
              std::vector<SE3d>(data.true_poses.begin() + window.first,
@@ -333,7 +340,15 @@ int RunGyroVelocitySlam(const Dataset& data) {
   if (!FLAGS_sigma_output.empty() && !sigmas.empty()) {
     WriteSigmas(FLAGS_sigma_output, stamps, sigmas);
   }
-  return 0;
+  if (!report.converged) {
+    std::fprintf(stderr, "slam: not converged (%s after %d iterations)%s\n",
+                 report.termination.c_str(), report.iterations,
+                 FLAGS_output.empty()
+                     ? ""
+                     : "; --output holds the last estimate, converged: no");
+    return kExitNotConverged;
+  }
+  return kExitSuccess;
 }
 
 int RunGyroVelocityBench(const Dataset& data) {

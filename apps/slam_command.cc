@@ -4,13 +4,15 @@
 // (apps/gyro_velocity_slam.h). The initial estimate comes from --init;
 // --init=compare solves from every truth-free start, keeps the lowest final
 // cost and, when the data has ground truth, reports the cost reached from the
-// truth.
+// truth. With --output it writes the estimate as CSV.
 #include <gflags/gflags.h>
 
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -19,6 +21,8 @@
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/initialization.h"
+#include "lieslam/io/atomic_file.h"
+#include "lieslam/io/input_error.h"
 
 DEFINE_int32(approach, 1, "approach of thesis Chapter 5, 1..6");
 DEFINE_string(jacobians, "exact",
@@ -67,6 +71,76 @@ void PrintStrategyLine(const imu::StrategyRun& run) {
   std::printf(", solve %.3f s\n", r.wall_time);
 }
 
+// --output: one row per state and per landmark, every double with %.17g;
+// `converged` is 1 or 0 on every row (0: the last estimate of a solve that
+// hit its iteration limit). Landmark rows fill the position columns only.
+void WriteEstimateCsv(const imu::Estimate& estimate, bool converged,
+                      const std::string& path) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "type,index,converged,qx,qy,qz,qw,vx,vy,vz,px,py,pz,bgx,bgy,bgz,bax,"
+         "bay,baz\n";
+  char buffer[32];
+  const auto number = [&buffer](double x) {
+    std::snprintf(buffer, sizeof(buffer), "%.17g", x);
+    return std::string(buffer);
+  };
+  for (size_t k = 0; k < estimate.states.size(); ++k) {
+    const ExtendedPoseBiasd& x = estimate.states[k];
+    out << "state," << k << ',' << converged;
+    const Eigen::Vector4d q = x.quaternion().coeffs();
+    for (int i = 0; i < 4; ++i) out << ',' << number(q(i));
+    for (int i = 0; i < 12; ++i) out << ',' << number(x.vectors()(i));
+    out << '\n';
+  }
+  for (size_t j = 0; j < estimate.landmarks.size(); ++j) {
+    const Eigen::Vector3d& p = estimate.landmarks[j];
+    out << "landmark," << j << ',' << converged << ",,,,,,,,"
+        << number(p.x()) << ',' << number(p.y()) << ',' << number(p.z())
+        << ",,,,,,\n";
+  }
+  file.Commit();
+}
+
+// Throws InputError ("DATA: landmark ...") for landmarks that nothing
+// measures: a singular problem, refused before solving.
+void RejectUnconstrainedLandmarks(const imu::ImuDataset& data,
+                                  const imu::InitializationOptions& options) {
+  const std::unique_ptr<imu::SlamProblem> problem = imu::BuildProblem(
+      options.approach, options.mode, data, imu::Initialize(data));
+  const std::vector<int> free = imu::UnconstrainedLandmarks(*problem);
+  if (free.empty()) return;
+  std::string list;
+  for (size_t k = 0; k < free.size() && k < 5; ++k) {
+    list += (k ? ", " : "") + std::to_string(free[k]);
+  }
+  if (free.size() > 5) list += ", ...";
+  throw InputError(FLAGS_data.empty() ? "simulated data" : FLAGS_data, 0,
+                   std::to_string(free.size()) + " of " +
+                       std::to_string(data.num_landmarks) +
+                       " landmarks have no measurement (" + list +
+                       "): their positions are unconstrained and the problem "
+                       "is singular");
+}
+
+// Prints the report, writes --output and gives the exit status.
+int Finish(const imu::SolveReport& report, bool has_truth) {
+  PrintReport(report, has_truth);
+  std::printf("converged: %s\n", report.converged ? "yes" : "no");
+  if (!FLAGS_output.empty()) {
+    WriteEstimateCsv(report.estimate, report.converged, FLAGS_output);
+  }
+  if (!report.converged) {
+    std::fprintf(stderr, "slam: not converged (%s after %d iterations)%s\n",
+                 report.termination.c_str(), report.iterations,
+                 FLAGS_output.empty()
+                     ? ""
+                     : "; --output holds the last estimate, converged = 0");
+    return kExitNotConverged;
+  }
+  return kExitSuccess;
+}
+
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
@@ -74,7 +148,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
       return RunGyroVelocitySlam(
           gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
     }
-    RejectUnusedCommonFlags();
+    RejectUnusedCommonFlags(/*writes_output=*/true);
     const std::string init = FLAGS_init.empty() ? "dead_reckoning" : FLAGS_init;
     const bool compare = init == "compare";
     const imu::InitStrategy strategy =
@@ -86,6 +160,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
     options.solve = SolveOptionsFromFlags(true);
     options.window = ParseWindowLength(FLAGS_window_length);
     const imu::ImuDataset data = LoadOrSimulate();
+    RejectUnconstrainedLandmarks(data, options);
     if (strategy == imu::InitStrategy::kTruth && !data.has_truth()) {
       throw std::invalid_argument("--init=truth: the data has no ground truth");
     }
@@ -96,8 +171,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
                 data.num_landmarks);
     if (!compare) {
       const imu::StrategyRun run = imu::RunStrategy(strategy, data, options);
-      PrintReport(run.report, data.has_truth());
-      return run.report.converged ? 0 : 1;
+      return Finish(run.report, data.has_truth());
     }
     const imu::Comparison comparison =
         imu::CompareInitializations(data, options);
@@ -118,11 +192,10 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
     }
     std::printf("kept %s (lowest final cost)\n",
                 imu::InitStrategyName(kept.strategy));
-    PrintReport(kept.report, data.has_truth());
-    return kept.report.converged ? 0 : 1;
+    return Finish(kept.report, data.has_truth());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slam: %s\n", e.what());
-    return 1;
+    return kExitFailure;
   }
 }
 
@@ -132,5 +205,6 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
 LIESLAM_REGISTER_COMMAND(kSlam, "slam",
                          "batch IMU + landmark SLAM, one approach (--approach, "
                          "--jacobians, --init, --data or the simulate flags); "
-                         "SE(3) stereo SLAM on a gyro_velocity --data log",
+                         "SE(3) stereo SLAM on a gyro_velocity --data log; "
+                         "--output writes the estimate",
                          lieslam::app::RunSlamCommand);

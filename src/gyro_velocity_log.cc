@@ -70,8 +70,7 @@ Dataset ReadGyroVelocityLog(std::istream& in, const std::string& name) {
           data.prior.sigma(i) = p.Positive(8 + i, "prior sigma");
         }
       } else if (type == "landmarks") {
-        p.ExpectCount(1);
-        data.num_landmarks = p.Int(1);
+        data.num_landmarks = log_format::LandmarkCount(p);
       } else {
         p.ExpectCount(1);
         data.start_time = p.Double(1);

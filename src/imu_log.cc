@@ -61,8 +61,7 @@ ImuDataset ReadImuLog(std::istream& in, const std::string& name) {
           data.prior.sigma(i) = p.Positive(17 + i, "prior sigma");
         }
       } else if (type == "landmarks") {
-        p.ExpectCount(1);
-        data.num_landmarks = p.Int(1);
+        data.num_landmarks = log_format::LandmarkCount(p);
       } else {
         p.ExpectCount(1);
         data.start_time = p.Double(1);

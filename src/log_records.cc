@@ -51,7 +51,7 @@ double LineParser::Double(size_t i) const {
   if (end == token.c_str() || *end != '\0' || errno == ERANGE ||
       !std::isfinite(value)) {
     Fail("value " + std::to_string(i) + " of '" + tokens_[0] +
-         "' is not a finite number: '" + token + "'");
+         "' is not a finite number: '" + PrintableField(token) + "'");
   }
   return value;
 }
@@ -70,7 +70,7 @@ int LineParser::Int(size_t i) const {
   if (end == token.c_str() || *end != '\0' || errno == ERANGE || value < 0 ||
       value > 1000000000L) {
     Fail("value " + std::to_string(i) + " of '" + tokens_[0] +
-         "' is not a non-negative integer: '" + token + "'");
+         "' is not a non-negative integer: '" + PrintableField(token) + "'");
   }
   return static_cast<int>(value);
 }
@@ -110,7 +110,7 @@ LogHeader ReadLogHeader(RecordReader& reader) {
   LogHeader header;
   header.version = version.Int(1);
   if (header.version < 1 || header.version > kLatestLogVersion) {
-    version.Fail("unsupported log version " + version.token(1) +
+    version.Fail("unsupported log version " + PrintableField(version.token(1)) +
                  " (this reader: 1, 2)");
   }
   if (header.version == 1) {
@@ -131,7 +131,7 @@ LogHeader ReadLogHeader(RecordReader& reader) {
   } else if (model.token(1) == "gyro_velocity") {
     header.model = LogModel::kGyroVelocity;
   } else {
-    model.Fail("unknown model '" + model.token(1) +
+    model.Fail("unknown model '" + PrintableField(model.token(1)) +
                "' (imu or gyro_velocity)");
   }
   return header;
@@ -151,7 +151,7 @@ bool HeaderTracker::Header(const LineParser& p) {
 void HeaderTracker::Data(const LineParser& p) {
   if (std::find(data_types_.begin(), data_types_.end(), p.type()) ==
       data_types_.end()) {
-    p.Fail("unknown record '" + p.type() + "'");
+    p.Fail("unknown record '" + PrintableField(p.type()) + "'");
   }
   if (in_body_) return;
   for (bool seen : seen_) {
@@ -220,6 +220,16 @@ void WriteQuaternion(std::ostream& out, const Eigen::Quaterniond& q) {
 void WriteLogHeader(std::ostream& out, const LogHeader& header) {
   out << kMagic << " " << header.version << "\n";
   if (header.version >= 2) out << "model " << LogModelName(header.model) << "\n";
+}
+
+int LandmarkCount(const LineParser& p) {
+  p.ExpectCount(1);
+  const int count = p.Int(1);
+  if (count > kMaxLandmarks) {
+    p.Fail("landmarks " + p.token(1) + " exceeds the limit of " +
+           std::to_string(kMaxLandmarks));
+  }
+  return count;
 }
 
 }  // namespace log_format

@@ -117,6 +117,13 @@ void CheckMeasurement(const LineParser& p, const char* state,
 // 0, 1, 2, ...: i must be `expected`.
 void CheckNextIndex(const LineParser& p, size_t expected);
 
+// The 'landmarks' header record: its count sizes the estimate (3 doubles
+// each) before any measurement is read, so it is limited to kMaxLandmarks to
+// keep a corrupt or hostile header from allocating gigabytes (simulated and
+// logged problems have tens to hundreds).
+constexpr int kMaxLandmarks = 1000000;
+int LandmarkCount(const LineParser& p);
+
 // Writes " %.17g" for each value.
 void WriteDoubles(std::ostream& out, std::initializer_list<double> values);
 void WriteVector(std::ostream& out, const Eigen::Vector3d& v);

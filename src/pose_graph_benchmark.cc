@@ -163,7 +163,7 @@ std::vector<PoseGraphModelRow> RunPoseGraphModel(
       evaluation.push_back(s.evaluation_seconds / s.linear_solves);
       linear.push_back(s.linear_solver_seconds / s.linear_solves);
       start = std::chrono::steady_clock::now();
-      WriteG2oFile(last.solution, output);
+      WriteG2oFile(last.solution, output, ConvergenceLine(last.summary));
       write.push_back(SecondsSince(start));
     }
     std::filesystem::remove(output);

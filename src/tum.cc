@@ -18,11 +18,12 @@ void WriteTumLine(std::ostream& out, double stamp, const SE3d& pose) {
 }
 
 void WriteTum(const std::string& path, const std::vector<double>& stamps,
-              const std::vector<SE3d>& poses) {
+              const std::vector<SE3d>& poses, const std::string& status) {
   if (stamps.size() != poses.size()) {
     throw std::invalid_argument("WriteTum: stamps and poses differ in length");
   }
   AtomicFile file(path);
+  if (!status.empty()) file.stream() << "# " << status << '\n';
   for (size_t i = 0; i < poses.size(); ++i) {
     WriteTumLine(file.stream(), stamps[i], poses[i]);
   }

@@ -141,10 +141,13 @@ TEST_F(GyroVelocityCommand, SlamWritesTumAndSigmas) {
   EXPECT_NE(slam.out.find("within 3 sigma"), std::string::npos);
   EXPECT_NE(slam.out.find("from the truth"), std::string::npos);
   const std::string tum = ReadText(est);
-  EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 39);
+  EXPECT_EQ(tum.rfind("# converged: yes (CONVERGENCE)\n", 0), 0u);
+  EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 1 + 39);
   const std::string truth_text = ReadText(truth);
   EXPECT_EQ(std::count(truth_text.begin(), truth_text.end(), '\n'), 39);
-  EXPECT_EQ(ReadText(sigmas).rfind("# marginal sigmas of the left", 0), 0u);
+  EXPECT_EQ(ReadText(sigmas).rfind("# marginal sigmas of the attitude error",
+                                    0),
+            0u);
   // The truth file's first stamp is pose 2's time.
   const Dataset data = ReadGyroVelocityLog(log_);
   EXPECT_EQ(std::stod(truth_text), data.PoseTimes()[2]);
@@ -156,9 +159,10 @@ TEST_F(GyroVelocityCommand, NotConvergedIsReportedButUsable) {
       "slam --data=" + log_ + " --max_iterations=1 --init=truth --output=" +
           est,
       dir_);
-  EXPECT_EQ(slam.exit_status, 0) << slam.err;
+  EXPECT_EQ(slam.exit_status, 3) << slam.err;
   EXPECT_NE(slam.out.find("NOT CONVERGED"), std::string::npos) << slam.out;
-  EXPECT_TRUE(FileExists(est));
+  ASSERT_TRUE(FileExists(est));
+  EXPECT_EQ(ReadText(est).rfind("# converged: no (NO_CONVERGENCE)\n", 0), 0u);
 }
 
 TEST_F(GyroVelocityCommand, BadInputExitsNonZeroAndWritesNothing) {

@@ -14,9 +14,11 @@ namespace lieslam {
 
 void WriteTumLine(std::ostream& out, double stamp, const SE3d& pose);
 
-// Atomic (AtomicFile); stamps and poses of equal length.
+// Atomic (AtomicFile); stamps and poses of equal length. A non-empty
+// `status` is written first as a comment line "# STATUS" (TUM readers skip
+// '#' lines), e.g. "converged: no (NO_CONVERGENCE)".
 void WriteTum(const std::string& path, const std::vector<double>& stamps,
-              const std::vector<SE3d>& poses);
+              const std::vector<SE3d>& poses, const std::string& status = "");
 
 }  // namespace lieslam
 
