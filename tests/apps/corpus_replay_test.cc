@@ -109,6 +109,13 @@ TEST(HostileCorpus, CoversEveryFailureClassForBothReaders) {
   EXPECT_TRUE(has(log, "missing_state"));
   EXPECT_TRUE(has(log, "noise_not_positive"));
   EXPECT_TRUE(has(log, "non_monotonic_time"));
+  // The log's gyro_velocity model (format version 2) has its own header and
+  // data records: the classes those add, in files named gyro_velocity_*.
+  for (const char* name :
+       {"nan", "huge_header", "zero_quaternion", "noise_not_positive",
+        "non_monotonic_time", "unknown_landmark"}) {
+    EXPECT_TRUE(has(log, std::string("gyro_velocity_") + name)) << name;
+  }
 }
 
 }  // namespace
