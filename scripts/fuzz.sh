@@ -2,7 +2,7 @@
 # Fuzzes the g2o and log readers: builds the libFuzzer targets of tests/fuzz
 # (clang-14, ASan + UBSan, LIESLAM_FUZZ=ON) in build-fuzz and runs each for
 # SECONDS seconds, one after the other, starting from the seeds in
-# tests/fuzz/seeds and the hostile corpus in tests/corpus. New inputs go to
+# data/ (small fixtures) and the hostile corpus in tests/corpus. New inputs go to
 # build-fuzz/corpus, findings to build-fuzz/findings. Exits non-zero on any
 # crash, leak, timeout, out-of-memory or sanitizer report.
 #   scripts/fuzz.sh 300
@@ -28,7 +28,7 @@ for target in g2o imu_log; do
       "build-fuzz/tests/fuzz/${target}_fuzz" -max_total_time="$seconds" \
       -max_len=8192 -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=256 \
       -print_final_stats=1 -artifact_prefix="build-fuzz/findings/$target-" \
-      "build-fuzz/corpus/$target" "tests/fuzz/seeds/$corpus_dir" \
+      "build-fuzz/corpus/$target" "data/$corpus_dir" \
       "tests/corpus/$corpus_dir" > "$log" 2>&1; then
     status=1
   fi
