@@ -7,7 +7,8 @@ target_include_directories(lieslam_testing INTERFACE ${PROJECT_SOURCE_DIR}/tests
 target_link_libraries(lieslam_testing INTERFACE lieslam_core GTest::gmock
   GTest::gtest_main)
 
-# One test binary per folder of tests/, each test file NAME_test.cc.
+# One test binary per folder of tests/, each test file NAME_test.cc, its
+# tests labelled with the folder (ctest -L, as .ci/run's sanitizer stage does).
 # Tests run from the project root so that they can read ../shared/data.
 function(lieslam_add_test_folder folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cc)
@@ -17,7 +18,8 @@ function(lieslam_add_test_folder folder)
     gtest_discover_tests(${folder}_tests
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
       DISCOVERY_TIMEOUT 60
-      PROPERTIES ENVIRONMENT "LIESLAM_BINARY=$<TARGET_FILE:lieslam_cli>")
+      PROPERTIES ENVIRONMENT "LIESLAM_BINARY=$<TARGET_FILE:lieslam_cli>"
+                 LABELS ${folder})
   endif()
 endfunction()
 
