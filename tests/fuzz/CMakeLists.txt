@@ -10,5 +10,7 @@ set(reader_sources_imu_log_fuzz ${PROJECT_SOURCE_DIR}/src/imu_log.cc
 foreach(target g2o_fuzz imu_log_fuzz)
   add_executable(${target} ${target}.cc ${reader_sources_${target}})
   target_link_libraries(${target} PRIVATE lieslam_lie glog::glog)
+  # The readers include their private helpers as "src/...".
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
