@@ -32,6 +32,14 @@ constexpr int kExitNotConverged = 3;
 // Stopped by SIGINT after writing what was complete (128 + SIGINT).
 constexpr int kExitInterrupted = 130;
 
+// The exit status of a finished solve: kExitSuccess, or kExitNotConverged
+// after one stderr line "COMMAND: not converged (TERMINATION after N
+// iterations)", followed by how the written output marks it when
+// `output_mark` is given (e.g. "converged = 0").
+int SolveExitStatus(const char* command, bool converged,
+                    const std::string& termination, int iterations,
+                    const std::string& output_mark);
+
 struct CommandRegistration {
   explicit CommandRegistration(Command command) {
     Commands().push_back(std::move(command));

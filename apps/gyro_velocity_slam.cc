@@ -340,15 +340,9 @@ int RunGyroVelocitySlam(const Dataset& data) {
   if (!FLAGS_sigma_output.empty() && !sigmas.empty()) {
     WriteSigmas(FLAGS_sigma_output, stamps, sigmas);
   }
-  if (!report.converged) {
-    std::fprintf(stderr, "slam: not converged (%s after %d iterations)%s\n",
-                 report.termination.c_str(), report.iterations,
-                 FLAGS_output.empty()
-                     ? ""
-                     : "; --output holds the last estimate, converged: no");
-    return kExitNotConverged;
-  }
-  return kExitSuccess;
+  return SolveExitStatus("slam", report.converged, report.termination,
+                         report.iterations,
+                         FLAGS_output.empty() ? "" : "converged: no");
 }
 
 int RunGyroVelocityBench(const Dataset& data) {

@@ -4,6 +4,7 @@
 #include <glog/logging.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -17,6 +18,19 @@ namespace lieslam::app {
 std::vector<Command>& Commands() {
   static std::vector<Command> commands;
   return commands;
+}
+
+int SolveExitStatus(const char* command, bool converged,
+                    const std::string& termination, int iterations,
+                    const std::string& output_mark) {
+  if (converged) return kExitSuccess;
+  std::fprintf(stderr, "%s: not converged (%s after %d iterations)%s\n",
+               command, termination.c_str(), iterations,
+               output_mark.empty()
+                   ? ""
+                   : ("; --output holds the last estimate, " + output_mark)
+                         .c_str());
+  return kExitNotConverged;
 }
 
 namespace {

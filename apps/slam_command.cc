@@ -130,15 +130,9 @@ int Finish(const imu::SolveReport& report, bool has_truth) {
   if (!FLAGS_output.empty()) {
     WriteEstimateCsv(report.estimate, report.converged, FLAGS_output);
   }
-  if (!report.converged) {
-    std::fprintf(stderr, "slam: not converged (%s after %d iterations)%s\n",
-                 report.termination.c_str(), report.iterations,
-                 FLAGS_output.empty()
-                     ? ""
-                     : "; --output holds the last estimate, converged = 0");
-    return kExitNotConverged;
-  }
-  return kExitSuccess;
+  return SolveExitStatus("slam", report.converged, report.termination,
+                         report.iterations,
+                         FLAGS_output.empty() ? "" : "converged = 0");
 }
 
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
