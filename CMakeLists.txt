@@ -11,9 +11,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LIESLAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LIESLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# Eigen stops assuming that malloc is 16-byte aligned when it sees
+# __SANITIZE_ADDRESS__ and switches to its own over-allocating aligned
+# malloc, whose free cannot release the Eigen matrices that the (uninstrumented)
+# libceres allocated with plain malloc, for example ceres::GradientChecker's
+# results. ASan's malloc is 16-byte aligned on x86-64 (docs/RELIABILITY.md), so
+# the sanitized builds keep the assumption and with it libceres's Eigen ABI.
+set(LIESLAM_SANITIZER_EIGEN_ABI EIGEN_MALLOC_ALREADY_ALIGNED=1)
 if(LIESLAM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
+  add_compile_definitions(${LIESLAM_SANITIZER_EIGEN_ABI})
   add_link_options(-fsanitize=address,undefined)
 endif()
 option(LIESLAM_FUZZ
@@ -30,6 +38,7 @@ if(LIESLAM_FUZZ)
   # targets (tests/fuzz/CMakeLists.txt).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
     -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_definitions(${LIESLAM_SANITIZER_EIGEN_ABI})
   add_link_options(-fsanitize=address,undefined)
 endif()
 

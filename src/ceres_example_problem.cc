@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -114,11 +115,15 @@ CeresExampleSolve SolveLikeCeresExample(const G2oGraph& graph) {
     return state.data() + block * index_of_id.at(id);
   };
 
-  ceres::Problem problem;
-  // The problem owns each manifold once, however many blocks share it.
-  ceres::Manifold* quaternion_manifold = new ceres::EigenQuaternionManifold;
-  ceres::Manifold* angle_manifold =
-      new ceres::AutoDiffManifold<AngleManifold, 1, 1>;
+  // One manifold shared by every orientation block. It outlives the problem,
+  // which does not own it: freed whether or not an edge used it.
+  const std::unique_ptr<ceres::Manifold> orientation_manifold =
+      three_d ? std::unique_ptr<ceres::Manifold>(
+                    std::make_unique<ceres::EigenQuaternionManifold>())
+              : std::make_unique<ceres::AutoDiffManifold<AngleManifold, 1, 1>>();
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
   for (const G2oEdge& e : graph.edges) {
     if (e.type != edge_type) {
       throw std::invalid_argument(graph.path +
@@ -137,8 +142,8 @@ CeresExampleSolve SolveLikeCeresExample(const G2oGraph& graph) {
           new ceres::AutoDiffCostFunction<Pose3dResidual, 6, 3, 4, 3, 4>(
               residual),
           nullptr, a, a + 3, b, b + 3);
-      problem.SetManifold(a + 3, quaternion_manifold);
-      problem.SetManifold(b + 3, quaternion_manifold);
+      problem.SetManifold(a + 3, orientation_manifold.get());
+      problem.SetManifold(b + 3, orientation_manifold.get());
     } else {
       auto* residual = new Pose2dResidual;
       residual->measured = e.measurement.head<3>();
@@ -148,8 +153,8 @@ CeresExampleSolve SolveLikeCeresExample(const G2oGraph& graph) {
           new ceres::AutoDiffCostFunction<Pose2dResidual, 3, 1, 1, 1, 1, 1,
                                           1>(residual),
           nullptr, a, a + 1, a + 2, b, b + 1, b + 2);
-      problem.SetManifold(a + 2, angle_manifold);
-      problem.SetManifold(b + 2, angle_manifold);
+      problem.SetManifold(a + 2, orientation_manifold.get());
+      problem.SetManifold(b + 2, orientation_manifold.get());
     }
   }
   // Gauge: the lowest-id pose (the examples' first map entry).

@@ -95,7 +95,7 @@ Dataset ReadGyroVelocityLog(std::istream& in, const std::string& name) {
       StereoMeasurement m;
       m.pose = p.Int(1);
       m.landmark = p.Int(2);
-      m.pixels << p.Double(3), p.Double(4), p.Double(5), p.Double(6);
+      m.pixels = p.Doubles<4>(3);
       data.measurements.push_back(m);
     } else if (type == "landmark") {
       p.ExpectCount(4);

@@ -13,11 +13,10 @@ using log_format::LineParser;
 
 // 16 values [qx qy qz qw v r b_g b_a] from value i on.
 ExtendedPoseBiasd State(const LineParser& p, size_t i) {
-  ExtendedPoseBiasd::Vectors vectors;
-  vectors << p.Vector(i + 4), p.Vector(i + 7), p.Vector(i + 10),
-      p.Vector(i + 13);
-  return ExtendedPoseBiasd::FromUnitQuaternionAndVectors(p.UnitQuaternion(i),
-                                                         vectors);
+  // The quaternion first: a bad value is named in reading order.
+  const Eigen::Quaterniond q = p.UnitQuaternion(i);
+  return ExtendedPoseBiasd::FromUnitQuaternionAndVectors(
+      q, p.Doubles<ExtendedPoseBiasd::Vectors::RowsAtCompileTime>(i + 4));
 }
 
 void WriteState(std::ostream& out, const ExtendedPoseBiasd& x) {

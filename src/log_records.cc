@@ -75,13 +75,9 @@ int LineParser::Int(size_t i) const {
   return static_cast<int>(value);
 }
 
-Eigen::Vector3d LineParser::Vector(size_t i) const {
-  return {Double(i), Double(i + 1), Double(i + 2)};
-}
-
 Eigen::Quaterniond LineParser::UnitQuaternion(size_t i) const {
-  const Eigen::Quaterniond q(Double(i + 3), Double(i), Double(i + 1),
-                             Double(i + 2));
+  const Eigen::Vector4d xyzw = Doubles<4>(i);
+  const Eigen::Quaterniond q(xyzw(3), xyzw(0), xyzw(1), xyzw(2));
   const double norm_error = std::abs(q.norm() - 1.0);
   if (norm_error > 1e-6) Fail("quaternion is not unit");
   return norm_error > 1e-15 ? q.normalized() : q;

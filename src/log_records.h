@@ -38,7 +38,15 @@ class LineParser {
   // Double(i), which must be > 0; `what` names it in the message.
   double Positive(size_t i, const std::string& what) const;
   int Int(size_t i) const;
-  Eigen::Vector3d Vector(size_t i) const;
+  Eigen::Vector3d Vector(size_t i) const { return Doubles<3>(i); }
+  // Values i..i+N-1, read in order (so the first bad one is the one named),
+  // each through Double.
+  template <int N>
+  Eigen::Matrix<double, N, 1> Doubles(size_t i) const {
+    Eigen::Matrix<double, N, 1> values;
+    for (int j = 0; j < N; ++j) values(j) = Double(i + j);
+    return values;
+  }
   // qx qy qz qw at i..i+3, unit to 1e-6; renormalized unless unit to 1e-15
   // already (what lieslam writes), so that written data reads back bit for
   // bit.
