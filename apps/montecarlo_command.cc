@@ -36,6 +36,10 @@ DEFINE_bool(resume, false,
 DEFINE_bool(nees, false,
             "montecarlo: NEES of the final state from ceres::Covariance");
 DEFINE_string(only, "", "montecarlo: run one trial, SWEEP:LEVEL_INDEX:TRIAL");
+DEFINE_bool(solve_every_approach, false,
+            "montecarlo: solve every approach, also those whose problem is "
+            "equivalent to one already solved in the trial (by default their "
+            "rows are copied)");
 
 namespace lieslam::app {
 namespace {
@@ -91,8 +95,12 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
         !gflags::GetCommandLineFlagInfoOrDie("jacobians").is_default;
     config.modes = imu::ParseJacobianModeList(
         jacobians_given ? FLAGS_jacobians : "exact,thesis");
-    config.solver = ParseSolverKind(FLAGS_solver);
-    config.solver_name = FLAGS_solver;
+    // The shared --solver defaults to lm; a sweep keeps the thesis's
+    // Gauss-Newton (MonteCarloConfig::solver) unless the flag is given.
+    if (!gflags::GetCommandLineFlagInfoOrDie("solver").is_default) {
+      config.solver = ParseSolverKind(FLAGS_solver);
+      config.solver_name = FLAGS_solver;
+    }
     // The shared --max_iterations defaults to 100; a sweep keeps its own
     // budget (MonteCarloConfig::max_iterations) unless the flag is given.
     if (!gflags::GetCommandLineFlagInfoOrDie("max_iterations").is_default) {
@@ -100,6 +108,7 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
     }
     config.seed = FLAGS_seed;
     config.nees = FLAGS_nees;
+    config.solve_every_approach = FLAGS_solve_every_approach;
     imu::MonteCarloRunOptions options;
     options.out_dir = FLAGS_out;
     options.threads = FLAGS_threads;

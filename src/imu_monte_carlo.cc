@@ -398,6 +398,8 @@ std::string RunJson(const MonteCarloConfig& config, size_t total_trials,
     << "  \"solver\": \"" << config.solver_name << "\",\n"
     << "  \"max_iterations\": " << config.max_iterations << ",\n"
     << "  \"nees\": " << (config.nees ? "true" : "false") << ",\n"
+    << "  \"solve_every_approach\": "
+    << (config.solve_every_approach ? "true" : "false") << ",\n"
     << "  \"scenario\": {\"duration\": " << Number(s.duration)
     << ", \"imu_rate\": " << Number(s.imu_rate)
     << ", \"measurement_rate\": " << Number(s.measurement_rate)
@@ -473,14 +475,26 @@ void WriteResults(const std::string& dir, std::vector<TrialResult> trials,
   WriteWholeFile(dir + "/run.json", run_json);
 }
 
-// An earlier solve of `result` whose problem is identical to that of
+// The problems a trial solves once (docs/MONTE_CARLO.md, "Equivalent
+// approaches"). Exact mode: the factors depend only on the manifold, so
+// Approaches 1, 2, 4, 5 (right perturbation) share a problem and 3, 6 (left)
+// another. Thesis mode: the invariant measurement error of Approaches 4 to 6
+// only rotates the residual and its whitening by the same C_op, so their
+// whitened residuals and Jacobians equal those of 1 to 3 (THEORY.md, section 4).
+int EquivalenceClass(JacobianMode mode, int approach) {
+  if (mode == JacobianMode::kExact) {
+    return ApproachPerturbation(approach) == Perturbation::kRight ? 0 : 1;
+  }
+  return (approach - 1) % 3;
+}
+
+// An earlier solve of `result` whose problem is equivalent to that of
 // (mode, approach), or null.
-const SolveResult* SameExactProblem(const TrialResult& result,
-                                    JacobianMode mode, int approach) {
-  if (mode != JacobianMode::kExact) return nullptr;
+const SolveResult* EquivalentSolve(const TrialResult& result, JacobianMode mode,
+                                   int approach) {
   for (const SolveResult& solve : result.solves) {
-    if (solve.mode == JacobianMode::kExact &&
-        ApproachPerturbation(solve.approach) == ApproachPerturbation(approach)) {
+    if (solve.mode == mode && EquivalenceClass(mode, solve.approach) ==
+                                  EquivalenceClass(mode, approach)) {
       return &solve;
     }
   }
@@ -605,13 +619,13 @@ TrialResult RunTrial(const MonteCarloConfig& config, const PlannedTrial& trial) 
   result.planned = trial;
   for (JacobianMode mode : config.modes) {
     for (int approach : config.approaches) {
-      // In exact mode the problem depends only on the approach's manifold
-      // (Approaches 1, 2, 4, 5 build the same factors on the right
-      // perturbation, 3 and 6 on the left; THEORY.md, "What this means for
-      // lieslam"), so Ceres computes the same iterates bit for bit: solve
-      // each manifold once and copy its rows, time included
-      // (docs/MONTE_CARLO.md, "Exact mode").
-      if (const SolveResult* same = SameExactProblem(result, mode, approach)) {
+      // Equivalent problems give the same iterates (bit for bit in exact
+      // mode, to rounding in thesis mode): solve each once and copy its rows,
+      // time included, unless every approach is to be solved.
+      const SolveResult* same = config.solve_every_approach
+                                    ? nullptr
+                                    : EquivalentSolve(result, mode, approach);
+      if (same) {
         SolveResult copy = *same;
         copy.approach = approach;
         result.solves.push_back(std::move(copy));

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -307,6 +308,67 @@ TEST(MonteCarloTest, ExactApproachesOnOneManifoldGiveIdenticalSolves) {
       }
     }
   }
+}
+
+// Thesis mode: Approaches 4 to 6 rotate the measurement residual and its
+// whitening by the same C_op, so their normal equations equal those of 1 to 3
+// (THEORY.md, section 4) and the sweep copies their rows. Solved separately,
+// they must follow the same iterates up to rounding: 1e-9 relative on the
+// cost and RMSE leaves five orders of magnitude over the 1e-13 to 1e-12
+// measured, and far less than any difference the figures could show.
+TEST(MonteCarloTest, ThesisApproachesFourToSixEqualOneToThree) {
+  for (double gyro_noise : {0.05, 1.0}) {
+    SimulationOptions scenario;
+    scenario.duration = 2.0;
+    scenario.num_landmarks = 4;
+    scenario.noise.gyro = gyro_noise;
+    scenario.seed = 11;
+    const ImuDataset data = Simulate(scenario);
+    SolveOptions options;
+    options.max_iterations = 30;
+    for (int approach = 1; approach <= 3; ++approach) {
+      const SolveReport a =
+          RunApproach(approach, JacobianMode::kThesis, data, options);
+      const SolveReport b =
+          RunApproach(approach + 3, JacobianMode::kThesis, data, options);
+      const auto near = [](double x, double y) {
+        return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));
+      };
+      EXPECT_EQ(a.iterations, b.iterations) << approach << " " << gyro_noise;
+      EXPECT_TRUE(near(a.final_cost, b.final_cost))
+          << approach << " " << gyro_noise << ": " << a.final_cost << " vs "
+          << b.final_cost;
+      EXPECT_TRUE(near(a.rmse.attitude_deg, b.rmse.attitude_deg)) << approach;
+      EXPECT_TRUE(near(a.rmse.position, b.rmse.position)) << approach;
+      EXPECT_TRUE(near(a.rmse.gyro_bias, b.rmse.gyro_bias)) << approach;
+    }
+  }
+}
+
+// A sweep that solves every approach writes, up to rounding, what the default
+// sweep copies: the same iteration counts and convergence flags.
+TEST(MonteCarloTest, SolvingEveryApproachChangesNothingButRounding) {
+  const std::string shared = MakeTestDirectory();
+  const std::string every = MakeTestDirectory();
+  RunOrFail(std::string(kTinySweep) + "--out=" + shared, shared);
+  RunOrFail(std::string(kTinySweep) + "--solve_every_approach --out=" + every,
+            every);
+  const auto columns = [](const std::string& path) {
+    std::vector<std::string> keys;
+    for (const std::string& line : Lines(ReadText(path))) {
+      std::vector<std::string> fields;
+      std::istringstream stream(line);
+      for (std::string f; std::getline(stream, f, ',');) fields.push_back(f);
+      // sweep, level_index, level, trial, approach, jacobians, (cost),
+      // iterations, converged.
+      if (fields.size() > 8) {
+        keys.push_back(fields[0] + fields[1] + fields[3] + fields[4] +
+                       fields[5] + "," + fields[7] + "," + fields[8]);
+      }
+    }
+    return keys;
+  };
+  EXPECT_EQ(columns(shared + "/trials.csv"), columns(every + "/trials.csv"));
 }
 
 // Wilson-Hilferty against chi2_inv(0.025 | 0.975, 30) = 16.7908, 46.9792.

@@ -85,6 +85,10 @@ struct MonteCarloConfig {
   std::uint64_t seed = 1;
   // Compute the NEES of the final state (costs a ceres::Covariance per solve).
   bool nees = false;
+  // Solve every approach, even those whose problem is equivalent to an
+  // approach already solved in the trial (by default their rows are copied;
+  // docs/MONTE_CARLO.md, "Equivalent approaches").
+  bool solve_every_approach = false;
 };
 
 struct PlannedTrial {
