@@ -50,6 +50,12 @@ def line_style(jacobians):
     return "-" if jacobians == "exact" else "--"
 
 
+def line_width(approach):
+    """Approaches 4 to 6 often coincide with 1 to 3 (docs/MONTE_CARLO.md,
+    "Equivalent approaches"): thin lines over thick ones keep both visible."""
+    return 2.6 if approach <= 3 else 1.0
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: plot_montecarlo.py DIR")
@@ -73,7 +79,7 @@ def main():
                     for r in sweep_rows
                     if int(r["approach"]) == approach and r["jacobians"] == jacobians)
                 ax.plot(*zip(*points), line_style(jacobians), marker=".",
-                        color=f"C{approach - 1}",
+                        color=f"C{approach - 1}", linewidth=line_width(approach),
                         label=f"A{approach} {jacobians}")
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
@@ -99,7 +105,7 @@ def main():
             last_change = max(last_change,
                               next(i for i, v in columns if v == final))
             ax.step(*zip(*columns), line_style(jacobians), where="post",
-                    color=f"C{approach - 1}", label=f"A{approach} {jacobians}")
+                    color=f"C{approach - 1}", linewidth=line_width(approach), label=f"A{approach} {jacobians}")
         ax.set_xlabel("iteration")
         ax.set_ylabel("trials converged [%]")
         ax.set_xlim(0, last_change + 3)
@@ -127,7 +133,7 @@ def plot_nees(directory, sweep, sweep_rows, series):
             if int(r["approach"]) == approach and r["jacobians"] == jacobians)
         levels, nees, lower, upper = zip(*points)
         ax.plot(levels, nees, line_style(jacobians), marker=".",
-                color=f"C{approach - 1}", label=f"A{approach} {jacobians}")
+                color=f"C{approach - 1}", linewidth=line_width(approach), label=f"A{approach} {jacobians}")
     ax.fill_between(levels, lower, upper, color="gray", alpha=0.2,
                     label="95% bounds")
     ax.set_yscale("log")

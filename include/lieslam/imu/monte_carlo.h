@@ -78,9 +78,10 @@ struct MonteCarloConfig {
                                      JacobianMode::kThesis};
   SolverKind solver = SolverKind::kGaussNewton;
   std::string solver_name = "gauss_newton";
-  // Gauss-Newton converges in about 12 iterations at the base noises; 30
-  // leaves room to show slower convergence, and a solve not converged by
-  // then is counted as not converged (docs/MONTE_CARLO.md, "Convergence").
+  // Gauss-Newton converges in 4 to 6 iterations (exact) and 10 to 23 (the
+  // thesis's type-2 Jacobians) on the Table 5.3 sweeps; 30 leaves room to
+  // show the slower ones, and a solve not converged by then is counted as
+  // not converged (docs/MONTE_CARLO.md, "Convergence").
   int max_iterations = 30;
   std::uint64_t seed = 1;
   // Compute the NEES of the final state (costs a ceres::Covariance per solve).
