@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs lieslam's build and test dependencies from Debian 12 packages.
 # The one list of packages, used by the README's set-up command and by CI.
-# clang-14 and its runtimes (libFuzzer) serve scripts/fuzz.sh only; the
-# sanitizer build of CI uses g++'s own ASan/UBSan.
+# clang-14 and its runtimes (ASan, UBSan, libFuzzer) serve scripts/fuzz.sh
+# and the sanitizer stage of .ci/run.
 set -euo pipefail
 packages=(
   cmake g++ make
