@@ -3,8 +3,11 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -76,12 +79,38 @@ void PrintCommandHelp(const Command& command) {
   }
 }
 
+// A large pose graph touches tens of megabytes of fresh memory once, and on
+// the 2-vCPU VMs lieslam is benchmarked on each 4 KB page fault is costly:
+// glibc's malloc backed by transparent huge pages (the glibc.malloc.hugetlb=1
+// tunable, glibc 2.35 and later; the kernel's THP mode "madvise" suffices)
+// cuts sphere2500's whole-process time from 0.73 s to 0.58 s
+// (docs/BENCHMARKS.md, "Acceptance"). Tunables are read only at process
+// start, so the program re-executes itself once with the tunable added to
+// GLIBC_TUNABLES; LIESLAM_MALLOC_TUNED marks the second start, and if the
+// re-execution fails the program simply runs as it is.
+void ReexecuteWithHugePageMalloc(char** argv) {
+  constexpr const char* kMarker = "LIESLAM_MALLOC_TUNED";
+  if (std::getenv(kMarker) != nullptr) return;
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  std::string value = "glibc.malloc.hugetlb=1";
+  if (tunables != nullptr && *tunables != '\0') {
+    if (std::strstr(tunables, "glibc.malloc.hugetlb") != nullptr) return;
+    value = std::string(tunables) + ":" + value;
+  }
+  if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0 ||
+      ::setenv(kMarker, "1", 1) != 0) {
+    return;
+  }
+  ::execv("/proc/self/exe", argv);
+}
+
 }  // namespace
 }  // namespace lieslam::app
 
 int main(int argc, char** argv) {
   using lieslam::app::Command;
   using lieslam::app::Commands;
+  lieslam::app::ReexecuteWithHugePageMalloc(argv);
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 ||
       std::strcmp(argv[1], "-h") == 0 || std::strcmp(argv[1], "help") == 0) {
     lieslam::app::PrintUsage();

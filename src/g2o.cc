@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <map>
 #include <ostream>
 #include <sstream>
+#include <string>
 
 #include "lieslam/io/input_error.h"
 
@@ -257,10 +259,16 @@ std::string FormatShort(double value) {
   return buffer;
 }
 
-std::string Format17(double value) {
+// Appends ' ' and the shortest decimal text that reads back as exactly
+// `value` (std::to_chars): round trips are exact, as with %.17g, at a
+// fraction of printf's cost on the hundreds of thousands of numbers of a
+// large graph (docs/BENCHMARKS.md, "Acceptance").
+void AppendNumber(double value, std::string* text) {
   char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
+  buffer[0] = ' ';
+  const std::to_chars_result end =
+      std::to_chars(buffer + 1, buffer + sizeof(buffer), value);
+  text->append(buffer, end.ptr);
 }
 
 Eigen::VectorXd IdentityEstimate(G2oVertexType type) {
@@ -465,33 +473,47 @@ G2oGraph ReadG2o(std::istream& file, const std::string& path,
 }
 
 void WriteG2o(const G2oGraph& graph, std::ostream& out) {
-  const auto write_values = [&out](const auto& values) {
-    for (int k = 0; k < values.size(); ++k) out << ' ' << Format17(values(k));
+  // The whole text is built in memory and written at once: the per-value
+  // cost of std::ostream insertion is most of a write otherwise.
+  std::string text;
+  const auto append_values = [&text](const auto& values) {
+    for (int k = 0; k < values.size(); ++k) AppendNumber(values(k), &text);
+  };
+  const auto append_id = [&text](int id) {
+    text += ' ';
+    text += std::to_string(id);
   };
   for (const G2oOffset& offset : graph.offsets) {
-    out << kParamsSE3OffsetTag << ' ' << offset.id;
-    write_values(offset.offset);
-    out << '\n';
+    text += kParamsSE3OffsetTag;
+    append_id(offset.id);
+    append_values(offset.offset);
+    text += '\n';
   }
   for (const G2oVertex& vertex : graph.vertices) {
-    out << G2oTag(vertex.type) << ' ' << vertex.id;
-    write_values(vertex.estimate);
-    out << '\n';
+    text += G2oTag(vertex.type);
+    append_id(vertex.id);
+    append_values(vertex.estimate);
+    text += '\n';
   }
-  for (const int id : graph.fixed) out << kFixTag << ' ' << id << '\n';
+  for (const int id : graph.fixed) {
+    text += kFixTag;
+    append_id(id);
+    text += '\n';
+  }
   for (const G2oEdge& edge : graph.edges) {
-    out << G2oTag(edge.type);
-    for (const int id : edge.vertices) out << ' ' << id;
-    if (LayoutOf(edge.type).has_offset_id) out << ' ' << edge.offset_id;
-    write_values(edge.measurement);
+    text += G2oTag(edge.type);
+    for (const int id : edge.vertices) append_id(id);
+    if (LayoutOf(edge.type).has_offset_id) append_id(edge.offset_id);
+    append_values(edge.measurement);
     const Eigen::Index dim = edge.information.rows();
     for (Eigen::Index r = 0; r < dim; ++r) {
       for (Eigen::Index c = r; c < dim; ++c) {
-        out << ' ' << Format17(edge.information(r, c));
+        AppendNumber(edge.information(r, c), &text);
       }
     }
-    out << '\n';
+    text += '\n';
   }
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
 }
 
 }  // namespace lieslam

@@ -23,6 +23,7 @@
 #include "lieslam/lie/se2.h"
 #include "lieslam/lie/se3.h"
 #include "src/disjoint_sets.h"
+#include "src/metis_ordering.h"
 #include "src/normal_equations_timing.h"
 
 namespace lieslam {
@@ -150,6 +151,34 @@ struct PoseGraph::Impl {
 };
 
 namespace {
+
+// METIS nested-dissection order of the vertices' blocks (src/metis_ordering.h)
+// as a Ceres ordering of one group per block, or null (Ceres's own ordering)
+// if METIS fails. blocks[i] is vertex i's parameter block.
+std::shared_ptr<ceres::ParameterBlockOrdering> MetisBlockOrdering(
+    const G2oGraph& graph, const std::map<int, int>& index_of_id,
+    const std::vector<double*>& blocks, const ceres::Problem& problem) {
+  std::vector<std::pair<int, int>> couplings;
+  for (const G2oEdge& e : graph.edges) {
+    for (size_t a = 0; a < e.vertices.size(); ++a) {
+      for (size_t b = a + 1; b < e.vertices.size(); ++b) {
+        couplings.emplace_back(index_of_id.at(e.vertices[a]),
+                               index_of_id.at(e.vertices[b]));
+      }
+    }
+  }
+  const std::vector<int> order =
+      MetisOrdering(static_cast<int>(blocks.size()), couplings);
+  if (order.empty()) return nullptr;
+  auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+  for (size_t rank = 0; rank < order.size(); ++rank) {
+    double* block = blocks[order[rank]];
+    if (problem.HasParameterBlock(block)) {
+      ordering->AddElementToGroup(block, static_cast<int>(rank));
+    }
+  }
+  return ordering;
+}
 
 int BlockSize(G2oVertexType type) {
   switch (type) {
@@ -585,6 +614,15 @@ PoseGraphSummary PoseGraph::Optimize() {
     solver_options.initial_trust_region_radius =
         settings.initial_trust_region_radius;
     SetTrustRegionStrategy(options_.solver, &solver_options);
+    if (settings.metis_ordering &&
+        settings.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY) {
+      std::vector<double*> blocks(graph_.vertices.size());
+      for (size_t i = 0; i < blocks.size(); ++i) {
+        blocks[i] = m.Block(static_cast<int>(i));
+      }
+      solver_options.linear_solver_ordering =
+          MetisBlockOrdering(graph_, m.index_of_id, blocks, *m.problem);
+    }
     // CHOLMOD's supernodal kernels run on OpenBLAS's threads when it is
     // loaded; --threads bounds them too (two OpenBLAS threads on a busy
     // 2-core machine are several times slower than one).

@@ -181,8 +181,12 @@ std::vector<PoseGraphModelRow> RunPoseGraphModel(
     row.evaluation_per_solve = Median(evaluation);
     row.linear_solver_per_solve = Median(linear);
     row.write_seconds = Median(write);
+    // The floor factorizes with the ordering family the solve used.
     const NormalEquationsTiming factorization = TimeNormalEquations(
-        last.jacobian, FillOrdering::kAmd, true, options.runs);
+        last.jacobian,
+        options.base.settings.metis_ordering ? FillOrdering::kMetis
+                                             : FillOrdering::kAmd,
+        true, options.runs);
     row.normal_equations_seconds = factorization.normal_equations_seconds;
     row.factorize_seconds = factorization.factorize_seconds;
     row.floor_seconds = row.linear_solves * row.factorize_seconds;
@@ -325,6 +329,8 @@ const Strategy kStrategies[] = {
      }},
     {"cholmod postordering",
      [](PoseGraphOptions* o) { o->settings.use_postordering = true; }},
+    {"ceres block amd ordering",
+     [](PoseGraphOptions* o) { o->settings.metis_ordering = false; }},
     {"cgnr jacobi",
      [](PoseGraphOptions* o) {
        o->settings.linear_solver = ceres::CGNR;

@@ -56,6 +56,10 @@ struct PoseGraphSolverSettings {
   // Let CHOLMOD order the scalar normal equations (with a postordering)
   // instead of Ceres's block AMD ordering.
   bool use_postordering = false;
+  // Eliminate the blocks in METIS nested-dissection order of the block graph
+  // (handed to Ceres as one group per block) instead of Ceres's block AMD
+  // ordering (docs/BENCHMARKS.md, "Factorization").
+  bool metis_ordering = true;
 };
 
 struct PoseGraphOptions {
