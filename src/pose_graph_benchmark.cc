@@ -329,8 +329,8 @@ const Strategy kStrategies[] = {
      }},
     {"cholmod postordering",
      [](PoseGraphOptions* o) { o->settings.use_postordering = true; }},
-    {"ceres block amd ordering",
-     [](PoseGraphOptions* o) { o->settings.metis_ordering = false; }},
+    {"metis block ordering",
+     [](PoseGraphOptions* o) { o->settings.metis_ordering = true; }},
     {"cgnr jacobi",
      [](PoseGraphOptions* o) {
        o->settings.linear_solver = ceres::CGNR;

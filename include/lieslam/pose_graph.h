@@ -58,8 +58,9 @@ struct PoseGraphSolverSettings {
   bool use_postordering = false;
   // Eliminate the blocks in METIS nested-dissection order of the block graph
   // (handed to Ceres as one group per block) instead of Ceres's block AMD
-  // ordering (docs/BENCHMARKS.md, "Factorization").
-  bool metis_ordering = true;
+  // ordering. Off: no faster on the bundled graphs once CHOLMOD runs on
+  // OpenBLAS (docs/BENCHMARKS.md, "Factorization").
+  bool metis_ordering = false;
 };
 
 struct PoseGraphOptions {

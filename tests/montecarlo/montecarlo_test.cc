@@ -272,18 +272,23 @@ TEST(MonteCarloTest, OnlyRerunsOneTrialAlone) {
   }
 }
 
+// The data of the equivalence tests below: 2 s, 4 landmarks, seed 11.
+ImuDataset EquivalenceScenario(double gyro_noise) {
+  SimulationOptions scenario;
+  scenario.duration = 2.0;
+  scenario.num_landmarks = 4;
+  scenario.noise.gyro = gyro_noise;
+  scenario.seed = 11;
+  return Simulate(scenario);
+}
+
 // RunTrial solves each exact-mode manifold once and copies the rows to the
 // other approaches on it; that is only right if separate solves of those
 // approaches agree bit for bit, at every iteration, also at a noise level
 // where the solves do not converge.
 TEST(MonteCarloTest, ExactApproachesOnOneManifoldGiveIdenticalSolves) {
   for (double gyro_noise : {0.05, 1.0}) {
-    SimulationOptions scenario;
-    scenario.duration = 2.0;
-    scenario.num_landmarks = 4;
-    scenario.noise.gyro = gyro_noise;
-    scenario.seed = 11;
-    const ImuDataset data = Simulate(scenario);
+    const ImuDataset data = EquivalenceScenario(gyro_noise);
     SolveOptions options;
     options.max_iterations = 30;
     std::vector<SolveReport> reports;
@@ -318,12 +323,7 @@ TEST(MonteCarloTest, ExactApproachesOnOneManifoldGiveIdenticalSolves) {
 // measured, and far less than any difference the figures could show.
 TEST(MonteCarloTest, ThesisApproachesFourToSixEqualOneToThree) {
   for (double gyro_noise : {0.05, 1.0}) {
-    SimulationOptions scenario;
-    scenario.duration = 2.0;
-    scenario.num_landmarks = 4;
-    scenario.noise.gyro = gyro_noise;
-    scenario.seed = 11;
-    const ImuDataset data = Simulate(scenario);
+    const ImuDataset data = EquivalenceScenario(gyro_noise);
     SolveOptions options;
     options.max_iterations = 30;
     for (int approach = 1; approach <= 3; ++approach) {
