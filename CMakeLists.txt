@@ -98,11 +98,12 @@ set_target_properties(lieslam_cli PROPERTIES OUTPUT_NAME lieslam)
 target_include_directories(lieslam_cli PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(lieslam_cli PRIVATE lieslam_core gflags)
 # CHOLMOD's BLAS-3 calls (dgemm_, dsyrk_, dtrsm_) bind to the first BLAS the
-# dynamic loader meets. Debian's libceres links ATLAS's libf77blas directly,
-# which the loader meets before the libblas.so.3 that CHOLMOD itself needs;
-# linking libblas.so.3 into the program puts the Debian BLAS alternative
-# first, OpenBLAS once scripts/install_deps.sh has installed it
-# (docs/BENCHMARKS.md, "Factorization").
+# dynamic loader meets. Debian's Ceres (a static library) brings ATLAS's
+# libf77blas into the link, which then served those symbols ahead of the
+# libblas.so.3 that CHOLMOD itself needs; linking libblas.so.3 into the
+# program first makes the Debian BLAS alternative serve them, OpenBLAS once
+# scripts/install_deps.sh has installed it (docs/BENCHMARKS.md,
+# "Factorization").
 find_library(LIESLAM_BLAS_LIBRARY NAMES libblas.so.3 blas)
 if(LIESLAM_BLAS_LIBRARY)
   target_link_libraries(lieslam_cli PRIVATE

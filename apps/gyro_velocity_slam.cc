@@ -23,6 +23,7 @@
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/log.h"
 #include "lieslam/io/tum.h"
+#include "lieslam/solver_choice.h"
 #include "lieslam/statistics.h"
 
 DEFINE_string(landmarks, "known",
@@ -326,9 +327,8 @@ int RunGyroVelocitySlam(const Dataset& data) {
                       std::abs(truth.final_cost));
     }
   }
-  const std::string status = std::string("converged: ") +
-                             (report.converged ? "yes" : "no") + " (" +
-                             report.termination + ")";
+  const std::string status =
+      ConvergenceStatus(report.converged, report.termination);
   if (!FLAGS_output.empty()) {
     WriteTum(FLAGS_output, stamps, report.estimate.poses, status);
   }

@@ -808,8 +808,7 @@ std::vector<std::string> SummaryLines(const PoseGraphSummary& s) {
 }
 
 std::string ConvergenceLine(const PoseGraphSummary& summary) {
-  return std::string("converged: ") + (summary.converged ? "yes" : "no") +
-         " (" + summary.termination + ")";
+  return ConvergenceStatus(summary.converged, summary.termination);
 }
 
 void WriteG2oFile(const G2oGraph& graph, const std::string& path,

@@ -53,4 +53,9 @@ ceres::Solver::Options BatchSlamSolverOptions(SolverKind kind,
   return options;
 }
 
+std::string ConvergenceStatus(bool converged, const std::string& termination) {
+  return std::string("converged: ") + (converged ? "yes" : "no") + " (" +
+         termination + ")";
+}
+
 }  // namespace lieslam

@@ -27,6 +27,10 @@ void SetTrustRegionStrategy(SolverKind kind, ceres::Solver::Options* options);
 ceres::Solver::Options BatchSlamSolverOptions(SolverKind kind,
                                               int max_iterations, int threads);
 
+// "converged: yes|no (TERMINATION)": the status line every solve command
+// prints and writes as the first comment of its output files.
+std::string ConvergenceStatus(bool converged, const std::string& termination);
+
 }  // namespace lieslam
 
 #endif  // LIESLAM_SOLVER_CHOICE_H_
