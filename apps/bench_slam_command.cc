@@ -8,6 +8,7 @@
 #include <gflags/gflags.h>
 #include <time.h>
 
+#include <chrono>
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -19,6 +20,7 @@
 #include "apps/imu_scenario.h"
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/imu/batch_slam.h"
+#include "lieslam/imu/initialization.h"
 #include "lieslam/imu/simulator.h"
 #include "lieslam/statistics.h"
 
@@ -40,6 +42,7 @@ double ProcessCpuSeconds() {
 
 struct BenchResult {
   imu::SolveReport last;
+  double init = 0.0;        // s, building the initial estimate (once)
   double wall = 0.0;        // medians over the repeats, s
   double cpu = 0.0;
   double evaluation = 0.0;
@@ -48,14 +51,28 @@ struct BenchResult {
   double max_wall = 0.0;
 };
 
+// --init (dead_reckoning by default; compare is not a start).
+imu::InitStrategy BenchInitStrategy() {
+  return imu::ParseInitStrategy(FLAGS_init.empty() ? "dead_reckoning"
+                                                   : FLAGS_init);
+}
+
 BenchResult Bench(const imu::ImuDataset& data) {
-  const imu::JacobianMode mode = imu::ParseJacobianMode(FLAGS_jacobians);
-  const imu::SolveOptions options = SolveOptionsFromFlags(false);
-  const imu::Estimate initial = imu::Initialize(data);
-  std::vector<double> wall, cpu, evaluation, linear;
+  const imu::InitializationOptions init_options =
+      InitializationOptionsFromFlags(false);
+  const imu::JacobianMode mode = init_options.mode;
+  const imu::SolveOptions& options = init_options.solve;
+  const auto init_start = std::chrono::steady_clock::now();
+  const imu::Estimate initial =
+      imu::InitialEstimate(BenchInitStrategy(), data, init_options, nullptr);
   BenchResult result;
+  result.init =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - init_start)
+          .count();
+  std::vector<double> wall, cpu, evaluation, linear;
   for (int i = 0; i < FLAGS_repeats; ++i) {
-    const auto problem = imu::BuildProblem(FLAGS_approach, mode, data, initial);
+    const auto problem =
+        imu::BuildProblem(init_options.approach, mode, data, initial);
     const double cpu_start = ProcessCpuSeconds();
     result.last = imu::Solve(*problem, options, data);
     cpu.push_back(ProcessCpuSeconds() - cpu_start);
@@ -79,8 +96,10 @@ void PrintOne(const imu::ImuDataset& data) {
               FLAGS_approach, FLAGS_jacobians.c_str(), FLAGS_solver.c_str(),
               data.num_states(), data.num_landmarks, data.measurements.size(),
               r.last.iterations, r.last.final_cost);
-  std::printf("median of %d: solve %.4f s (evaluation %.4f s, linear solver "
-              "%.4f s, other %.4f s), CPU %.4f s; min %.4f s, max %.4f s\n",
+  std::printf("init %s %.4f s; median of %d: solve %.4f s (evaluation %.4f s, "
+              "linear solver %.4f s, other %.4f s), CPU %.4f s; min %.4f s, "
+              "max %.4f s\n",
+              imu::InitStrategyName(BenchInitStrategy()), r.init,
               FLAGS_repeats, r.wall, r.evaluation, r.linear,
               r.wall - r.evaluation - r.linear, r.cpu, r.min_wall, r.max_wall);
 }
@@ -89,13 +108,13 @@ void PrintOne(const imu::ImuDataset& data) {
 // residuals and Jacobians once and solves one linear system).
 void PrintScaling() {
   std::printf("bench-slam --scaling: approach %d, jacobians %s, solver %s, "
-              "median of %d\n",
+              "init %s, median of %d\n",
               FLAGS_approach, FLAGS_jacobians.c_str(), FLAGS_solver.c_str(),
-              FLAGS_repeats);
-  std::printf("| states | landmarks | measurements | iterations | total s | "
-              "per iteration ms | CPU per iteration ms | evaluation s | "
-              "linear solver s | final cost |\n|---|---|---|---|---|---|---|"
-              "---|---|---|\n");
+              imu::InitStrategyName(BenchInitStrategy()), FLAGS_repeats);
+  std::printf("| states | landmarks | measurements | init s | iterations | "
+              "converged | total s | per iteration ms | CPU per iteration ms | "
+              "evaluation s | linear solver s | final cost |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   imu::SimulationOptions scenario = ScenarioFromFlags();
   const double base_duration = scenario.duration;
   for (double factor : {1.0, 10.0, 100.0}) {
@@ -103,10 +122,11 @@ void PrintScaling() {
     const imu::ImuDataset data = imu::Simulate(scenario);
     const BenchResult r = Bench(data);
     const int iterations = std::max(1, r.last.iterations);
-    std::printf("| %d | %d | %zu | %d | %.3f | %.2f | %.2f | %.3f | %.3f | "
-                "%.10g |\n",
+    std::printf("| %d | %d | %zu | %.3f | %d | %s | %.3f | %.2f | %.2f | "
+                "%.3f | %.3f | %.10g |\n",
                 data.num_states(), data.num_landmarks, data.measurements.size(),
-                r.last.iterations, r.wall, 1e3 * r.wall / iterations,
+                r.init, r.last.iterations, r.last.converged ? "yes" : "no",
+                r.wall, 1e3 * r.wall / iterations,
                 1e3 * r.cpu / iterations, r.evaluation, r.linear,
                 r.last.final_cost);
     std::fflush(stdout);
@@ -122,7 +142,8 @@ int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
     }
     RejectUnusedCommonFlags();
     if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
-    imu::ParseJacobianMode(FLAGS_jacobians);
+    InitializationOptionsFromFlags(false);
+    BenchInitStrategy();
     if (FLAGS_scaling) {
       if (!FLAGS_data.empty()) {
         throw std::invalid_argument("--scaling simulates its data; no --data");

@@ -158,7 +158,7 @@ bool IsGyroVelocityLog() {
       ReadLogHeader(FLAGS_data).model != LogModel::kGyroVelocity) {
     return false;
   }
-  for (const char* name : {"approach", "jacobians"}) {
+  for (const char* name : {"approach", "jacobians", "window_lag"}) {
     if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
       throw std::invalid_argument(std::string("--") + name +
                                   " is for IMU logs, not gyro_velocity logs");

@@ -21,6 +21,11 @@ DECLARE_double(sigma_gyro_bias);
 DECLARE_double(sigma_accel_bias);
 DECLARE_double(sigma_landmark);
 DECLARE_double(sigma_position);
+// Defined in apps/slam_command.cc.
+DECLARE_int32(approach);
+DECLARE_string(jacobians);
+DECLARE_string(window_length);
+DECLARE_int32(window_lag);
 
 namespace lieslam::app {
 
@@ -30,6 +35,21 @@ imu::SolveOptions SolveOptionsFromFlags(bool record_iterations) {
   options.max_iterations = FLAGS_max_iterations;
   options.threads = FLAGS_threads;
   options.record_iterations = record_iterations;
+  return options;
+}
+
+imu::InitializationOptions InitializationOptionsFromFlags(
+    bool record_iterations) {
+  if (FLAGS_window_lag < imu::kAllWindows) {
+    throw std::invalid_argument("--window_lag must be >= -1, got " +
+                                std::to_string(FLAGS_window_lag));
+  }
+  imu::InitializationOptions options;
+  options.approach = FLAGS_approach;
+  options.mode = imu::ParseJacobianMode(FLAGS_jacobians);
+  options.solve = SolveOptionsFromFlags(record_iterations);
+  options.window = ParseWindowLength(FLAGS_window_length);
+  options.window_lag = FLAGS_window_lag;
   return options;
 }
 

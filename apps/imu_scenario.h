@@ -6,6 +6,7 @@
 
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/dataset.h"
+#include "lieslam/imu/initialization.h"
 #include "lieslam/imu/simulator.h"
 
 namespace lieslam::app {
@@ -16,6 +17,10 @@ imu::ImuDataset LoadOrSimulate();
 // --solver, --max_iterations and --threads as solver options (throws
 // std::invalid_argument for an unknown solver).
 imu::SolveOptions SolveOptionsFromFlags(bool record_iterations);
+// --approach, --jacobians, the solve flags, --window_length and --window_lag
+// as initialization options (throws std::invalid_argument for bad values).
+imu::InitializationOptions InitializationOptionsFromFlags(
+    bool record_iterations);
 // Throws std::invalid_argument if a shared flag the IMU solve commands do not
 // use was given (--perturbation: the approach fixes it; --robust; --output
 // unless the command writes one).

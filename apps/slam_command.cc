@@ -31,6 +31,10 @@ DEFINE_string(jacobians, "exact",
 DEFINE_string(window_length, lieslam::imu::kDefaultWindowLength,
               "incremental initialization window: SECONDS with an s suffix "
               "(e.g. 1s) or a number of states (e.g. 100)");
+DEFINE_int32(window_lag, lieslam::imu::kAllWindows,
+             "incremental initialization of IMU data: earlier windows each "
+             "window solve frees besides the new one (older states keep their "
+             "solved values; linear in the run); -1 frees the whole prefix");
 
 namespace lieslam::app {
 namespace {
@@ -148,11 +152,8 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
     const imu::InitStrategy strategy =
         compare ? imu::InitStrategy::kDeadReckoning
                 : imu::ParseInitStrategy(init);
-    imu::InitializationOptions options;
-    options.approach = FLAGS_approach;
-    options.mode = imu::ParseJacobianMode(FLAGS_jacobians);
-    options.solve = SolveOptionsFromFlags(true);
-    options.window = ParseWindowLength(FLAGS_window_length);
+    const imu::InitializationOptions options =
+        InitializationOptionsFromFlags(true);
     const imu::ImuDataset data = LoadOrSimulate();
     RejectUnconstrainedLandmarks(data, options);
     if (strategy == imu::InitStrategy::kTruth && !data.has_truth()) {

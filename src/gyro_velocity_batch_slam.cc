@@ -213,7 +213,8 @@ Trajectory SlamProblem::estimate() const {
 
 SlamReport Solve(SlamProblem& problem, const SlamOptions& options) {
   const ceres::Solver::Options ceres_options = BatchSlamSolverOptions(
-      options.solver, options.max_iterations, options.threads);
+      options.solver, options.max_iterations, options.threads,
+      problem.problem().NumParameters());
   ceres::Solver::Summary summary;
   const auto start = std::chrono::steady_clock::now();
   ceres::Solve(ceres_options, &problem.problem(), &summary);

@@ -294,7 +294,8 @@ Rmse EvaluateEstimate(const Estimate& estimate, const ImuDataset& data) {
 SolveReport Solve(SlamProblem& problem, const SolveOptions& options,
                   const ImuDataset& data) {
   ceres::Solver::Options ceres_options = BatchSlamSolverOptions(
-      options.solver, options.max_iterations, options.threads);
+      options.solver, options.max_iterations, options.threads,
+      problem.problem().NumParameters());
   SolveReport report;
   std::unique_ptr<RecordingCallback> callback;
   if (options.record_iterations) {

@@ -12,12 +12,18 @@ namespace {
 // factors of states < end" is the dataset cut after state end - 1 (inputs
 // 0..end-2, the measurements of states < end; measurements are sorted by
 // state), rebuilt with BuildProblem for each window solve: the cut keeps the
-// factors exactly as the whole-problem solve builds them.
+// factors exactly as the whole-problem solve builds them. With a window lag
+// the cut also starts late, at the state before the first free window, which
+// becomes the cut's state 0 (its prior mean the current estimate, the block
+// held constant).
 class ImuIncrementalProblem final : public IncrementalProblem {
  public:
   ImuIncrementalProblem(const ImuDataset& data,
                         const InitializationOptions& options)
       : data_(data), options_(options), landmark_set_(data.num_landmarks) {
+    if (options.window_lag < kAllWindows) {
+      throw std::invalid_argument("window lag must be >= 0 or all windows");
+    }
     options_.solve.record_iterations = false;
     options_.solve.max_iterations = std::min(options.solve.max_iterations,
                                              options.window_max_iterations);
@@ -28,6 +34,7 @@ class ImuIncrementalProblem final : public IncrementalProblem {
     for (int k = 1; k < data.num_states(); ++k) {
       times_[k] = times_[k - 1] + data.inputs[k - 1].dt;
     }
+    window_begins_.push_back(0);
   }
 
   int num_states() const override { return data_.num_states(); }
@@ -53,26 +60,40 @@ class ImuIncrementalProblem final : public IncrementalProblem {
     }
   }
 
-  void AddFactorsBefore(int end) override { end_ = end; }
+  void AddFactorsBefore(int end) override {
+    end_ = end;
+    window_begins_.push_back(end);
+  }
 
   void SolveCurrent() override {
+    // window_begins_ ends with end_, after the begin of the newest window.
+    const int windows = static_cast<int>(window_begins_.size()) - 1;
+    const int first_free =
+        options_.window_lag == kAllWindows
+            ? 0
+            : window_begins_[std::max(0, windows - 1 - options_.window_lag)];
+    const int first = std::max(0, first_free - 1);
     ImuDataset cut;
     cut.gravity = data_.gravity;
     cut.noise = data_.noise;
     cut.prior = data_.prior;
     cut.num_landmarks = data_.num_landmarks;
-    cut.start_time = data_.start_time;
-    cut.inputs.assign(data_.inputs.begin(), data_.inputs.begin() + (end_ - 1));
-    cut.measurements.assign(data_.measurements.begin(), MeasurementsBefore(end_));
+    cut.start_time = times_[first];
+    cut.inputs.assign(data_.inputs.begin() + first,
+                      data_.inputs.begin() + (end_ - 1));
+    cut.measurements.assign(MeasurementsBefore(first), MeasurementsBefore(end_));
+    for (LandmarkMeasurement& m : cut.measurements) m.state -= first;
     Estimate initial;
-    initial.states.assign(estimate_.states.begin(),
+    initial.states.assign(estimate_.states.begin() + first,
                           estimate_.states.begin() + end_);
     initial.landmarks = estimate_.landmarks;
+    if (first > 0) cut.prior.mean = initial.states[0];
     const std::unique_ptr<SlamProblem> problem =
         BuildProblem(options_.approach, options_.mode, cut, initial);
+    if (first > 0) problem->problem().SetParameterBlockConstant(problem->state(0));
     const SolveReport report = Solve(*problem, options_.solve, cut);
     std::copy(report.estimate.states.begin(), report.estimate.states.end(),
-              estimate_.states.begin());
+              estimate_.states.begin() + first);
     estimate_.landmarks = report.estimate.landmarks;
   }
 
@@ -92,6 +113,7 @@ class ImuIncrementalProblem final : public IncrementalProblem {
   std::vector<double> times_;
   Estimate estimate_;
   int end_ = 0;
+  std::vector<int> window_begins_;
 };
 
 // Non-finite costs (a failed solve) never win.
@@ -130,27 +152,31 @@ Estimate InitializeIncrementallyImu(const ImuDataset& data,
   return problem.estimate();
 }
 
+Estimate InitialEstimate(InitStrategy strategy, const ImuDataset& data,
+                         const InitializationOptions& options, int* windows) {
+  switch (strategy) {
+    case InitStrategy::kDeadReckoning:
+      return Initialize(data);
+    case InitStrategy::kIncremental:
+      return InitializeIncrementallyImu(data, options, windows);
+    case InitStrategy::kTruth:
+      break;
+  }
+  if (!data.has_truth()) {
+    throw std::invalid_argument("--init=truth: the data has no ground truth");
+  }
+  Estimate truth;
+  truth.states = data.true_states;
+  truth.landmarks = data.true_landmarks;
+  return truth;
+}
+
 StrategyRun RunStrategy(InitStrategy strategy, const ImuDataset& data,
                         const InitializationOptions& options) {
   StrategyRun run;
   run.strategy = strategy;
   const auto start = std::chrono::steady_clock::now();
-  Estimate initial;
-  switch (strategy) {
-    case InitStrategy::kDeadReckoning:
-      initial = Initialize(data);
-      break;
-    case InitStrategy::kIncremental:
-      initial = InitializeIncrementallyImu(data, options, &run.windows);
-      break;
-    case InitStrategy::kTruth:
-      if (!data.has_truth()) {
-        throw std::invalid_argument("--init=truth: the data has no ground truth");
-      }
-      initial.states = data.true_states;
-      initial.landmarks = data.true_landmarks;
-      break;
-  }
+  const Estimate initial = InitialEstimate(strategy, data, options, &run.windows);
   run.init_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
           .count();

@@ -30,17 +30,19 @@ void SetTrustRegionStrategy(SolverKind kind, ceres::Solver::Options* options) {
 }
 
 ceres::Solver::Options BatchSlamSolverOptions(SolverKind kind,
-                                              int max_iterations, int threads) {
+                                              int max_iterations, int threads,
+                                              int num_parameters) {
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;
   // The states form a block-tridiagonal chain coupled to few landmarks: a
   // fill-reducing sparse Cholesky of the normal equations is the cheapest.
-  // Eigen's simplicial factorization suits this narrow band better than
-  // CHOLMOD's supernodal one (bench-slam, default scenario, interleaved
-  // runs: linear-solver time of a whole solve 0.085 s vs 0.120 s, same
-  // iterations), and every Ceres build has it.
+  // Eigen's simplicial factorization suits the narrow band of a short run
+  // better than CHOLMOD's supernodal one; once the factor outgrows the caches
+  // the supernodal one's dense blocks win (kSupernodalFromParameters).
   options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
-  options.sparse_linear_algebra_library_type = ceres::EIGEN_SPARSE;
+  options.sparse_linear_algebra_library_type =
+      num_parameters >= kSupernodalFromParameters ? ceres::SUITE_SPARSE
+                                                 : ceres::EIGEN_SPARSE;
   options.max_num_iterations = max_iterations;
   options.num_threads = threads;
   // Tight enough that the six exact IMU approaches agree on the final cost to

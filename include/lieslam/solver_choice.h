@@ -20,12 +20,24 @@ SolverKind ParseSolverKind(const std::string& name);
 // thesis.
 void SetTrustRegionStrategy(SolverKind kind, ceres::Solver::Options* options);
 
-// The Ceres options of the batch SLAM solves (IMU and gyro-velocity):
-// trust region of `kind`, sparse normal Cholesky with Eigen's simplicial
-// factorization, convergence tolerances tight enough that solves reaching
-// the same minimum agree on its cost to far better than 1e-6 relative.
+// Problems with at least this many parameters factor with CHOLMOD's
+// supernodal Cholesky, smaller ones with Eigen's simplicial one. Measured on
+// the IMU batch SLAM of the default scenario at growing lengths (16
+// parameters a state), linear-solver time of a solve, Eigen vs CHOLMOD: 1e3
+// states 0.066 vs 0.087 s, 3e3 0.219 vs 0.276 s, 1e4 1.05-1.09 vs 1.01-1.04 s,
+// 3e4 2.7-3.7 vs 1.7-1.8 s, 1e5 (one iteration) 11.4 vs 4.1 s
+// (docs/BENCHMARKS.md, "Scaling with the trajectory length").
+constexpr int kSupernodalFromParameters = 150000;
+
+// The Ceres options of the batch SLAM solves (IMU and gyro-velocity) of a
+// problem with `num_parameters` parameters: trust region of `kind`, sparse
+// normal Cholesky (Eigen's simplicial or, from kSupernodalFromParameters,
+// CHOLMOD's supernodal factorization), convergence tolerances tight enough
+// that solves reaching the same minimum agree on its cost to far better than
+// 1e-6 relative.
 ceres::Solver::Options BatchSlamSolverOptions(SolverKind kind,
-                                              int max_iterations, int threads);
+                                              int max_iterations, int threads,
+                                              int num_parameters);
 
 // "converged: yes|no (TERMINATION)": the status line every solve command
 // prints and writes as the first comment of its output files.

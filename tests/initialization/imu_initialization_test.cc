@@ -1,7 +1,8 @@
 // Initialization of the IMU batch SLAM: incremental initialization on
 // noise-free data lands on the truth, --init=compare keeps the lowest final
 // cost and reports the truth-started cost, runs are deterministic, and the
-// slam command's --init and --window_length flags.
+// slam command's --init, --window_length and --window_lag flags; windows
+// with a lag.
 #include "lieslam/imu/initialization.h"
 
 #include <cmath>
@@ -91,6 +92,62 @@ TEST(IncrementalInitialization, ReachesTheTruthStartedOptimumWhereDeadReckoningF
   EXPECT_EQ(c.kept, 1);
 }
 
+InitializationOptions LaggedOptions(int approach, const std::string& window,
+                                    int lag) {
+  InitializationOptions options = Options(approach, window);
+  options.window_lag = lag;
+  return options;
+}
+
+TEST(IncrementalInitialization, ALagCoveringEveryEarlierWindowFreesThePrefix) {
+  // 0.5 s windows of a 3 s run: at most five earlier windows in a solve.
+  const ImuDataset data = Simulate(ShortScenario());
+  const Estimate all =
+      InitializeIncrementallyImu(data, Options(1, "0.5s"), nullptr);
+  const Estimate lag5 =
+      InitializeIncrementallyImu(data, LaggedOptions(1, "0.5s", 5), nullptr);
+  EXPECT_EQ(EstimateDistance(all, lag5), 0.0);
+  const Estimate lag0 =
+      InitializeIncrementallyImu(data, LaggedOptions(1, "0.5s", 0), nullptr);
+  EXPECT_GT(EstimateDistance(all, lag0), 0.0);
+}
+
+TEST(IncrementalInitialization, LaggedWindowsKeepNoiseFreeDataOnTheTruth) {
+  SimulationOptions scenario = ShortScenario();
+  scenario.noise_scale = 0.0;
+  const ImuDataset data = Simulate(scenario);
+  for (int approach : {1, 3}) {
+    for (int lag : {0, 1}) {
+      const Estimate initial = InitializeIncrementallyImu(
+          data, LaggedOptions(approach, "0.5s", lag), nullptr);
+      EXPECT_LT(EstimateDistance(initial, Truth(data)), 1e-9)
+          << approach << " " << lag;
+    }
+  }
+}
+
+TEST(IncrementalInitialization, LaggedWindowsReachTheTruthStartedOptimum) {
+  // The start dead reckoning gets wrong: windows that free only the newest
+  // one or two seconds still land in the optimum's basin.
+  const ImuDataset data = Simulate(LargeGyroNoiseScenario());
+  const StrategyRun truth =
+      RunStrategy(InitStrategy::kTruth, data, Options(1, "1s"));
+  for (int lag : {0, 1}) {
+    const StrategyRun run = RunStrategy(InitStrategy::kIncremental, data,
+                                        LaggedOptions(1, "1s", lag));
+    EXPECT_TRUE(ReachesOptimum(run.report.final_cost, truth.report.final_cost))
+        << "lag " << lag << ": " << run.report.final_cost << " vs "
+        << truth.report.final_cost;
+  }
+}
+
+TEST(IncrementalInitialization, RejectsANegativeLag) {
+  const ImuDataset data = Simulate(ShortScenario());
+  EXPECT_THROW(
+      InitializeIncrementallyImu(data, LaggedOptions(1, "1s", -2), nullptr),
+      std::invalid_argument);
+}
+
 TEST(CompareInitializations, KeepsTheLowestFinalCost) {
   // Both starts reach the same optimum here, to rounding: whichever is kept
   // is the lower (the large-noise case above, where they differ, keeps the
@@ -165,7 +222,9 @@ TEST(SlamCommand, CompareReportsEveryStartAndTheTruthCost) {
 
 TEST(SlamCommand, IncrementalAndTruthStartsRun) {
   const std::string dir = MakeTestDirectory();
-  for (const char* init : {"incremental --window_length=50", "truth"}) {
+  for (const char* init : {"incremental --window_length=50",
+                           "incremental --window_length=50 --window_lag=1",
+                           "truth"}) {
     const testing::CommandResult r =
         RunLieslam(std::string("slam --duration=2 --init=") + init, dir);
     EXPECT_EQ(r.exit_status, 0) << init << r.err;
@@ -185,6 +244,11 @@ TEST(SlamCommand, RejectsBadInitAndWindowLength) {
   EXPECT_NE(bad_window.exit_status, 0);
   EXPECT_NE(bad_window.err.find("--window_length must be"), std::string::npos)
       << bad_window.err;
+  const testing::CommandResult bad_lag =
+      RunLieslam("slam --duration=1 --init=incremental --window_lag=-2", dir);
+  EXPECT_NE(bad_lag.exit_status, 0);
+  EXPECT_NE(bad_lag.err.find("--window_lag must be >= -1"), std::string::npos)
+      << bad_lag.err;
 }
 
 }  // namespace

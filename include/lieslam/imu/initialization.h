@@ -30,6 +30,9 @@ constexpr InitStrategy kTruthFreeStrategies[] = {InitStrategy::kDeadReckoning,
 // "Initialization: IMU batch SLAM").
 constexpr char kDefaultWindowLength[] = "1s";
 
+// InitializationOptions::window_lag freeing every earlier window.
+constexpr int kAllWindows = -1;
+
 struct InitializationOptions {
   int approach = 1;
   JacobianMode mode = JacobianMode::kExact;
@@ -39,6 +42,13 @@ struct InitializationOptions {
   WindowLength window = ParseWindowLength(kDefaultWindowLength);
   // Iteration cap of each window solve (see kWindowMaxIterations).
   int window_max_iterations = kWindowMaxIterations;
+  // How many earlier windows each window solve frees besides the new one;
+  // kAllWindows frees the whole prefix. With a lag L >= 0 the states before
+  // the first free window stay at their solved values: the last of them is
+  // held constant, the factors of the others are left out, and the window
+  // solves cost O(L + 1) windows each, so initializing a run is linear in its
+  // length instead of quadratic.
+  int window_lag = kAllWindows;
 };
 
 // Incremental initialization of the IMU problem: windows of states solved
@@ -54,6 +64,12 @@ struct StrategyRun {
   double init_time = 0.0;  // s, building the initial estimate
   SolveReport report;      // the whole-problem solve from it
 };
+
+// The initial estimate of `strategy`; stores the number of windows in
+// *windows (incremental only) when not null. Throws std::invalid_argument for
+// kTruth on data without ground truth.
+Estimate InitialEstimate(InitStrategy strategy, const ImuDataset& data,
+                         const InitializationOptions& options, int* windows);
 
 // The initial estimate of `strategy` and the whole-problem solve from it.
 // Throws std::invalid_argument for kTruth on data without ground truth.
