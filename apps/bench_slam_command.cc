@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <utility>
 #include <vector>
 
 #include "apps/command.h"
@@ -49,6 +50,10 @@ struct BenchResult {
   double linear = 0.0;
   double min_wall = 0.0;
   double max_wall = 0.0;
+  // Medians (s): the first iteration of each repeat, and every later
+  // iteration of all repeats (0 when the solves took one iteration).
+  double first_iteration = 0.0;
+  double later_iteration = 0.0;
 };
 
 // --init (dead_reckoning by default; compare is not a start).
@@ -69,7 +74,7 @@ BenchResult Bench(const imu::ImuDataset& data) {
   result.init =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - init_start)
           .count();
-  std::vector<double> wall, cpu, evaluation, linear;
+  std::vector<double> wall, cpu, evaluation, linear, first, later;
   for (int i = 0; i < FLAGS_repeats; ++i) {
     const auto problem =
         imu::BuildProblem(init_options.approach, mode, data, initial);
@@ -79,7 +84,14 @@ BenchResult Bench(const imu::ImuDataset& data) {
     wall.push_back(result.last.wall_time);
     evaluation.push_back(result.last.evaluation_time);
     linear.push_back(result.last.linear_solver_time);
+    const std::vector<double>& times = result.last.iteration_times;
+    if (!times.empty()) {
+      first.push_back(times.front());
+      later.insert(later.end(), times.begin() + 1, times.end());
+    }
   }
+  if (!first.empty()) result.first_iteration = Median(first);
+  if (!later.empty()) result.later_iteration = Median(later);
   result.wall = Median(wall);
   result.cpu = Median(cpu);
   result.evaluation = Median(evaluation);
@@ -104,33 +116,50 @@ void PrintOne(const imu::ImuDataset& data) {
               r.wall - r.evaluation - r.linear, r.cpu, r.min_wall, r.max_wall);
 }
 
-// Time per iteration divides by the Ceres iterations (each one evaluates the
-// residuals and Jacobians once and solves one linear system).
+// One row per trajectory length. An iteration evaluates the residuals and
+// Jacobians once and solves one linear system; the first one also runs the
+// symbolic analysis and first touches the solver's buffers (at 1e5 states
+// several times the cost of a later one), so the steady-state cost of an
+// iteration is the median of the later ones, and the last line compares it
+// per state across the lengths.
 void PrintScaling() {
   std::printf("bench-slam --scaling: approach %d, jacobians %s, solver %s, "
               "init %s, median of %d\n",
               FLAGS_approach, FLAGS_jacobians.c_str(), FLAGS_solver.c_str(),
               imu::InitStrategyName(BenchInitStrategy()), FLAGS_repeats);
   std::printf("| states | landmarks | measurements | init s | iterations | "
-              "converged | total s | per iteration ms | CPU per iteration ms | "
-              "evaluation s | linear solver s | final cost |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "converged | solve s | CPU s | first iteration ms | later "
+              "iterations ms | evaluation s | linear solver s | final cost |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   imu::SimulationOptions scenario = ScenarioFromFlags();
   const double base_duration = scenario.duration;
+  std::vector<std::pair<int, double>> per_state;  // states, later iteration s
   for (double factor : {1.0, 10.0, 100.0}) {
     scenario.duration = base_duration * factor;
     const imu::ImuDataset data = imu::Simulate(scenario);
     const BenchResult r = Bench(data);
-    const int iterations = std::max(1, r.last.iterations);
-    std::printf("| %d | %d | %zu | %.3f | %d | %s | %.3f | %.2f | %.2f | "
-                "%.3f | %.3f | %.10g |\n",
+    std::printf("| %d | %d | %zu | %.3f | %d | %s | %.3f | %.3f | %.2f | "
+                "%.2f | %.3f | %.3f | %.10g |\n",
                 data.num_states(), data.num_landmarks, data.measurements.size(),
                 r.init, r.last.iterations, r.last.converged ? "yes" : "no",
-                r.wall, 1e3 * r.wall / iterations,
-                1e3 * r.cpu / iterations, r.evaluation, r.linear,
+                r.wall, r.cpu, 1e3 * r.first_iteration,
+                1e3 * r.later_iteration, r.evaluation, r.linear,
                 r.last.final_cost);
     std::fflush(stdout);
+    if (r.later_iteration > 0.0) {
+      per_state.emplace_back(data.num_states(), r.later_iteration);
+    }
   }
+  if (per_state.size() < 2) return;
+  std::printf("later iteration per state:");
+  for (const auto& [states, seconds] : per_state) {
+    std::printf(" %.2f us (%d states)", 1e6 * seconds / states, states);
+  }
+  const auto& [first_states, first_seconds] = per_state.front();
+  const auto& [last_states, last_seconds] = per_state.back();
+  std::printf("; %.3g x the time for %.3g x the states\n",
+              last_seconds / first_seconds,
+              static_cast<double>(last_states) / first_states);
 }
 
 int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {

@@ -317,6 +317,10 @@ SolveReport Solve(SlamProblem& problem, const SolveOptions& options,
   report.evaluation_time = summary.residual_evaluation_time_in_seconds +
                            summary.jacobian_evaluation_time_in_seconds;
   report.linear_solver_time = summary.linear_solver_time_in_seconds;
+  for (size_t i = 1; i < summary.iterations.size(); ++i) {
+    report.iteration_times.push_back(
+        summary.iterations[i].iteration_time_in_seconds);
+  }
   report.estimate = problem.estimate();
   if (data.has_truth()) report.rmse = EvaluateEstimate(report.estimate, data);
   return report;

@@ -134,6 +134,9 @@ struct SolveReport {
   double wall_time = 0.0;          // s, around ceres::Solve
   double evaluation_time = 0.0;    // s, residuals + Jacobians
   double linear_solver_time = 0.0; // s
+  // Wall time of iterations 1..iterations (s): the first also runs the
+  // symbolic analysis of the linear solver and first touches its buffers.
+  std::vector<double> iteration_times;
   std::vector<IterationRecord> history;
   Estimate estimate;
   Rmse rmse;  // zero when the data has no truth
@@ -146,13 +149,13 @@ SolveReport Solve(SlamProblem& problem, const SolveOptions& options,
 SolveReport RunApproach(int approach, JacobianMode mode, const ImuDataset& data,
                         const SolveOptions& options);
 
-// max over states of |Log(a_k^{-1} b_k)|_inf and over landmarks of
 // Landmarks that no residual of the problem involves (never measured) and
 // that are not held constant: their position is unconstrained, the problem
 // singular. Ascending indices; empty when the problem is well posed in this
 // sense. Counts every measurement type the problem holds.
 std::vector<int> UnconstrainedLandmarks(SlamProblem& problem);
 
+// max over states of |Log(a_k^{-1} b_k)|_inf and over landmarks of
 // |a_j - b_j|_inf: how far apart two estimates are.
 double EstimateDistance(const Estimate& a, const Estimate& b);
 
