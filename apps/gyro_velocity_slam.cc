@@ -44,6 +44,7 @@ DEFINE_string(sigma_output, "",
               "world axes)");
 // Defined in apps/slam_command.cc.
 DECLARE_string(window_length);
+DECLARE_int32(window_lag);
 DECLARE_string(error);
 DECLARE_int32(repeats);
 
@@ -158,7 +159,7 @@ bool IsGyroVelocityLog() {
       ReadLogHeader(FLAGS_data).model != LogModel::kGyroVelocity) {
     return false;
   }
-  for (const char* name : {"approach", "jacobians", "window_lag"}) {
+  for (const char* name : {"approach", "jacobians"}) {
     if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
       throw std::invalid_argument(std::string("--") + name +
                                   " is for IMU logs, not gyro_velocity logs");
@@ -233,7 +234,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
     int windows = 0;
     const auto init_start = std::chrono::steady_clock::now();
     const Trajectory incremental = gyro_velocity::InitializeIncrementally(
-        data, options, window_length, &windows);
+        data, options, window_length, FLAGS_window_lag, &windows);
     std::printf("incremental initialization: %d windows of %s, %.3f s\n",
                 windows, WindowLengthText(window_length).c_str(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() -

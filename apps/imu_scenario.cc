@@ -40,7 +40,7 @@ imu::SolveOptions SolveOptionsFromFlags(bool record_iterations) {
 
 imu::InitializationOptions InitializationOptionsFromFlags(
     bool record_iterations) {
-  if (FLAGS_window_lag < imu::kAllWindows) {
+  if (FLAGS_window_lag < kAllWindows) {
     throw std::invalid_argument("--window_lag must be >= -1, got " +
                                 std::to_string(FLAGS_window_lag));
   }

@@ -31,10 +31,10 @@ DEFINE_string(jacobians, "exact",
 DEFINE_string(window_length, lieslam::imu::kDefaultWindowLength,
               "incremental initialization window: SECONDS with an s suffix "
               "(e.g. 1s) or a number of states (e.g. 100)");
-DEFINE_int32(window_lag, lieslam::imu::kAllWindows,
-             "incremental initialization of IMU data: earlier windows each "
-             "window solve frees besides the new one (older states keep their "
-             "solved values; linear in the run); -1 frees the whole prefix");
+DEFINE_int32(window_lag, lieslam::kAllWindows,
+             "incremental initialization: earlier windows each window solve "
+             "frees besides the new one (older states keep their solved "
+             "values; linear in the run); -1 frees the whole prefix");
 
 namespace lieslam::app {
 namespace {

@@ -11,7 +11,9 @@ namespace {
 // State k is log pose window.first + k. "The problem holding the factors of
 // states < end" is the SlamProblem of the poses window.first..first+end-1,
 // rebuilt for each window solve; its gauge prior (GaugePrior of the window's
-// first pose) is the same for every window.
+// first pose) is the same for every window. When the first free state is not
+// 0 the problem starts at the held pose before it, whose block is constant
+// (its gauge prior, on a constant block, changes nothing).
 class GyroVelocityIncrementalProblem final : public IncrementalProblem {
  public:
   GyroVelocityIncrementalProblem(const Dataset& data, const SlamOptions& options)
@@ -69,13 +71,17 @@ class GyroVelocityIncrementalProblem final : public IncrementalProblem {
     }
   }
 
-  void AddFactorsBefore(int end) override { end_ = end; }
+  void SelectStates(int first, int end) override {
+    first_free_ = first;
+    end_ = end;
+  }
 
   void SolveCurrent() override {
+    const int first = std::max(0, first_free_ - 1);
     SlamOptions options = options_;
-    options.window = {window_.first, window_.first + end_ - 1};
+    options.window = {window_.first + first, window_.first + end_ - 1};
     Trajectory initial;
-    initial.poses.assign(estimate_.poses.begin(),
+    initial.poses.assign(estimate_.poses.begin() + first,
                          estimate_.poses.begin() + end_);
     initial.landmarks = estimate_.landmarks;
     if (options.measurement == MeasurementModel::kStereo &&
@@ -83,9 +89,10 @@ class GyroVelocityIncrementalProblem final : public IncrementalProblem {
       options.measurement = MeasurementModel::kRelative;
     }
     SlamProblem problem(data_, options, initial);
+    if (first > 0) problem.problem().SetParameterBlockConstant(problem.pose(0));
     const SlamReport report = Solve(problem, options);
     std::copy(report.estimate.poses.begin(), report.estimate.poses.end(),
-              estimate_.poses.begin());
+              estimate_.poses.begin() + first);
     estimate_.landmarks = report.estimate.landmarks;
   }
 
@@ -98,6 +105,7 @@ class GyroVelocityIncrementalProblem final : public IncrementalProblem {
   const std::vector<double> times_;
   std::vector<bool> placed_;
   Trajectory estimate_;
+  int first_free_ = 0;
   int end_ = 0;
 };
 
@@ -105,9 +113,10 @@ class GyroVelocityIncrementalProblem final : public IncrementalProblem {
 
 Trajectory InitializeIncrementally(const Dataset& data,
                                    const SlamOptions& options,
-                                   const WindowLength& length, int* windows) {
+                                   const WindowLength& length, int lag,
+                                   int* windows) {
   GyroVelocityIncrementalProblem problem(data, options);
-  const int count = lieslam::InitializeIncrementally(problem, length);
+  const int count = lieslam::InitializeIncrementally(problem, length, lag);
   if (windows != nullptr) *windows = count;
   return problem.estimate();
 }

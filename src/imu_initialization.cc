@@ -12,8 +12,8 @@ namespace {
 // factors of states < end" is the dataset cut after state end - 1 (inputs
 // 0..end-2, the measurements of states < end; measurements are sorted by
 // state), rebuilt with BuildProblem for each window solve: the cut keeps the
-// factors exactly as the whole-problem solve builds them. With a window lag
-// the cut also starts late, at the state before the first free window, which
+// factors exactly as the whole-problem solve builds them. When the first free
+// state is not 0 the cut also starts late, at the held state before it, which
 // becomes the cut's state 0 (its prior mean the current estimate, the block
 // held constant).
 class ImuIncrementalProblem final : public IncrementalProblem {
@@ -21,9 +21,6 @@ class ImuIncrementalProblem final : public IncrementalProblem {
   ImuIncrementalProblem(const ImuDataset& data,
                         const InitializationOptions& options)
       : data_(data), options_(options), landmark_set_(data.num_landmarks) {
-    if (options.window_lag < kAllWindows) {
-      throw std::invalid_argument("window lag must be >= 0 or all windows");
-    }
     options_.solve.record_iterations = false;
     options_.solve.max_iterations = std::min(options.solve.max_iterations,
                                              options.window_max_iterations);
@@ -34,7 +31,6 @@ class ImuIncrementalProblem final : public IncrementalProblem {
     for (int k = 1; k < data.num_states(); ++k) {
       times_[k] = times_[k - 1] + data.inputs[k - 1].dt;
     }
-    window_begins_.push_back(0);
   }
 
   int num_states() const override { return data_.num_states(); }
@@ -60,19 +56,13 @@ class ImuIncrementalProblem final : public IncrementalProblem {
     }
   }
 
-  void AddFactorsBefore(int end) override {
+  void SelectStates(int first, int end) override {
+    first_free_ = first;
     end_ = end;
-    window_begins_.push_back(end);
   }
 
   void SolveCurrent() override {
-    // window_begins_ ends with end_, after the begin of the newest window.
-    const int windows = static_cast<int>(window_begins_.size()) - 1;
-    const int first_free =
-        options_.window_lag == kAllWindows
-            ? 0
-            : window_begins_[std::max(0, windows - 1 - options_.window_lag)];
-    const int first = std::max(0, first_free - 1);
+    const int first = std::max(0, first_free_ - 1);
     ImuDataset cut;
     cut.gravity = data_.gravity;
     cut.noise = data_.noise;
@@ -112,8 +102,8 @@ class ImuIncrementalProblem final : public IncrementalProblem {
   std::vector<bool> landmark_set_;
   std::vector<double> times_;
   Estimate estimate_;
+  int first_free_ = 0;
   int end_ = 0;
-  std::vector<int> window_begins_;
 };
 
 // Non-finite costs (a failed solve) never win.
@@ -147,7 +137,8 @@ Estimate InitializeIncrementallyImu(const ImuDataset& data,
                                     const InitializationOptions& options,
                                     int* windows) {
   ImuIncrementalProblem problem(data, options);
-  const int count = InitializeIncrementally(problem, options.window);
+  const int count =
+      InitializeIncrementally(problem, options.window, options.window_lag);
   if (windows != nullptr) *windows = count;
   return problem.estimate();
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 namespace lieslam {
 
@@ -75,13 +76,19 @@ std::vector<int> WindowEnds(const IncrementalProblem& problem,
 }
 
 int InitializeIncrementally(IncrementalProblem& problem,
-                            const WindowLength& length) {
+                            const WindowLength& length, int lag) {
+  if (lag < kAllWindows) {
+    throw std::invalid_argument("window lag must be >= -1, got " +
+                                std::to_string(lag));
+  }
   const std::vector<int> ends = WindowEnds(problem, length);
   int begin = 0;
   for (size_t i = 0; i < ends.size(); ++i) {
+    const long lagged = static_cast<long>(i) - lag;
+    const int first = lag == kAllWindows || lagged <= 0 ? 0 : ends[lagged - 1];
     problem.DeadReckon(begin, ends[i]);
     problem.InitializeLandmarks(begin, ends[i]);
-    problem.AddFactorsBefore(ends[i]);
+    problem.SelectStates(first, ends[i]);
     if (i + 1 < ends.size()) problem.SolveCurrent();
     begin = ends[i];
   }

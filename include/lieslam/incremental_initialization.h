@@ -2,7 +2,8 @@
 // (issue 8, item 2): grow the batch over windows of consecutive states,
 // starting each window from the previous window's solution extended by dead
 // reckoning (and the landmarks first seen in the window placed from the
-// current estimate), solve the grown problem, and go on; the last window's
+// current estimate), solve the grown problem (or, with a window lag, its
+// latest windows), and go on; the last window's
 // solve -- the whole problem -- is left to the caller, who runs it with its
 // own options and reporting.
 //
@@ -25,6 +26,9 @@ namespace lieslam {
 // 4 gave the same final costs and iterations (seeds 2-4), 2 left one whole
 // solve at 100 iterations without convergence.
 constexpr int kWindowMaxIterations = 5;
+
+// A window lag (InitializeIncrementally) freeing every earlier window.
+constexpr int kAllWindows = -1;
 
 // A window length: a number of states, or seconds of the problem's clock.
 struct WindowLength {
@@ -53,8 +57,11 @@ class IncrementalProblem {
   // Sets every landmark first observed at a state in begin..end-1 from that
   // observation and the current estimate of the observing state.
   virtual void InitializeLandmarks(int begin, int end) = 0;
-  // Makes the problem hold every factor whose states are all < end.
-  virtual void AddFactorsBefore(int end) = 0;
+  // Makes the problem hold the factors whose states all lie in
+  // first-1..end-1 (all states < end when first == 0), with state first - 1,
+  // when there is one, held at its current estimate: the next solve frees
+  // states first..end-1.
+  virtual void SelectStates(int first, int end) = 0;
   // Solves the problem as it stands, warm-started from the current estimate,
   // and makes the solution the current estimate.
   virtual void SolveCurrent() = 0;
@@ -69,10 +76,15 @@ std::vector<int> WindowEnds(const IncrementalProblem& problem,
                             const WindowLength& length);
 
 // For each window [b, e) in order: DeadReckon(b, e), InitializeLandmarks(b,
-// e), AddFactorsBefore(e), then SolveCurrent() for every window but the
-// last. Returns the number of windows.
+// e), SelectStates(f, e), then SolveCurrent() for every window but the last.
+// f is the first state of the window `lag` windows before this one (0 when
+// there is none, or with kAllWindows): with lag L >= 0 a window solve frees
+// L + 1 windows and costs the same all along the run, so the whole
+// initialization is linear in the run's length instead of quadratic. Returns
+// the number of windows; throws std::invalid_argument for a lag below
+// kAllWindows.
 int InitializeIncrementally(IncrementalProblem& problem,
-                            const WindowLength& length);
+                            const WindowLength& length, int lag = kAllWindows);
 
 }  // namespace lieslam
 

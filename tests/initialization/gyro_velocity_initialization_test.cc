@@ -1,6 +1,7 @@
 // Incremental initialization of the SE(3) gyro-velocity + stereo problem:
 // on noise-free simulated data it lands exactly on the truth, with known and
-// with estimated landmarks, and runs are deterministic.
+// with estimated landmarks, also with lagged windows; a lag covering every
+// window is the prefix-wide solve; runs are deterministic.
 #include "lieslam/gyro_velocity/incremental_initialization.h"
 
 #include <gtest/gtest.h>
@@ -37,7 +38,8 @@ TEST(GyroVelocityIncrementalInitialization, NoiseFreeDataLandsOnTheTruth) {
     options.landmarks = landmarks;
     int windows = 0;
     const Trajectory start =
-        InitializeIncrementally(data, options, ParseWindowLength("1s"), &windows);
+        InitializeIncrementally(data, options, ParseWindowLength("1s"),
+                                kAllWindows, &windows);
     EXPECT_GE(windows, 4);
     Trajectory truth;
     truth.poses = data.true_poses;
@@ -48,14 +50,46 @@ TEST(GyroVelocityIncrementalInitialization, NoiseFreeDataLandsOnTheTruth) {
   }
 }
 
+TEST(GyroVelocityIncrementalInitialization, LaggedWindowsKeepNoiseFreeDataOnTheTruth) {
+  const Dataset data = Scenario(0.0);
+  SlamOptions options;
+  options.landmarks = LandmarkMode::kEstimated;
+  Trajectory truth;
+  truth.poses = data.true_poses;
+  truth.landmarks = data.known_landmarks;
+  for (int lag : {0, 1}) {
+    const Trajectory start = InitializeIncrementally(
+        data, options, ParseWindowLength("1s"), lag, nullptr);
+    EXPECT_LT(Distance(start, truth), 1e-9) << lag;
+  }
+}
+
+TEST(GyroVelocityIncrementalInitialization, ALagCoveringEveryWindowFreesThePrefix) {
+  // 4 s in 1 s windows: at most three earlier windows in a solve.
+  const Dataset data = Scenario(1.0);
+  SlamOptions options;
+  options.landmarks = LandmarkMode::kEstimated;
+  const WindowLength length = ParseWindowLength("1s");
+  const Trajectory all =
+      InitializeIncrementally(data, options, length, kAllWindows, nullptr);
+  const Trajectory lag3 = InitializeIncrementally(data, options, length, 3, nullptr);
+  EXPECT_EQ(Distance(all, lag3), 0.0);
+  const Trajectory lag0 = InitializeIncrementally(data, options, length, 0, nullptr);
+  EXPECT_GT(Distance(all, lag0), 0.0);
+  // The lagged start is a start: close to the prefix-wide one on this short run.
+  EXPECT_LT(Distance(all, lag0), 0.1);
+}
+
 TEST(GyroVelocityIncrementalInitialization, IsDeterministic) {
   const Dataset data = Scenario(1.0);
   SlamOptions options;
   options.landmarks = LandmarkMode::kEstimated;
   const Trajectory a =
-      InitializeIncrementally(data, options, ParseWindowLength("10"), nullptr);
+      InitializeIncrementally(data, options, ParseWindowLength("10"),
+                              kAllWindows, nullptr);
   const Trajectory b =
-      InitializeIncrementally(data, options, ParseWindowLength("10"), nullptr);
+      InitializeIncrementally(data, options, ParseWindowLength("10"),
+                              kAllWindows, nullptr);
   EXPECT_EQ(Distance(a, b), 0.0);
 }
 

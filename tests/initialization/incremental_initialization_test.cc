@@ -25,7 +25,9 @@ class RecordingProblem final : public IncrementalProblem {
   void InitializeLandmarks(int begin, int end) override {
     Record("landmarks", begin, end);
   }
-  void AddFactorsBefore(int end) override { Record("factors", end); }
+  void SelectStates(int first, int end) override {
+    Record("states", first, end);
+  }
   void SolveCurrent() override { calls.push_back("solve"); }
 
   std::vector<std::string> calls;
@@ -76,9 +78,30 @@ TEST(InitializeIncrementally, GrowsWindowByWindowAndLeavesTheLastSolve) {
   EXPECT_EQ(InitializeIncrementally(problem, ParseWindowLength("3")), 3);
   EXPECT_EQ(problem.calls,
             (std::vector<std::string>{
-                "dead_reckon 0 3", "landmarks 0 3", "factors 3", "solve",
-                "dead_reckon 3 6", "landmarks 3 6", "factors 6", "solve",
-                "dead_reckon 6 7", "landmarks 6 7", "factors 7"}));
+                "dead_reckon 0 3", "landmarks 0 3", "states 0 3", "solve",
+                "dead_reckon 3 6", "landmarks 3 6", "states 0 6", "solve",
+                "dead_reckon 6 7", "landmarks 6 7", "states 0 7"}));
+}
+
+TEST(InitializeIncrementally, ALagFreesTheNewWindowAndTheLagBeforeIt) {
+  RecordingProblem no_lag(10, 0.0, 1.0);
+  EXPECT_EQ(InitializeIncrementally(no_lag, ParseWindowLength("3"), 0), 4);
+  EXPECT_EQ(no_lag.calls,
+            (std::vector<std::string>{
+                "dead_reckon 0 3", "landmarks 0 3", "states 0 3", "solve",
+                "dead_reckon 3 6", "landmarks 3 6", "states 3 6", "solve",
+                "dead_reckon 6 9", "landmarks 6 9", "states 6 9", "solve",
+                "dead_reckon 9 10", "landmarks 9 10", "states 9 10"}));
+  RecordingProblem lag_one(10, 0.0, 1.0);
+  InitializeIncrementally(lag_one, ParseWindowLength("3"), 1);
+  EXPECT_EQ(lag_one.calls[2], "states 0 3");
+  EXPECT_EQ(lag_one.calls[6], "states 0 6");
+  EXPECT_EQ(lag_one.calls[10], "states 3 9");
+  EXPECT_EQ(lag_one.calls[14], "states 6 10");
+  RecordingProblem bad(10, 0.0, 1.0);
+  EXPECT_THROW(InitializeIncrementally(bad, ParseWindowLength("3"), -2),
+               std::invalid_argument);
+  EXPECT_TRUE(bad.calls.empty());
 }
 
 TEST(InitializeIncrementally, OneWindowIsPlainDeadReckoning) {
@@ -86,7 +109,7 @@ TEST(InitializeIncrementally, OneWindowIsPlainDeadReckoning) {
   EXPECT_EQ(InitializeIncrementally(problem, ParseWindowLength("10s")), 1);
   EXPECT_EQ(problem.calls,
             (std::vector<std::string>{"dead_reckon 0 5", "landmarks 0 5",
-                                      "factors 5"}));
+                                      "states 0 5"}));
 }
 
 TEST(ParseWindowLength, ReadsSecondsAndStatesAndRoundTrips) {

@@ -15,11 +15,14 @@
 
 namespace lieslam::gyro_velocity {
 
-// The start for the whole-window solve; stores the number of windows in
-// *windows when not null. Throws std::invalid_argument as ResolveWindow.
+// The start for the whole-window solve, each window solve freeing `lag`
+// earlier windows besides its own (kAllWindows: all); stores the number of
+// windows in *windows when not null. Throws std::invalid_argument as
+// ResolveWindow, or for a lag below kAllWindows.
 Trajectory InitializeIncrementally(const Dataset& data,
                                    const SlamOptions& options,
-                                   const WindowLength& length, int* windows);
+                                   const WindowLength& length, int lag,
+                                   int* windows);
 
 }  // namespace lieslam::gyro_velocity
 

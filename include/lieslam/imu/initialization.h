@@ -30,9 +30,6 @@ constexpr InitStrategy kTruthFreeStrategies[] = {InitStrategy::kDeadReckoning,
 // "Initialization: IMU batch SLAM").
 constexpr char kDefaultWindowLength[] = "1s";
 
-// InitializationOptions::window_lag freeing every earlier window.
-constexpr int kAllWindows = -1;
-
 struct InitializationOptions {
   int approach = 1;
   JacobianMode mode = JacobianMode::kExact;
@@ -42,12 +39,9 @@ struct InitializationOptions {
   WindowLength window = ParseWindowLength(kDefaultWindowLength);
   // Iteration cap of each window solve (see kWindowMaxIterations).
   int window_max_iterations = kWindowMaxIterations;
-  // How many earlier windows each window solve frees besides the new one;
-  // kAllWindows frees the whole prefix. With a lag L >= 0 the states before
-  // the first free window stay at their solved values: the last of them is
-  // held constant, the factors of the others are left out, and the window
-  // solves cost O(L + 1) windows each, so initializing a run is linear in its
-  // length instead of quadratic.
+  // How many earlier windows each window solve frees besides the new one
+  // (InitializeIncrementally's lag); kAllWindows frees the whole prefix.
+  // States before the first free window keep their solved values.
   int window_lag = kAllWindows;
 };
 
