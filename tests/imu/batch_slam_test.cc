@@ -1,14 +1,16 @@
 // The six approaches in both Jacobian modes as BuildProblem configures them:
 // whole-problem Jacobians against central differences, truth recovery from
 // noise-free data, and the exact-mode equivalence of all six (THEORY key
-// finding 2) on noisy data.
+// finding 2) on noisy data; the factorization library chosen by size.
 #include <algorithm>
 
 #include <ceres/crs_matrix.h>
+#include <ceres/solver.h>
 #include <gtest/gtest.h>
 
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/simulator.h"
+#include "lieslam/solver_choice.h"
 
 namespace lieslam::imu {
 namespace {
@@ -172,6 +174,37 @@ TEST(Solve, ExactApproachesAreOneMapProblem) {
     EXPECT_LT(EstimateDistance(report.estimate, reference.estimate), 1e-6)
         << "approach " << approach;
   }
+}
+
+// Long problems factor with CHOLMOD, short ones with Eigen
+// (kSupernodalFromParameters); both reach the same optimum.
+TEST(BatchSlamSolverOptions, ChoosesTheLibraryBySizeAndBothAgree) {
+  EXPECT_EQ(BatchSlamSolverOptions(SolverKind::kGaussNewton, 10, 1,
+                                   kSupernodalFromParameters - 1)
+                .sparse_linear_algebra_library_type,
+            ceres::EIGEN_SPARSE);
+  EXPECT_EQ(BatchSlamSolverOptions(SolverKind::kGaussNewton, 10, 1,
+                                   kSupernodalFromParameters)
+                .sparse_linear_algebra_library_type,
+            ceres::SUITE_SPARSE);
+  SimulationOptions scenario;
+  scenario.duration = 2.0;
+  const ImuDataset data = Simulate(scenario);
+  double final_cost[2] = {0.0, 0.0};
+  for (int large : {0, 1}) {
+    const auto problem = BuildProblem(1, JacobianMode::kExact, data,
+                                      Initialize(data));
+    const ceres::Solver::Options options = BatchSlamSolverOptions(
+        SolverKind::kGaussNewton, 30, 1,
+        large ? kSupernodalFromParameters : 0);
+    ceres::Solver::Summary summary;
+    ceres::Solve(options, &problem->problem(), &summary);
+    EXPECT_EQ(summary.termination_type, ceres::CONVERGENCE) << large;
+    final_cost[large] = summary.final_cost;
+  }
+  // Two factorizations of the same normal equations differ by rounding; the
+  // solves' tolerances (1e-12 relative) bound the cost difference.
+  EXPECT_NEAR(final_cost[1], final_cost[0], 1e-9 * final_cost[0]);
 }
 
 }  // namespace
