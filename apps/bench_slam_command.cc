@@ -8,8 +8,8 @@
 #include <gflags/gflags.h>
 #include <time.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <utility>
@@ -30,7 +30,7 @@ DECLARE_string(jacobians);
 DEFINE_int32(repeats, 5, "bench-slam: number of timed solves (median reported)");
 DEFINE_bool(scaling, false,
             "bench-slam: run the scenario at 1x, 10x and 100x --duration and "
-            "print time per iteration");
+            "print the first and later iteration times");
 
 namespace lieslam::app {
 namespace {
@@ -56,8 +56,13 @@ struct BenchResult {
   double later_iteration = 0.0;
 };
 
-// --init (dead_reckoning by default; compare is not a start).
+// --init (dead_reckoning by default); compare is not one start.
 imu::InitStrategy BenchInitStrategy() {
+  if (FLAGS_init == "compare") {
+    throw std::invalid_argument(
+        "--init=compare solves from several starts; bench-slam times one: "
+        "dead_reckoning, incremental or truth");
+  }
   return imu::ParseInitStrategy(FLAGS_init.empty() ? "dead_reckoning"
                                                    : FLAGS_init);
 }
@@ -119,7 +124,7 @@ void PrintOne(const imu::ImuDataset& data) {
 // One row per trajectory length. An iteration evaluates the residuals and
 // Jacobians once and solves one linear system; the first one also runs the
 // symbolic analysis and first touches the solver's buffers (at 1e5 states
-// several times the cost of a later one), so the steady-state cost of an
+// up to twice the cost of a later one), so the steady-state cost of an
 // iteration is the median of the later ones, and the last line compares it
 // per state across the lengths.
 void PrintScaling() {

@@ -19,6 +19,7 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/imu_scenario.h"
 #include "lieslam/gyro_velocity/incremental_initialization.h"
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/log.h"
@@ -212,6 +213,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
   const SlamOptions options = GyroVelocityOptionsFromFlags();
   const Init init = ParseInit();
   const WindowLength window_length = ParseWindowLength(FLAGS_window_length);
+  CheckWindowLag();
   const bool from_truth = init == Init::kTruth;
   if (from_truth && !data.has_truth()) {
     throw std::invalid_argument("--init=truth, but the log has no true_pose");
@@ -348,6 +350,14 @@ int RunGyroVelocitySlam(const Dataset& data) {
 
 int RunGyroVelocityBench(const Dataset& data) {
   if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
+  for (const char* name : {"init", "window_length", "window_lag"}) {
+    if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
+      throw std::invalid_argument(
+          std::string("--") + name +
+          " is for IMU data: bench-slam times gyro_velocity logs from dead "
+          "reckoning");
+    }
+  }
   const SlamOptions options = GyroVelocityOptionsFromFlags();
   const Trajectory dead_reckoning = gyro_velocity::DeadReckon(data, options);
   // Each repeat times what `slam` does from dead reckoning: the start (with

@@ -38,12 +38,16 @@ imu::SolveOptions SolveOptionsFromFlags(bool record_iterations) {
   return options;
 }
 
-imu::InitializationOptions InitializationOptionsFromFlags(
-    bool record_iterations) {
+void CheckWindowLag() {
   if (FLAGS_window_lag < kAllWindows) {
     throw std::invalid_argument("--window_lag must be >= -1, got " +
                                 std::to_string(FLAGS_window_lag));
   }
+}
+
+imu::InitializationOptions InitializationOptionsFromFlags(
+    bool record_iterations) {
+  CheckWindowLag();
   imu::InitializationOptions options;
   options.approach = FLAGS_approach;
   options.mode = imu::ParseJacobianMode(FLAGS_jacobians);

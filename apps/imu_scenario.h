@@ -17,6 +17,8 @@ imu::ImuDataset LoadOrSimulate();
 // --solver, --max_iterations and --threads as solver options (throws
 // std::invalid_argument for an unknown solver).
 imu::SolveOptions SolveOptionsFromFlags(bool record_iterations);
+// Throws std::invalid_argument unless --window_lag is >= -1.
+void CheckWindowLag();
 // --approach, --jacobians, the solve flags, --window_length and --window_lag
 // as initialization options (throws std::invalid_argument for bad values).
 imu::InitializationOptions InitializationOptionsFromFlags(

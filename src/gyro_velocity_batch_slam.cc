@@ -34,10 +34,8 @@ std::vector<Eigen::Vector3d> StartLandmarks(const Dataset& data,
   std::vector<Eigen::Vector3d> landmarks(data.num_landmarks,
                                          Eigen::Vector3d::Zero());
   std::vector<bool> placed(data.num_landmarks, false);
-  for (const StereoMeasurement& m : data.measurements) {
-    if (m.pose < window.first || m.pose > window.last || placed[m.landmark]) {
-      continue;
-    }
+  for (const StereoMeasurement& m : MeasurementsOf(data, window)) {
+    if (placed[m.landmark]) continue;
     Eigen::Vector3d point_in_camera;
     if (!data.camera.Triangulate(m.pixels, &point_in_camera)) continue;
     landmarks[m.landmark] = (poses[m.pose - window.first] *
@@ -65,6 +63,18 @@ Window ResolveWindow(const Dataset& data, const SlamOptions& options) {
         "--landmarks=known, but the log has no landmark records");
   }
   return window;
+}
+
+MeasurementRange MeasurementsOf(const Dataset& data, const Window& window) {
+  const auto before = [](const StereoMeasurement& m, int pose) {
+    return m.pose < pose;
+  };
+  MeasurementRange range;
+  range.first = std::lower_bound(data.measurements.begin(),
+                                 data.measurements.end(), window.first, before);
+  range.last = std::lower_bound(range.first, data.measurements.end(),
+                                window.last + 1, before);
+  return range;
 }
 
 PosePrior GaugePrior(const Dataset& data, const Window& window) {
@@ -108,8 +118,7 @@ int CountBehindCamera(const Dataset& data, const SlamOptions& options,
                       const Trajectory& start) {
   const Window window = ResolveWindow(data, options);
   int behind = 0;
-  for (const StereoMeasurement& m : data.measurements) {
-    if (m.pose < window.first || m.pose > window.last) continue;
+  for (const StereoMeasurement& m : MeasurementsOf(data, window)) {
     const SE3d camera_in_world =
         start.poses[m.pose - window.first] * data.camera.camera_in_vehicle;
     const Eigen::Vector3d point =
@@ -175,8 +184,7 @@ void SlamProblem::AddFactors(const Dataset& data, const SlamOptions& options) {
     }
     problem_->AddResidualBlock(cost, nullptr, pose(i - 1), pose(i));
   }
-  for (const StereoMeasurement& m : data.measurements) {
-    if (m.pose < window_.first || m.pose > window_.last) continue;
+  for (const StereoMeasurement& m : MeasurementsOf(data, window_)) {
     ++num_measurements_;
     ceres::CostFunction* cost = nullptr;
     if (options.measurement == MeasurementModel::kStereo) {

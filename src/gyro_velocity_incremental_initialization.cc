@@ -4,16 +4,19 @@
 #include <vector>
 
 #include "lieslam/se3_process_model.h"
+#include "src/held_block.h"
 
 namespace lieslam::gyro_velocity {
 namespace {
 
 // State k is log pose window.first + k. "The problem holding the factors of
 // states < end" is the SlamProblem of the poses window.first..first+end-1,
-// rebuilt for each window solve; its gauge prior (GaugePrior of the window's
-// first pose) is the same for every window. When the first free state is not
-// 0 the problem starts at the held pose before it, whose block is constant
-// (its gauge prior, on a constant block, changes nothing).
+// rebuilt for each window solve with the gauge prior of its first pose
+// (GaugePrior). When the first free state is not 0 the problem starts at the
+// held pose before it, held with its prior removed (HoldAtCurrentValue);
+// without ground truth GaugePrior still dead-reckons from the log's first
+// pose to it, a cost linear in the run per window. Each window solve re-fits
+// the landmarks it sees from its own measurements.
 class GyroVelocityIncrementalProblem final : public IncrementalProblem {
  public:
   GyroVelocityIncrementalProblem(const Dataset& data, const SlamOptions& options)
@@ -77,11 +80,13 @@ class GyroVelocityIncrementalProblem final : public IncrementalProblem {
   }
 
   void SolveCurrent() override {
-    const int first = std::max(0, first_free_ - 1);
+    // The problem starts at the held pose before the first free one, if any.
+    const bool holds_a_pose = first_free_ > 0;
+    const int problem_begin = holds_a_pose ? first_free_ - 1 : 0;
     SlamOptions options = options_;
-    options.window = {window_.first + first, window_.first + end_ - 1};
+    options.window = {window_.first + problem_begin, window_.first + end_ - 1};
     Trajectory initial;
-    initial.poses.assign(estimate_.poses.begin() + first,
+    initial.poses.assign(estimate_.poses.begin() + problem_begin,
                          estimate_.poses.begin() + end_);
     initial.landmarks = estimate_.landmarks;
     if (options.measurement == MeasurementModel::kStereo &&
@@ -89,10 +94,10 @@ class GyroVelocityIncrementalProblem final : public IncrementalProblem {
       options.measurement = MeasurementModel::kRelative;
     }
     SlamProblem problem(data_, options, initial);
-    if (first > 0) problem.problem().SetParameterBlockConstant(problem.pose(0));
+    if (holds_a_pose) HoldAtCurrentValue(problem.problem(), problem.pose(0));
     const SlamReport report = Solve(problem, options);
     std::copy(report.estimate.poses.begin(), report.estimate.poses.end(),
-              estimate_.poses.begin() + first);
+              estimate_.poses.begin() + problem_begin);
     estimate_.landmarks = report.estimate.landmarks;
   }
 

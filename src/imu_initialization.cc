@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "src/held_block.h"
+
 namespace lieslam::imu {
 namespace {
 
@@ -14,8 +16,9 @@ namespace {
 // state), rebuilt with BuildProblem for each window solve: the cut keeps the
 // factors exactly as the whole-problem solve builds them. When the first free
 // state is not 0 the cut also starts late, at the held state before it, which
-// becomes the cut's state 0 (its prior mean the current estimate, the block
-// held constant).
+// becomes the cut's state 0, held (HoldAtCurrentValue). Each window solve re-fits
+// the landmarks it sees from its own measurements only (a lagged window keeps
+// no summary of the older ones): the start of a window, not an estimate.
 class ImuIncrementalProblem final : public IncrementalProblem {
  public:
   ImuIncrementalProblem(const ImuDataset& data,
@@ -62,28 +65,30 @@ class ImuIncrementalProblem final : public IncrementalProblem {
   }
 
   void SolveCurrent() override {
-    const int first = std::max(0, first_free_ - 1);
+    // The cut starts at the held state before the first free one, if any.
+    const bool holds_a_state = first_free_ > 0;
+    const int cut_begin = holds_a_state ? first_free_ - 1 : 0;
     ImuDataset cut;
     cut.gravity = data_.gravity;
     cut.noise = data_.noise;
     cut.prior = data_.prior;
     cut.num_landmarks = data_.num_landmarks;
-    cut.start_time = times_[first];
-    cut.inputs.assign(data_.inputs.begin() + first,
+    cut.start_time = times_[cut_begin];
+    cut.inputs.assign(data_.inputs.begin() + cut_begin,
                       data_.inputs.begin() + (end_ - 1));
-    cut.measurements.assign(MeasurementsBefore(first), MeasurementsBefore(end_));
-    for (LandmarkMeasurement& m : cut.measurements) m.state -= first;
+    cut.measurements.assign(MeasurementsBefore(cut_begin),
+                            MeasurementsBefore(end_));
+    for (LandmarkMeasurement& m : cut.measurements) m.state -= cut_begin;
     Estimate initial;
-    initial.states.assign(estimate_.states.begin() + first,
+    initial.states.assign(estimate_.states.begin() + cut_begin,
                           estimate_.states.begin() + end_);
     initial.landmarks = estimate_.landmarks;
-    if (first > 0) cut.prior.mean = initial.states[0];
     const std::unique_ptr<SlamProblem> problem =
         BuildProblem(options_.approach, options_.mode, cut, initial);
-    if (first > 0) problem->problem().SetParameterBlockConstant(problem->state(0));
+    if (holds_a_state) HoldAtCurrentValue(problem->problem(), problem->state(0));
     const SolveReport report = Solve(*problem, options_.solve, cut);
     std::copy(report.estimate.states.begin(), report.estimate.states.end(),
-              estimate_.states.begin() + first);
+              estimate_.states.begin() + cut_begin);
     estimate_.landmarks = report.estimate.landmarks;
   }
 
@@ -150,16 +155,18 @@ Estimate InitialEstimate(InitStrategy strategy, const ImuDataset& data,
       return Initialize(data);
     case InitStrategy::kIncremental:
       return InitializeIncrementallyImu(data, options, windows);
-    case InitStrategy::kTruth:
-      break;
+    case InitStrategy::kTruth: {
+      if (!data.has_truth()) {
+        throw std::invalid_argument(
+            "--init=truth: the data has no ground truth");
+      }
+      Estimate truth;
+      truth.states = data.true_states;
+      truth.landmarks = data.true_landmarks;
+      return truth;
+    }
   }
-  if (!data.has_truth()) {
-    throw std::invalid_argument("--init=truth: the data has no ground truth");
-  }
-  Estimate truth;
-  truth.states = data.true_states;
-  truth.landmarks = data.true_landmarks;
-  return truth;
+  throw std::invalid_argument("unknown initialization strategy");
 }
 
 StrategyRun RunStrategy(InitStrategy strategy, const ImuDataset& data,

@@ -79,8 +79,8 @@ std::vector<int> WindowEnds(const IncrementalProblem& problem,
 // e), SelectStates(f, e), then SolveCurrent() for every window but the last.
 // f is the first state of the window `lag` windows before this one (0 when
 // there is none, or with kAllWindows): with lag L >= 0 a window solve frees
-// L + 1 windows and costs the same all along the run, so the whole
-// initialization is linear in the run's length instead of quadratic. Returns
+// L + 1 windows and costs the same all along the run, so the window solves
+// take time linear in the run's length instead of quadratic. Returns
 // the number of windows; throws std::invalid_argument for a lag below
 // kAllWindows.
 int InitializeIncrementally(IncrementalProblem& problem,

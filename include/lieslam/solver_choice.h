@@ -26,7 +26,9 @@ void SetTrustRegionStrategy(SolverKind kind, ceres::Solver::Options* options);
 // parameters a state), linear-solver time of a solve, Eigen vs CHOLMOD: 1e3
 // states 0.066 vs 0.087 s, 3e3 0.219 vs 0.276 s, 1e4 1.05-1.09 vs 1.01-1.04 s,
 // 3e4 2.7-3.7 vs 1.7-1.8 s, 1e5 (one iteration) 11.4 vs 4.1 s
-// (docs/BENCHMARKS.md, "Scaling with the trajectory length").
+// (docs/BENCHMARKS.md, "Scaling with the trajectory length"). The
+// gyro-velocity problems use the same threshold unmeasured; Starry Night
+// (under 15,000 parameters) is far below it.
 constexpr int kSupernodalFromParameters = 150000;
 
 // The Ceres options of the batch SLAM solves (IMU and gyro-velocity) of a

@@ -60,7 +60,8 @@ TEST(BenchSlam, RejectsCompareAndABadLag) {
   const testing::CommandResult compare =
       RunLieslam("bench-slam --duration=1 --init=compare", dir);
   EXPECT_NE(compare.exit_status, 0);
-  EXPECT_NE(compare.err.find("--init must be"), std::string::npos)
+  EXPECT_NE(compare.err.find("--init=compare solves from several starts"),
+            std::string::npos)
       << compare.err;
   const testing::CommandResult lag =
       RunLieslam("bench-slam --duration=1 --window_lag=-3", dir);

@@ -63,6 +63,16 @@ struct Trajectory {
 // known landmarks are asked for and the log has none.
 Window ResolveWindow(const Dataset& data, const SlamOptions& options);
 
+// The measurements of poses window.first..window.last of a resolved window:
+// a contiguous run of data.measurements (sorted by pose), found by binary
+// search, for range-for.
+struct MeasurementRange {
+  std::vector<StereoMeasurement>::const_iterator first, last;
+  std::vector<StereoMeasurement>::const_iterator begin() const { return first; }
+  std::vector<StereoMeasurement>::const_iterator end() const { return last; }
+};
+MeasurementRange MeasurementsOf(const Dataset& data, const Window& window);
+
 // The gauge: a prior on the window's first pose with the log's prior sigmas
 // and, as mean, the ground-truth pose when the log has ground truth, else the
 // log's prior mean dead-reckoned to the first pose of the window.
