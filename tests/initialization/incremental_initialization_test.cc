@@ -1,13 +1,17 @@
 // The generic incremental-initialization driver: window boundaries by states
-// and by seconds, the order of the problem operations, and the window-length
-// parser.
+// and by seconds, the order of the problem operations with and without a
+// lag, the window-length parser, and holding a window's first block.
 #include "lieslam/incremental_initialization.h"
 
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <ceres/autodiff_cost_function.h>
+#include <ceres/problem.h>
 #include <gtest/gtest.h>
+
+#include "src/held_block.h"
 
 namespace lieslam {
 namespace {
@@ -128,6 +132,40 @@ TEST(ParseWindowLength, RejectsMalformedAndNonPositiveLengths) {
                            "nans", "infs", "1e10"}) {
     EXPECT_THROW(ParseWindowLength(text), std::invalid_argument) << text;
   }
+}
+
+// r = x - target, on one or two scalar blocks.
+struct Difference {
+  double target;
+  template <typename T>
+  bool operator()(const T* x, T* r) const {
+    r[0] = x[0] - target;
+    return true;
+  }
+};
+struct Gap {
+  template <typename T>
+  bool operator()(const T* a, const T* b, T* r) const {
+    r[0] = b[0] - a[0] - 1.0;
+    return true;
+  }
+};
+
+TEST(HoldAtCurrentValue, MakesTheBlockConstantAndDropsOnlyItsPriors) {
+  double held = 3.0, free = 0.0;
+  ceres::Problem problem;
+  problem.AddResidualBlock(
+      new ceres::AutoDiffCostFunction<Difference, 1, 1>(new Difference{100.0}),
+      nullptr, &held);
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Gap, 1, 1, 1>(new Gap),
+                           nullptr, &held, &free);
+  HoldAtCurrentValue(problem, &held);
+  EXPECT_TRUE(problem.IsParameterBlockConstant(&held));
+  EXPECT_EQ(problem.NumResidualBlocks(), 1);
+  double cost = 0.0;
+  problem.Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr,
+                   nullptr);
+  EXPECT_DOUBLE_EQ(cost, 0.5 * 4.0 * 4.0);  // only the gap: 0 - 3 - 1
 }
 
 }  // namespace
