@@ -1,5 +1,7 @@
 #include "apps/common_flags.h"
 
+#include <stdexcept>
+
 DEFINE_string(output, "",
               "output file (written atomically: temporary + rename)");
 DEFINE_string(perturbation, "right", "manifold perturbation: left | right");
@@ -27,3 +29,16 @@ DEFINE_string(init, "",
               "compare (solve from each truth-free start, keep the lowest "
               "final cost; with ground truth also the cost reached from the "
               "truth)");
+
+namespace lieslam::app {
+
+void RejectGivenFlags(std::initializer_list<const char*> names,
+                      const std::string& why) {
+  for (const char* name : names) {
+    if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
+      throw std::invalid_argument(std::string("--") + name + " " + why);
+    }
+  }
+}
+
+}  // namespace lieslam::app

@@ -6,6 +6,9 @@
 
 #include <gflags/gflags.h>
 
+#include <initializer_list>
+#include <string>
+
 DECLARE_string(output);
 DECLARE_string(perturbation);
 DECLARE_string(solver);
@@ -16,5 +19,14 @@ DECLARE_double(robust_width);
 DECLARE_uint64(seed);
 DECLARE_string(data);
 DECLARE_string(init);
+
+namespace lieslam::app {
+
+// Throws std::invalid_argument("--NAME " + why) for the first of `names`
+// given on the command line.
+void RejectGivenFlags(std::initializer_list<const char*> names,
+                      const std::string& why);
+
+}  // namespace lieslam::app
 
 #endif  // LIESLAM_APPS_COMMON_FLAGS_H_

@@ -160,12 +160,8 @@ bool IsGyroVelocityLog() {
       ReadLogHeader(FLAGS_data).model != LogModel::kGyroVelocity) {
     return false;
   }
-  for (const char* name : {"approach", "jacobians"}) {
-    if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
-      throw std::invalid_argument(std::string("--") + name +
-                                  " is for IMU logs, not gyro_velocity logs");
-    }
-  }
+  RejectGivenFlags({"approach", "jacobians"},
+                   "is for IMU logs, not gyro_velocity logs");
   return true;
 }
 
@@ -350,14 +346,9 @@ int RunGyroVelocitySlam(const Dataset& data) {
 
 int RunGyroVelocityBench(const Dataset& data) {
   if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
-  for (const char* name : {"init", "window_length", "window_lag"}) {
-    if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
-      throw std::invalid_argument(
-          std::string("--") + name +
-          " is for IMU data: bench-slam times gyro_velocity logs from dead "
-          "reckoning");
-    }
-  }
+  RejectGivenFlags({"init", "window_length", "window_lag"},
+                   "is for IMU data: bench-slam times gyro_velocity logs from "
+                   "dead reckoning");
   const SlamOptions options = GyroVelocityOptionsFromFlags();
   const Trajectory dead_reckoning = gyro_velocity::DeadReckon(data, options);
   // Each repeat times what `slam` does from dead reckoning: the start (with

@@ -78,15 +78,11 @@ imu::ImuDataset LoadOrSimulate() {
 }
 
 void RejectUnusedCommonFlags(bool writes_output) {
-  for (const char* name : {"perturbation", "robust", "robust_width", "output"}) {
-    if (writes_output && std::string(name) == "output") continue;
-    if (!gflags::GetCommandLineFlagInfoOrDie(name).is_default) {
-      throw std::invalid_argument(
-          std::string("--") + name +
-          " is not used by this command (the approach fixes the "
-          "perturbation; no robust loss; only slam writes --output)");
-    }
-  }
+  const std::string why =
+      "is not used by this command (the approach fixes the perturbation; no "
+      "robust loss; only slam writes --output)";
+  RejectGivenFlags({"perturbation", "robust", "robust_width"}, why);
+  if (!writes_output) RejectGivenFlags({"output"}, why);
 }
 
 void KeepSolverBuffersMapped() {

@@ -53,24 +53,18 @@ class GyroVelocityIncrementalProblem final : public IncrementalProblem {
 
   void InitializeLandmarks(int begin, int end) override {
     if (options_.landmarks == LandmarkMode::kKnown) return;
-    const auto in_range = [&](const StereoMeasurement& m, int state) {
-      return m.pose < window_.first + state;
-    };
-    const auto first = std::partition_point(
-        data_.measurements.begin(), data_.measurements.end(),
-        [&](const StereoMeasurement& m) { return in_range(m, begin); });
-    for (auto m = first; m != data_.measurements.end() && in_range(*m, end);
-         ++m) {
+    const Window states = {window_.first + begin, window_.first + end - 1};
+    for (const StereoMeasurement& m : MeasurementsOf(data_, states)) {
       Eigen::Vector3d point_in_camera;
-      if (placed_[m->landmark] ||
-          !data_.camera.Triangulate(m->pixels, &point_in_camera)) {
+      if (placed_[m.landmark] ||
+          !data_.camera.Triangulate(m.pixels, &point_in_camera)) {
         continue;
       }
-      estimate_.landmarks[m->landmark] =
-          (estimate_.poses[m->pose - window_.first] *
+      estimate_.landmarks[m.landmark] =
+          (estimate_.poses[m.pose - window_.first] *
            data_.camera.camera_in_vehicle)
               .Act(point_in_camera);
-      placed_[m->landmark] = true;
+      placed_[m.landmark] = true;
     }
   }
 
