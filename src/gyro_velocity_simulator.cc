@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "lieslam/lie/rotation_math.h"
+#include "lieslam/simulation_length.h"
 #include "src/random_streams.h"
 
 namespace lieslam::gyro_velocity {
@@ -79,7 +80,7 @@ Dataset Simulate(const SimulationOptions& options) {
   }
 
   const int num_steps =
-      static_cast<int>(std::lround(options.duration * options.rate));
+      SimulatedSteps(options.duration, options.rate, "Simulate");
   const Eigen::Vector3d input_sigma_gyro =
       data.input_variances.head<3>().cwiseSqrt();
   const Eigen::Vector3d input_sigma_velocity =

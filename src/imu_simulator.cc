@@ -6,6 +6,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "lieslam/simulation_length.h"
 #include "src/random_streams.h"
 
 namespace lieslam::imu {
@@ -51,7 +52,7 @@ ImuDataset Simulate(const SimulationOptions& options) {
         "Simulate: measurement_rate must divide imu_rate");
   }
   const int num_steps =
-      static_cast<int>(std::lround(options.duration * options.imu_rate));
+      SimulatedSteps(options.duration, options.imu_rate, "Simulate");
   const double dt = 1.0 / options.imu_rate;
 
   std::mt19937_64 geometry = Stream(options.seed, 0);

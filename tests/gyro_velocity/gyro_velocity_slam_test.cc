@@ -49,6 +49,12 @@ TEST(GyroVelocitySlam, NoiseFreeDataGivesTheTruth) {
   }
 }
 
+TEST(GyroVelocitySlam, SimulatorRejectsRunsLongerThanTheStepLimit) {
+  SimulationOptions simulation;
+  simulation.duration = 1e12;
+  EXPECT_THROW(Simulate(simulation), std::invalid_argument);
+}
+
 TEST(GyroVelocitySlam, NoisyDataIsConsistent) {
   SimulationOptions simulation;
   simulation.duration = 20.0;
