@@ -5,6 +5,8 @@
 // only Ceres's own work is timed. --scaling runs the scenario at 1x, 10x and
 // 100x --duration (the default 10 s: 1e3, 1e4 and 1e5 states) and prints one
 // table row per length.
+#include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
 #include <gflags/gflags.h>
 #include <time.h>
 
@@ -12,7 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <utility>
+#include <stdexcept>
 #include <vector>
 
 #include "apps/command.h"
@@ -23,6 +25,8 @@
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/initialization.h"
 #include "lieslam/imu/simulator.h"
+#include "lieslam/normal_equations_timing.h"
+#include "lieslam/simulation_length.h"
 #include "lieslam/statistics.h"
 
 DECLARE_int32(approach);
@@ -54,7 +58,30 @@ struct BenchResult {
   // iteration of all repeats (0 when the solves took one iteration).
   double first_iteration = 0.0;
   double later_iteration = 0.0;
+  // Medians (s) per state: evaluation per Jacobian evaluation (each comes
+  // with one residual evaluation of the step it leads to), and Ceres's
+  // linear solve (J^T J, factorization, solve) per linear solve.
+  double evaluation_per_state = 0.0;
+  double linear_solve_per_state = 0.0;
+  // A stand-alone CHOLMOD factorization of the last solve's final system
+  // (--scaling only): what the factorization costs apart from Ceres.
+  NormalEquationsTiming factorization;
 };
+
+// The Jacobian at the problem's current values, over its free blocks.
+ceres::CRSMatrix FreeBlockJacobian(ceres::Problem& problem) {
+  ceres::Problem::EvaluateOptions options;
+  std::vector<double*> blocks;
+  problem.GetParameterBlocks(&blocks);
+  for (double* block : blocks) {
+    if (!problem.IsParameterBlockConstant(block)) {
+      options.parameter_blocks.push_back(block);
+    }
+  }
+  ceres::CRSMatrix jacobian;
+  problem.Evaluate(options, nullptr, nullptr, nullptr, &jacobian);
+  return jacobian;
+}
 
 // --init (dead_reckoning by default); compare is not one start.
 imu::InitStrategy BenchInitStrategy() {
@@ -67,7 +94,7 @@ imu::InitStrategy BenchInitStrategy() {
                                                    : FLAGS_init);
 }
 
-BenchResult Bench(const imu::ImuDataset& data) {
+BenchResult Bench(const imu::ImuDataset& data, bool time_factorization) {
   const imu::InitializationOptions init_options =
       InitializationOptionsFromFlags(false);
   const imu::JacobianMode mode = init_options.mode;
@@ -80,21 +107,36 @@ BenchResult Bench(const imu::ImuDataset& data) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - init_start)
           .count();
   std::vector<double> wall, cpu, evaluation, linear, first, later;
+  std::vector<double> evaluation_per_state, linear_per_state;
+  const double states = data.num_states();
   for (int i = 0; i < FLAGS_repeats; ++i) {
     const auto problem =
         imu::BuildProblem(init_options.approach, mode, data, initial);
     const double cpu_start = ProcessCpuSeconds();
     result.last = imu::Solve(*problem, options, data);
     cpu.push_back(ProcessCpuSeconds() - cpu_start);
-    wall.push_back(result.last.wall_time);
-    evaluation.push_back(result.last.evaluation_time);
-    linear.push_back(result.last.linear_solver_time);
+    const imu::SolveReport& report = result.last;
+    wall.push_back(report.wall_time);
+    evaluation.push_back(report.evaluation_time);
+    linear.push_back(report.linear_solver_time);
+    evaluation_per_state.push_back(
+        report.evaluation_time / std::max(report.jacobian_evaluations, 1) /
+        states);
+    linear_per_state.push_back(report.linear_solver_time /
+                               std::max(report.linear_solves, 1) / states);
     const std::vector<double>& times = result.last.iteration_times;
     if (!times.empty()) {
       first.push_back(times.front());
       later.insert(later.end(), times.begin() + 1, times.end());
     }
+    if (time_factorization && i + 1 == FLAGS_repeats) {
+      result.factorization =
+          TimeNormalEquations(FreeBlockJacobian(problem->problem()),
+                              FillOrdering::kAmd, true, FLAGS_repeats);
+    }
   }
+  result.evaluation_per_state = Median(evaluation_per_state);
+  result.linear_solve_per_state = Median(linear_per_state);
   if (!first.empty()) result.first_iteration = Median(first);
   if (!later.empty()) result.later_iteration = Median(later);
   result.wall = Median(wall);
@@ -107,7 +149,7 @@ BenchResult Bench(const imu::ImuDataset& data) {
 }
 
 void PrintOne(const imu::ImuDataset& data) {
-  const BenchResult r = Bench(data);
+  const BenchResult r = Bench(data, false);
   std::printf("bench-slam: approach %d, jacobians %s, solver %s, %d states, "
               "%d landmarks, %zu measurements, %d iterations, cost %.12g\n",
               FLAGS_approach, FLAGS_jacobians.c_str(), FLAGS_solver.c_str(),
@@ -125,46 +167,74 @@ void PrintOne(const imu::ImuDataset& data) {
 // Jacobians once and solves one linear system; the first one also runs the
 // symbolic analysis and first touches the solver's buffers (at 1e5 states
 // up to twice the cost of a later one), so the steady-state cost of an
-// iteration is the median of the later ones, and the last line compares it
-// per state across the lengths.
+// iteration is the median of the later ones. Per state, the row splits it
+// into evaluation and Ceres's linear solve, and adds a stand-alone CHOLMOD
+// factorization of the final system (AMD): its nonzeros and flops per state
+// show whether the factorization's work is linear in the length, its time
+// per state whether the machine does that work at the same speed. The last
+// lines compare the per-state figures of the longest and shortest runs.
 void PrintScaling() {
+  imu::SimulationOptions scenario = ScenarioFromFlags();
+  const double base_duration = scenario.duration;
+  constexpr double kLengthFactors[] = {1.0, 10.0, 100.0};
+  SimulatedSteps(base_duration * kLengthFactors[2], scenario.imu_rate,
+                 "--scaling (100 x --duration)");
   std::printf("bench-slam --scaling: approach %d, jacobians %s, solver %s, "
               "init %s, median of %d\n",
               FLAGS_approach, FLAGS_jacobians.c_str(), FLAGS_solver.c_str(),
               imu::InitStrategyName(BenchInitStrategy()), FLAGS_repeats);
   std::printf("| states | landmarks | measurements | init s | iterations | "
               "converged | solve s | CPU s | first iteration ms | later "
-              "iterations ms | evaluation s | linear solver s | final cost |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  imu::SimulationOptions scenario = ScenarioFromFlags();
-  const double base_duration = scenario.duration;
-  std::vector<std::pair<int, double>> per_state;  // states, later iteration s
-  for (double factor : {1.0, 10.0, 100.0}) {
+              "iterations ms | evaluation us/state | linear solve us/state | "
+              "factor nnz/state | factor kflop/state | factorize us/state | "
+              "final cost |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+              "\n");
+  struct PerState {
+    int states;
+    double later_iteration, evaluation, linear_solve, flops, factorize;
+  };
+  std::vector<PerState> per_state;
+  for (double factor : kLengthFactors) {
     scenario.duration = base_duration * factor;
     const imu::ImuDataset data = imu::Simulate(scenario);
-    const BenchResult r = Bench(data);
+    const BenchResult r = Bench(data, true);
+    const double states = data.num_states();
+    const NormalEquationsTiming& f = r.factorization;
     std::printf("| %d | %d | %zu | %.3f | %d | %s | %.3f | %.3f | %.2f | "
-                "%.2f | %.3f | %.3f | %.10g |\n",
+                "%.2f | %.2f | %.2f | %.0f | %.1f | %.2f | %.10g |\n",
                 data.num_states(), data.num_landmarks, data.measurements.size(),
                 r.init, r.last.iterations, r.last.converged ? "yes" : "no",
                 r.wall, r.cpu, 1e3 * r.first_iteration,
-                1e3 * r.later_iteration, r.evaluation, r.linear,
+                1e3 * r.later_iteration, 1e6 * r.evaluation_per_state,
+                1e6 * r.linear_solve_per_state, f.nonzeros_in_factor / states,
+                1e-3 * f.flops / states, 1e6 * f.factorize_seconds / states,
                 r.last.final_cost);
     std::fflush(stdout);
-    if (r.later_iteration > 0.0) {
-      per_state.emplace_back(data.num_states(), r.later_iteration);
+    per_state.push_back({data.num_states(), r.later_iteration / states,
+                         r.evaluation_per_state, r.linear_solve_per_state,
+                         f.flops / states, f.factorize_seconds / states});
+  }
+  const PerState& shortest = per_state.front();
+  const PerState& longest = per_state.back();
+  if (shortest.later_iteration > 0.0) {
+    std::printf("later iteration per state:");
+    for (const PerState& p : per_state) {
+      std::printf(" %.2f us (%d states)", 1e6 * p.later_iteration, p.states);
     }
+    std::printf("; %.3g x the time for %.3g x the states\n",
+                longest.later_iteration * longest.states /
+                    (shortest.later_iteration * shortest.states),
+                static_cast<double>(longest.states) / shortest.states);
   }
-  if (per_state.size() < 2) return;
-  std::printf("later iteration per state:");
-  for (const auto& [states, seconds] : per_state) {
-    std::printf(" %.2f us (%d states)", 1e6 * seconds / states, states);
-  }
-  const auto& [first_states, first_seconds] = per_state.front();
-  const auto& [last_states, last_seconds] = per_state.back();
-  std::printf("; %.3g x the time for %.3g x the states\n",
-              last_seconds / first_seconds,
-              static_cast<double>(last_states) / first_states);
+  std::printf("per state, %d against %d states: evaluation %.2f x, linear "
+              "solve %.2f x, stand-alone factorization %.2f x the time for "
+              "%.2f x the flops\n",
+              longest.states, shortest.states,
+              longest.evaluation / shortest.evaluation,
+              longest.linear_solve / shortest.linear_solve,
+              longest.factorize / shortest.factorize,
+              longest.flops / shortest.flops);
 }
 
 int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {

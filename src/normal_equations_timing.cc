@@ -1,4 +1,4 @@
-#include "src/normal_equations_timing.h"
+#include "lieslam/normal_equations_timing.h"
 
 #include <cholmod.h>
 #include <dlfcn.h>

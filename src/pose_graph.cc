@@ -24,7 +24,7 @@
 #include "lieslam/lie/se3.h"
 #include "src/disjoint_sets.h"
 #include "src/metis_ordering.h"
-#include "src/normal_equations_timing.h"
+#include "lieslam/normal_equations_timing.h"
 
 namespace lieslam {
 namespace {

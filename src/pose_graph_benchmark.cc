@@ -10,7 +10,7 @@
 
 #include "lieslam/ceres_example_problem.h"
 #include "lieslam/statistics.h"
-#include "src/normal_equations_timing.h"
+#include "lieslam/normal_equations_timing.h"
 
 namespace lieslam {
 namespace {
@@ -196,6 +196,9 @@ std::vector<PoseGraphModelRow> RunPoseGraphModel(
     row.floor_ratio =
         (row.total_seconds - row.parse_seconds - row.write_seconds) /
         row.floor_seconds;
+    row.step_ratio =
+        (row.evaluation_per_solve + row.linear_solver_per_solve) /
+        row.factorize_seconds;
 
     PoseGraphOptions lie = options.base;
     lie.information = InformationSemantics::kLie;
@@ -222,10 +225,10 @@ std::string ModelTableHeader() {
   char buffer[512];
   std::snprintf(buffer, sizeof(buffer),
                 "%-15s %-8s %4s %4s %7s %7s %7s %7s %8s %8s %8s %8s %7s %7s "
-                "%7s %6s %20s %20s %4s %7s",
+                "%7s %6s %6s %20s %20s %4s %7s",
                 "dataset", "init", "iter", "fact", "parse_s", "build_s",
                 "init_s", "solve_s", "eval/it", "linear/it", "JtJ_s",
-                "factor_s", "floor_s", "write_s", "total_s", "ratio",
+                "factor_s", "floor_s", "write_s", "total_s", "ratio", "step",
                 "lie_cost", "example_lie_cost", "ex_it", "ex_s");
   return buffer;
 }
@@ -234,7 +237,7 @@ std::string ModelTableLine(const PoseGraphModelRow& r) {
   char buffer[512];
   std::snprintf(buffer, sizeof(buffer),
                 "%-15s %-8s %4d %4d %7.4f %7.4f %7.4f %7.4f %8.5f %8.5f "
-                "%8.5f %8.5f %7.4f %7.4f %7.4f %6.2f %20.12e %20.12e %4d "
+                "%8.5f %8.5f %7.4f %7.4f %7.4f %6.2f %6.2f %20.12e %20.12e %4d "
                 "%7.4f",
                 r.dataset.c_str(), r.initialization.c_str(), r.iterations,
                 r.linear_solves, r.parse_seconds, r.build_seconds,
@@ -242,7 +245,8 @@ std::string ModelTableLine(const PoseGraphModelRow& r) {
                 r.evaluation_per_solve, r.linear_solver_per_solve,
                 r.normal_equations_seconds, r.factorize_seconds,
                 r.floor_seconds, r.write_seconds, r.total_seconds,
-                r.floor_ratio, r.lie_final_cost, r.example_lie_cost,
+                r.floor_ratio, r.step_ratio, r.lie_final_cost,
+                r.example_lie_cost,
                 r.example_iterations, r.example_solve_seconds);
   return buffer;
 }
@@ -252,7 +256,7 @@ std::string ModelCsvHeader() {
          "final_cost,parse_s,build_s,initialization_s,solve_s,"
          "evaluation_per_solve_s,linear_solver_per_solve_s,"
          "normal_equations_s,factorize_s,floor_s,write_s,total_s,floor_ratio,"
-         "lie_final_cost,example_cost,example_iterations,example_solve_s,"
+         "step_ratio,lie_final_cost,example_cost,example_iterations,example_solve_s,"
          "example_lie_cost";
 }
 
@@ -260,7 +264,7 @@ std::string ModelCsvLine(const PoseGraphModelRow& r) {
   char buffer[1024];
   std::snprintf(buffer, sizeof(buffer),
                 "%s,%d,%d,%s,%d,%d,%.17g,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,"
-                "%.6f,%.6f,%.6f,%.6f,%.4f,%.17g,%.17g,%d,%.6f,%.17g",
+                "%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%.17g,%.17g,%d,%.6f,%.17g",
                 r.dataset.c_str(), r.vertices, r.edges,
                 r.initialization.c_str(), r.iterations, r.linear_solves,
                 r.final_cost, r.parse_seconds, r.build_seconds,
@@ -268,7 +272,7 @@ std::string ModelCsvLine(const PoseGraphModelRow& r) {
                 r.evaluation_per_solve, r.linear_solver_per_solve,
                 r.normal_equations_seconds, r.factorize_seconds,
                 r.floor_seconds, r.write_seconds, r.total_seconds,
-                r.floor_ratio, r.lie_final_cost, r.example_cost,
+                r.floor_ratio, r.step_ratio, r.lie_final_cost, r.example_cost,
                 r.example_iterations, r.example_solve_seconds,
                 r.example_lie_cost);
   return buffer;

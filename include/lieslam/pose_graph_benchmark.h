@@ -85,6 +85,10 @@ struct PoseGraphModelRow {
   double total_seconds = 0;
   // (total - parse - write) / floor; the acceptance bound is 1.3.
   double floor_ratio = 0;
+  // (evaluation_per_solve + linear_solver_per_solve) / factorize_seconds:
+  // the floor ratio of a solve whose start, construction and bookkeeping
+  // cost nothing, so the lowest ratio these per-step costs allow.
+  double step_ratio = 0;
   // The same file under --information=lie, and Ceres's example
   // (ceres_example_problem.h) from the file's vertices (manhattan, which
   // has none: from the spanning tree): its own cost, iterations and solve

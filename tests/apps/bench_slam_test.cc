@@ -53,6 +53,22 @@ TEST(BenchSlam, ScalingPrintsThreeLengthsAndTheirPerStateRatio) {
   EXPECT_NE(r.out.find(" x the time for 95.3 x the states\n"),
             std::string::npos)
       << r.out;
+  EXPECT_NE(r.out.find("per state, 2001 against 21 states: evaluation "),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(BenchSlam, ScalingRefusesALongestRunOverTheSimulatorsLimit) {
+  const std::string dir = MakeTestDirectory();
+  // 100 x 1e5 s at 100 Hz: 1e9 states, refused before any solve.
+  const testing::CommandResult r =
+      RunLieslam("bench-slam --scaling --duration=1e5", dir);
+  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err,
+            "bench-slam: --scaling (100 x --duration): duration 1e+07 s x "
+            "rate 100 Hz = 1e+09 steps, more than the 1e+06 a simulated run "
+            "may have\n");
 }
 
 TEST(BenchSlam, RejectsCompareAndABadLag) {

@@ -8,12 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include "lieslam/ceres_example_problem.h"
+#include "lieslam/normal_equations_timing.h"
 #include "lieslam/pose_graph.h"
 #include "lieslam/pose_graph_benchmark.h"
-#include "src/normal_equations_timing.h"
 #include "testing/command_line.h"
 
 namespace lieslam {
@@ -135,6 +136,22 @@ TEST(CeresExample, SolvesSE2AndRefusesOtherVertexTypes) {
   EXPECT_THROW(SolveLikeCeresExample(with_point), std::invalid_argument);
 }
 
+// The value of column `name` in the first data row of a CSV text.
+double CsvColumn(const std::string& csv, const std::string& name) {
+  std::istringstream lines(csv);
+  std::string header, row, field;
+  std::getline(lines, header);
+  std::getline(lines, row);
+  std::istringstream names(header), values(row);
+  while (std::getline(names, field, ',')) {
+    std::string value;
+    std::getline(values, value, ',');
+    if (field == name) return std::stod(value);
+  }
+  ADD_FAILURE() << "no column " << name << " in " << header;
+  return 0.0;
+}
+
 TEST(BenchPgo, ModelWritesOneCsvRowPerDatasetAndRejectsBadModes) {
   const std::string dir = MakeTestDirectory();
   const std::string csv = dir + "/model.csv";
@@ -149,6 +166,12 @@ TEST(BenchPgo, ModelWritesOneCsvRowPerDatasetAndRejectsBadModes) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2) << text;
   EXPECT_NE(text.find("\nsmallGrid3D,125,297,chordal,"), std::string::npos)
       << text;
+  // One run: the solve's time holds its evaluation and linear solves, so the
+  // per-step bound cannot exceed the whole ratio.
+  const double floor_ratio = CsvColumn(text, "floor_ratio");
+  const double step_ratio = CsvColumn(text, "step_ratio");
+  EXPECT_GT(step_ratio, 0.0);
+  EXPECT_LE(step_ratio, floor_ratio);
   const testing::CommandResult bad =
       RunLieslam("bench-pgo --bench_mode=fastest", dir);
   EXPECT_EQ(bad.exit_status, 2);

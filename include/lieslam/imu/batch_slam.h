@@ -134,6 +134,8 @@ struct SolveReport {
   double wall_time = 0.0;          // s, around ceres::Solve
   double evaluation_time = 0.0;    // s, residuals + Jacobians
   double linear_solver_time = 0.0; // s
+  int linear_solves = 0;           // Ceres's num_linear_solves
+  int jacobian_evaluations = 0;    // Ceres's num_jacobian_evaluations
   // Wall time of iterations 1..iterations (s): the first also runs the
   // symbolic analysis of the linear solver and first touches its buffers.
   std::vector<double> iteration_times;

@@ -1,11 +1,12 @@
-// Stand-alone timing of one Gauss-Newton linear system, for the pose-graph
-// performance model (`lieslam bench-pgo`, docs/BENCHMARKS.md): given the
+// Stand-alone timing of one Gauss-Newton linear system, for the performance
+// models of `lieslam bench-pgo` and `lieslam bench-slam --scaling`
+// (docs/BENCHMARKS.md): given the
 // Jacobian J of a solve, CHOLMOD forms J^T J, analyzes it once with the
 // chosen ordering, and factorizes it `runs` times (the median is reported).
 // The factorization time times the solver's linear solves is the "floor" of
 // a direct-method solve.
-#ifndef LIESLAM_SRC_NORMAL_EQUATIONS_TIMING_H_
-#define LIESLAM_SRC_NORMAL_EQUATIONS_TIMING_H_
+#ifndef LIESLAM_NORMAL_EQUATIONS_TIMING_H_
+#define LIESLAM_NORMAL_EQUATIONS_TIMING_H_
 
 #include <ceres/crs_matrix.h>
 
@@ -39,4 +40,4 @@ void SetBlasThreads(int threads);
 
 }  // namespace lieslam
 
-#endif  // LIESLAM_SRC_NORMAL_EQUATIONS_TIMING_H_
+#endif  // LIESLAM_NORMAL_EQUATIONS_TIMING_H_
