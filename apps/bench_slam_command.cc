@@ -4,7 +4,7 @@
 // the problem from the same initial estimate; iteration recording is off, so
 // only Ceres's own work is timed. --scaling runs the scenario at 1x, 10x and
 // 100x --duration (the default 10 s: 1e3, 1e4 and 1e5 states) and prints one
-// table row per length.
+// table row per length, the lengths solved in turn within each repeat.
 #include <ceres/crs_matrix.h>
 #include <ceres/problem.h>
 #include <gflags/gflags.h>
@@ -94,62 +94,84 @@ imu::InitStrategy BenchInitStrategy() {
                                                    : FLAGS_init);
 }
 
-BenchResult Bench(const imu::ImuDataset& data, bool time_factorization) {
-  const imu::InitializationOptions init_options =
-      InitializationOptionsFromFlags(false);
-  const imu::JacobianMode mode = init_options.mode;
-  const imu::SolveOptions& options = init_options.solve;
-  const auto init_start = std::chrono::steady_clock::now();
-  const imu::Estimate initial =
-      imu::InitialEstimate(BenchInitStrategy(), data, init_options, nullptr);
-  BenchResult result;
-  result.init =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - init_start)
-          .count();
-  std::vector<double> wall, cpu, evaluation, linear, first, later;
-  std::vector<double> evaluation_per_state, linear_per_state;
-  const double states = data.num_states();
-  for (int i = 0; i < FLAGS_repeats; ++i) {
-    const auto problem =
-        imu::BuildProblem(init_options.approach, mode, data, initial);
+// One trajectory and its start, solved --repeats times; the samples of every
+// solve, summarized into a BenchResult at the end. --scaling holds one case
+// per length and solves them in turn within each repeat, so a change of the
+// machine's speed during the run (on the shared VMs, up to 1.5x for tens of
+// seconds) reaches every length alike instead of one.
+class BenchCase {
+ public:
+  explicit BenchCase(const imu::ImuDataset& data)
+      : data_(data), init_options_(InitializationOptionsFromFlags(false)) {
+    const auto start = std::chrono::steady_clock::now();
+    initial_ = imu::InitialEstimate(BenchInitStrategy(), data_, init_options_,
+                                    nullptr);
+    result_.init =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+            .count();
+  }
+
+  // One timed solve from the start; with `time_factorization`, also the
+  // stand-alone factorization of the final system.
+  void Solve(bool time_factorization) {
+    const auto problem = imu::BuildProblem(
+        init_options_.approach, init_options_.mode, data_, initial_);
     const double cpu_start = ProcessCpuSeconds();
-    result.last = imu::Solve(*problem, options, data);
-    cpu.push_back(ProcessCpuSeconds() - cpu_start);
-    const imu::SolveReport& report = result.last;
-    wall.push_back(report.wall_time);
-    evaluation.push_back(report.evaluation_time);
-    linear.push_back(report.linear_solver_time);
-    evaluation_per_state.push_back(
+    result_.last = imu::Solve(*problem, init_options_.solve, data_);
+    cpu_.push_back(ProcessCpuSeconds() - cpu_start);
+    const imu::SolveReport& report = result_.last;
+    const double states = data_.num_states();
+    wall_.push_back(report.wall_time);
+    evaluation_.push_back(report.evaluation_time);
+    linear_.push_back(report.linear_solver_time);
+    evaluation_per_state_.push_back(
         report.evaluation_time / std::max(report.jacobian_evaluations, 1) /
         states);
-    linear_per_state.push_back(report.linear_solver_time /
-                               std::max(report.linear_solves, 1) / states);
-    const std::vector<double>& times = result.last.iteration_times;
+    linear_per_state_.push_back(report.linear_solver_time /
+                                std::max(report.linear_solves, 1) / states);
+    const std::vector<double>& times = report.iteration_times;
     if (!times.empty()) {
-      first.push_back(times.front());
-      later.insert(later.end(), times.begin() + 1, times.end());
+      first_.push_back(times.front());
+      later_.insert(later_.end(), times.begin() + 1, times.end());
     }
-    if (time_factorization && i + 1 == FLAGS_repeats) {
-      result.factorization =
+    if (time_factorization) {
+      result_.factorization =
           TimeNormalEquations(FreeBlockJacobian(problem->problem()),
                               FillOrdering::kAmd, true, FLAGS_repeats);
     }
   }
-  result.evaluation_per_state = Median(evaluation_per_state);
-  result.linear_solve_per_state = Median(linear_per_state);
-  if (!first.empty()) result.first_iteration = Median(first);
-  if (!later.empty()) result.later_iteration = Median(later);
-  result.wall = Median(wall);
-  result.cpu = Median(cpu);
-  result.evaluation = Median(evaluation);
-  result.linear = Median(linear);
-  result.min_wall = *std::min_element(wall.begin(), wall.end());
-  result.max_wall = *std::max_element(wall.begin(), wall.end());
-  return result;
-}
+
+  const imu::ImuDataset& data() const { return data_; }
+
+  // Medians of the solves so far (at least one).
+  BenchResult Result() const {
+    BenchResult result = result_;
+    result.wall = Median(wall_);
+    result.cpu = Median(cpu_);
+    result.evaluation = Median(evaluation_);
+    result.linear = Median(linear_);
+    result.min_wall = *std::min_element(wall_.begin(), wall_.end());
+    result.max_wall = *std::max_element(wall_.begin(), wall_.end());
+    if (!first_.empty()) result.first_iteration = Median(first_);
+    if (!later_.empty()) result.later_iteration = Median(later_);
+    result.evaluation_per_state = Median(evaluation_per_state_);
+    result.linear_solve_per_state = Median(linear_per_state_);
+    return result;
+  }
+
+ private:
+  const imu::ImuDataset& data_;
+  const imu::InitializationOptions init_options_;
+  imu::Estimate initial_;
+  BenchResult result_;
+  std::vector<double> wall_, cpu_, evaluation_, linear_, first_, later_;
+  std::vector<double> evaluation_per_state_, linear_per_state_;
+};
 
 void PrintOne(const imu::ImuDataset& data) {
-  const BenchResult r = Bench(data, false);
+  BenchCase bench(data);
+  for (int i = 0; i < FLAGS_repeats; ++i) bench.Solve(false);
+  const BenchResult r = bench.Result();
   std::printf("bench-slam: approach %d, jacobians %s, solver %s, %d states, "
               "%d landmarks, %zu measurements, %d iterations, cost %.12g\n",
               FLAGS_approach, FLAGS_jacobians.c_str(), FLAGS_solver.c_str(),
@@ -171,8 +193,9 @@ void PrintOne(const imu::ImuDataset& data) {
 // into evaluation and Ceres's linear solve, and adds a stand-alone CHOLMOD
 // factorization of the final system (AMD): its nonzeros and flops per state
 // show whether the factorization's work is linear in the length, its time
-// per state whether the machine does that work at the same speed. The last
-// lines compare the per-state figures of the longest and shortest runs.
+// per state whether the machine does that work at the same speed. Each
+// repeat solves every length in turn (BenchCase). The last lines compare the
+// per-state figures of the longest and shortest runs.
 void PrintScaling() {
   imu::SimulationOptions scenario = ScenarioFromFlags();
   const double base_duration = scenario.duration;
@@ -194,11 +217,21 @@ void PrintScaling() {
     int states;
     double later_iteration, evaluation, linear_solve, flops, factorize;
   };
-  std::vector<PerState> per_state;
+  std::vector<imu::ImuDataset> datasets;
   for (double factor : kLengthFactors) {
     scenario.duration = base_duration * factor;
-    const imu::ImuDataset data = imu::Simulate(scenario);
-    const BenchResult r = Bench(data, true);
+    datasets.push_back(imu::Simulate(scenario));
+  }
+  std::vector<BenchCase> cases;
+  cases.reserve(datasets.size());
+  for (const imu::ImuDataset& data : datasets) cases.emplace_back(data);
+  for (int i = 0; i < FLAGS_repeats; ++i) {
+    for (BenchCase& bench : cases) bench.Solve(i + 1 == FLAGS_repeats);
+  }
+  std::vector<PerState> per_state;
+  for (const BenchCase& bench : cases) {
+    const imu::ImuDataset& data = bench.data();
+    const BenchResult r = bench.Result();
     const double states = data.num_states();
     const NormalEquationsTiming& f = r.factorization;
     std::printf("| %d | %d | %zu | %.3f | %d | %s | %.3f | %.3f | %.2f | "
@@ -210,7 +243,6 @@ void PrintScaling() {
                 1e6 * r.linear_solve_per_state, f.nonzeros_in_factor / states,
                 1e-3 * f.flops / states, 1e6 * f.factorize_seconds / states,
                 r.last.final_cost);
-    std::fflush(stdout);
     per_state.push_back({data.num_states(), r.later_iteration / states,
                          r.evaluation_per_state, r.linear_solve_per_state,
                          f.flops / states, f.factorize_seconds / states});
