@@ -12,9 +12,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "apps/command.h"
@@ -34,7 +36,8 @@ DECLARE_string(jacobians);
 DEFINE_int32(repeats, 5, "bench-slam: number of timed solves (median reported)");
 DEFINE_bool(scaling, false,
             "bench-slam: run the scenario at 1x, 10x and 100x --duration and "
-            "print the first and later iteration times");
+            "print the iteration times, split per state, and a stand-alone "
+            "factorization of each final system");
 
 namespace lieslam::app {
 namespace {
@@ -58,14 +61,16 @@ struct BenchResult {
   // iteration of all repeats (0 when the solves took one iteration).
   double first_iteration = 0.0;
   double later_iteration = 0.0;
-  // Medians (s) per state: evaluation per Jacobian evaluation (each comes
-  // with one residual evaluation of the step it leads to), and Ceres's
-  // linear solve (J^T J, factorization, solve) per linear solve.
-  double evaluation_per_state = 0.0;
-  double linear_solve_per_state = 0.0;
-  // A stand-alone CHOLMOD factorization of the last solve's final system
-  // (--scaling only): what the factorization costs apart from Ceres.
+  // The later iterations split (medians, s): Ceres's step solver (J^T J,
+  // factorization, triangular solves) and the rest of the iteration
+  // (evaluation of residuals and Jacobians, Ceres's vector work).
+  double later_step_solve = 0.0;
+  double later_rest = 0.0;
+  // A stand-alone CHOLMOD factorization of the system at the last solve's
+  // final estimate (--scaling only): what the factorization costs apart
+  // from Ceres. `factorized` is false when there is none.
   NormalEquationsTiming factorization;
+  bool factorized = false;
 };
 
 // The Jacobian at the problem's current values, over its free blocks.
@@ -97,8 +102,8 @@ imu::InitStrategy BenchInitStrategy() {
 // One trajectory and its start, solved --repeats times; the samples of every
 // solve, summarized into a BenchResult at the end. --scaling holds one case
 // per length and solves them in turn within each repeat, so a change of the
-// machine's speed during the run (on the shared VMs, up to 1.5x for tens of
-// seconds) reaches every length alike instead of one.
+// machine's speed during the solves (on the shared VMs, up to 1.5x for tens
+// of seconds) reaches every length alike instead of one.
 class BenchCase {
  public:
   explicit BenchCase(const imu::ImuDataset& data)
@@ -110,34 +115,47 @@ class BenchCase {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
             .count();
   }
+  // The case refers to `data`, which must outlive it.
+  explicit BenchCase(imu::ImuDataset&&) = delete;
 
-  // One timed solve from the start; with `time_factorization`, also the
-  // stand-alone factorization of the final system.
-  void Solve(bool time_factorization) {
+  // One timed solve from the start.
+  void Solve() {
     const auto problem = imu::BuildProblem(
         init_options_.approach, init_options_.mode, data_, initial_);
     const double cpu_start = ProcessCpuSeconds();
     result_.last = imu::Solve(*problem, init_options_.solve, data_);
     cpu_.push_back(ProcessCpuSeconds() - cpu_start);
     const imu::SolveReport& report = result_.last;
-    const double states = data_.num_states();
     wall_.push_back(report.wall_time);
     evaluation_.push_back(report.evaluation_time);
     linear_.push_back(report.linear_solver_time);
-    evaluation_per_state_.push_back(
-        report.evaluation_time / std::max(report.jacobian_evaluations, 1) /
-        states);
-    linear_per_state_.push_back(report.linear_solver_time /
-                                std::max(report.linear_solves, 1) / states);
     const std::vector<double>& times = report.iteration_times;
-    if (!times.empty()) {
-      first_.push_back(times.front());
-      later_.insert(later_.end(), times.begin() + 1, times.end());
+    const std::vector<double>& step = report.iteration_step_solver_times;
+    for (size_t i = 0; i < times.size(); ++i) {
+      if (i == 0) {
+        first_.push_back(times[i]);
+      } else {
+        later_.push_back(times[i]);
+        later_step_solve_.push_back(step[i]);
+        later_rest_.push_back(times[i] - step[i]);
+      }
     }
-    if (time_factorization) {
+  }
+
+  // The stand-alone factorization of the system at the last solve's final
+  // estimate, apart from the timed solves; none when CHOLMOD finds that
+  // system not positive definite.
+  void TimeFactorization() {
+    const auto problem =
+        imu::BuildProblem(init_options_.approach, init_options_.mode, data_,
+                          result_.last.estimate);
+    try {
       result_.factorization =
           TimeNormalEquations(FreeBlockJacobian(problem->problem()),
                               FillOrdering::kAmd, true, FLAGS_repeats);
+      result_.factorized = true;
+    } catch (const std::runtime_error&) {
+      result_.factorized = false;
     }
   }
 
@@ -153,9 +171,11 @@ class BenchCase {
     result.min_wall = *std::min_element(wall_.begin(), wall_.end());
     result.max_wall = *std::max_element(wall_.begin(), wall_.end());
     if (!first_.empty()) result.first_iteration = Median(first_);
-    if (!later_.empty()) result.later_iteration = Median(later_);
-    result.evaluation_per_state = Median(evaluation_per_state_);
-    result.linear_solve_per_state = Median(linear_per_state_);
+    if (!later_.empty()) {
+      result.later_iteration = Median(later_);
+      result.later_step_solve = Median(later_step_solve_);
+      result.later_rest = Median(later_rest_);
+    }
     return result;
   }
 
@@ -165,12 +185,12 @@ class BenchCase {
   imu::Estimate initial_;
   BenchResult result_;
   std::vector<double> wall_, cpu_, evaluation_, linear_, first_, later_;
-  std::vector<double> evaluation_per_state_, linear_per_state_;
+  std::vector<double> later_step_solve_, later_rest_;
 };
 
 void PrintOne(const imu::ImuDataset& data) {
   BenchCase bench(data);
-  for (int i = 0; i < FLAGS_repeats; ++i) bench.Solve(false);
+  for (int i = 0; i < FLAGS_repeats; ++i) bench.Solve();
   const BenchResult r = bench.Result();
   std::printf("bench-slam: approach %d, jacobians %s, solver %s, %d states, "
               "%d landmarks, %zu measurements, %d iterations, cost %.12g\n",
@@ -185,17 +205,36 @@ void PrintOne(const imu::ImuDataset& data) {
               r.wall - r.evaluation - r.linear, r.cpu, r.min_wall, r.max_wall);
 }
 
+// "1.23 x", or "-" when the shorter run has no such figure.
+std::string TimesAsMuch(double longer, double shorter) {
+  if (!(shorter > 0.0) || !std::isfinite(longer / shorter)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.2f x", longer / shorter);
+  return text;
+}
+
+// A per-state figure of the stand-alone factorization, or "-" without one.
+std::string FactorizationFigure(const BenchResult& r, double value,
+                                const char* format) {
+  if (!r.factorized) return "-";
+  char text[32];
+  std::snprintf(text, sizeof(text), format, value);
+  return text;
+}
+
 // One row per trajectory length. An iteration evaluates the residuals and
 // Jacobians once and solves one linear system; the first one also runs the
 // symbolic analysis and first touches the solver's buffers (at 1e5 states
 // up to twice the cost of a later one), so the steady-state cost of an
-// iteration is the median of the later ones. Per state, the row splits it
-// into evaluation and Ceres's linear solve, and adds a stand-alone CHOLMOD
-// factorization of the final system (AMD): its nonzeros and flops per state
-// show whether the factorization's work is linear in the length, its time
-// per state whether the machine does that work at the same speed. Each
-// repeat solves every length in turn (BenchCase). The last lines compare the
-// per-state figures of the longest and shortest runs.
+// iteration is the median of the later ones. Per state, the row splits the
+// later iterations into Ceres's step solve (J^T J, factorization, triangular
+// solves) and the rest (evaluation, vector work), and adds a stand-alone
+// CHOLMOD factorization of the final system (AMD), timed after all solves:
+// its nonzeros and flops per state show whether the factorization's work is
+// linear in the length, its time per state whether the machine does that
+// work at the same speed. Each repeat solves every length in turn
+// (BenchCase); the initializations run once each, before. The last lines
+// compare the per-state figures of the longest and shortest runs.
 void PrintScaling() {
   imu::SimulationOptions scenario = ScenarioFromFlags();
   const double base_duration = scenario.duration;
@@ -208,15 +247,11 @@ void PrintScaling() {
               imu::InitStrategyName(BenchInitStrategy()), FLAGS_repeats);
   std::printf("| states | landmarks | measurements | init s | iterations | "
               "converged | solve s | CPU s | first iteration ms | later "
-              "iterations ms | evaluation us/state | linear solve us/state | "
-              "factor nnz/state | factor kflop/state | factorize us/state | "
-              "final cost |\n"
+              "iterations ms | later: step solve us/state | later: rest "
+              "us/state | factor nnz/state | factor kflop/state | factorize "
+              "us/state | final cost |\n"
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
               "\n");
-  struct PerState {
-    int states;
-    double later_iteration, evaluation, linear_solve, flops, factorize;
-  };
   std::vector<imu::ImuDataset> datasets;
   for (double factor : kLengthFactors) {
     scenario.duration = base_duration * factor;
@@ -226,26 +261,37 @@ void PrintScaling() {
   cases.reserve(datasets.size());
   for (const imu::ImuDataset& data : datasets) cases.emplace_back(data);
   for (int i = 0; i < FLAGS_repeats; ++i) {
-    for (BenchCase& bench : cases) bench.Solve(i + 1 == FLAGS_repeats);
+    for (BenchCase& bench : cases) bench.Solve();
   }
+  for (BenchCase& bench : cases) bench.TimeFactorization();
+
+  struct PerState {
+    int states;
+    double later_iteration, step_solve, rest, flops, factorize;
+  };
   std::vector<PerState> per_state;
   for (const BenchCase& bench : cases) {
     const imu::ImuDataset& data = bench.data();
     const BenchResult r = bench.Result();
     const double states = data.num_states();
     const NormalEquationsTiming& f = r.factorization;
-    std::printf("| %d | %d | %zu | %.3f | %d | %s | %.3f | %.3f | %.2f | "
-                "%.2f | %.2f | %.2f | %.0f | %.1f | %.2f | %.10g |\n",
-                data.num_states(), data.num_landmarks, data.measurements.size(),
-                r.init, r.last.iterations, r.last.converged ? "yes" : "no",
-                r.wall, r.cpu, 1e3 * r.first_iteration,
-                1e3 * r.later_iteration, 1e6 * r.evaluation_per_state,
-                1e6 * r.linear_solve_per_state, f.nonzeros_in_factor / states,
-                1e-3 * f.flops / states, 1e6 * f.factorize_seconds / states,
-                r.last.final_cost);
-    per_state.push_back({data.num_states(), r.later_iteration / states,
-                         r.evaluation_per_state, r.linear_solve_per_state,
-                         f.flops / states, f.factorize_seconds / states});
+    std::printf(
+        "| %d | %d | %zu | %.3f | %d | %s | %.3f | %.3f | %.2f | %.2f | %.2f | "
+        "%.2f | %s | %s | %s | %.10g |\n",
+        data.num_states(), data.num_landmarks, data.measurements.size(),
+        r.init, r.last.iterations, r.last.converged ? "yes" : "no", r.wall,
+        r.cpu, 1e3 * r.first_iteration, 1e3 * r.later_iteration,
+        1e6 * r.later_step_solve / states, 1e6 * r.later_rest / states,
+        FactorizationFigure(r, f.nonzeros_in_factor / states, "%.0f").c_str(),
+        FactorizationFigure(r, 1e-3 * f.flops / states, "%.1f").c_str(),
+        FactorizationFigure(r, 1e6 * f.factorize_seconds / states, "%.2f")
+            .c_str(),
+        r.last.final_cost);
+    per_state.push_back(
+        {data.num_states(), r.later_iteration / states,
+         r.later_step_solve / states, r.later_rest / states,
+         r.factorized ? f.flops / states : 0.0,
+         r.factorized ? f.factorize_seconds / states : 0.0});
   }
   const PerState& shortest = per_state.front();
   const PerState& longest = per_state.back();
@@ -259,14 +305,16 @@ void PrintScaling() {
                     (shortest.later_iteration * shortest.states),
                 static_cast<double>(longest.states) / shortest.states);
   }
-  std::printf("per state, %d against %d states: evaluation %.2f x, linear "
-              "solve %.2f x, stand-alone factorization %.2f x the time for "
-              "%.2f x the flops\n",
+  std::printf("per state, %d against %d states: later iteration %s (step "
+              "solve %s, rest %s), stand-alone factorization %s the time for "
+              "%s the flops\n",
               longest.states, shortest.states,
-              longest.evaluation / shortest.evaluation,
-              longest.linear_solve / shortest.linear_solve,
-              longest.factorize / shortest.factorize,
-              longest.flops / shortest.flops);
+              TimesAsMuch(longest.later_iteration, shortest.later_iteration)
+                  .c_str(),
+              TimesAsMuch(longest.step_solve, shortest.step_solve).c_str(),
+              TimesAsMuch(longest.rest, shortest.rest).c_str(),
+              TimesAsMuch(longest.factorize, shortest.factorize).c_str(),
+              TimesAsMuch(longest.flops, shortest.flops).c_str());
 }
 
 int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {

@@ -317,11 +317,11 @@ SolveReport Solve(SlamProblem& problem, const SolveOptions& options,
   report.evaluation_time = summary.residual_evaluation_time_in_seconds +
                            summary.jacobian_evaluation_time_in_seconds;
   report.linear_solver_time = summary.linear_solver_time_in_seconds;
-  report.linear_solves = summary.num_linear_solves;
-  report.jacobian_evaluations = summary.num_jacobian_evaluations;
   for (size_t i = 1; i < summary.iterations.size(); ++i) {
     report.iteration_times.push_back(
         summary.iterations[i].iteration_time_in_seconds);
+    report.iteration_step_solver_times.push_back(
+        summary.iterations[i].step_solver_time_in_seconds);
   }
   report.estimate = problem.estimate();
   if (data.has_truth()) report.rmse = EvaluateEstimate(report.estimate, data);

@@ -22,9 +22,9 @@
 #include "lieslam/io/tum.h"
 #include "lieslam/lie/se2.h"
 #include "lieslam/lie/se3.h"
+#include "lieslam/normal_equations_timing.h"
 #include "src/disjoint_sets.h"
 #include "src/metis_ordering.h"
-#include "lieslam/normal_equations_timing.h"
 
 namespace lieslam {
 namespace {

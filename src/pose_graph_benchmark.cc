@@ -9,8 +9,8 @@
 #include <limits>
 
 #include "lieslam/ceres_example_problem.h"
-#include "lieslam/statistics.h"
 #include "lieslam/normal_equations_timing.h"
+#include "lieslam/statistics.h"
 
 namespace lieslam {
 namespace {
@@ -255,8 +255,8 @@ std::string ModelCsvHeader() {
   return "dataset,vertices,edges,initialization,iterations,linear_solves,"
          "final_cost,parse_s,build_s,initialization_s,solve_s,"
          "evaluation_per_solve_s,linear_solver_per_solve_s,"
-         "normal_equations_s,factorize_s,floor_s,write_s,total_s,floor_ratio,"
-         "step_ratio,lie_final_cost,example_cost,example_iterations,example_solve_s,"
+         "normal_equations_s,factorize_s,floor_s,write_s,total_s,"
+         "floor_ratio,step_ratio,lie_final_cost,example_cost,example_iterations,example_solve_s,"
          "example_lie_cost";
 }
 

@@ -1,10 +1,12 @@
 #include "lieslam/statistics.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace lieslam {
 
 double Median(std::vector<double> values) {
+  if (values.empty()) throw std::invalid_argument("Median of no values");
   std::sort(values.begin(), values.end());
   const size_t n = values.size();
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);

@@ -53,9 +53,28 @@ TEST(BenchSlam, ScalingPrintsThreeLengthsAndTheirPerStateRatio) {
   EXPECT_NE(r.out.find(" x the time for 95.3 x the states\n"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("per state, 2001 against 21 states: evaluation "),
+  EXPECT_NE(r.out.find("per state, 2001 against 21 states: later iteration "),
             std::string::npos)
       << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("inf"), std::string::npos) << r.out;
+}
+
+// With no iteration there is nothing per iteration to compare: dashes, not
+// NaN.
+TEST(BenchSlam, ScalingWithoutIterationsPrintsDashes) {
+  const std::string dir = MakeTestDirectory();
+  const testing::CommandResult r = RunLieslam(
+      "bench-slam --scaling --duration=0.2 --repeats=1 --init=truth "
+      "--max_iterations=0",
+      dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(r.out.find("later iteration per state: "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("later iteration - (step solve -, rest -)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
 }
 
 TEST(BenchSlam, ScalingRefusesALongestRunOverTheSimulatorsLimit) {
@@ -67,8 +86,7 @@ TEST(BenchSlam, ScalingRefusesALongestRunOverTheSimulatorsLimit) {
   EXPECT_EQ(r.out, "");
   EXPECT_EQ(r.err,
             "bench-slam: --scaling (100 x --duration): duration 1e+07 s x "
-            "rate 100 Hz = 1e+09 steps, more than the 1e+06 a simulated run "
-            "may have\n");
+            "rate 100 Hz = 1e+09 steps; a simulated run has 0 to 1e+06\n");
 }
 
 TEST(BenchSlam, RejectsCompareAndABadLag) {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "lieslam/imu/simulator.h"
+#include "lieslam/simulation_length.h"
 
 namespace lieslam::imu {
 namespace {
@@ -109,12 +110,23 @@ TEST(Simulator, RejectsRunsLongerThanTheStepLimit) {
     Simulate(options);
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("1e+14 steps, more than the 1e+06"),
+    EXPECT_NE(std::string(e.what()).find("1e+14 steps; a simulated run has 0 to 1e+06"),
               std::string::npos)
         << e.what();
   }
   options.duration = std::numeric_limits<double>::infinity();
   EXPECT_THROW(Simulate(options), std::invalid_argument);
+}
+
+TEST(SimulatedSteps, AcceptsZeroToTheLimitAndNothingElse) {
+  EXPECT_EQ(SimulatedSteps(10.0, 100.0, "test"), 1000);
+  EXPECT_EQ(SimulatedSteps(0.0, 100.0, "test"), 0);
+  EXPECT_EQ(SimulatedSteps(1e4, 100.0, "test"), 1000000);
+  for (const double duration :
+       {1e4 + 0.01, -1e30, std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_THROW(SimulatedSteps(duration, 100.0, "test"), std::invalid_argument)
+        << duration;
+  }
 }
 
 }  // namespace

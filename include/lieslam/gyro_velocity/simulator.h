@@ -33,7 +33,8 @@ struct SimulationOptions {
   std::uint64_t seed = 1;
 };
 
-// Throws std::invalid_argument for inconsistent options.
+// Throws std::invalid_argument for inconsistent options and for runs of more
+// than kMaxSimulatedSteps steps (lieslam/simulation_length.h).
 Dataset Simulate(const SimulationOptions& options);
 
 }  // namespace lieslam::gyro_velocity

@@ -134,11 +134,12 @@ struct SolveReport {
   double wall_time = 0.0;          // s, around ceres::Solve
   double evaluation_time = 0.0;    // s, residuals + Jacobians
   double linear_solver_time = 0.0; // s
-  int linear_solves = 0;           // Ceres's num_linear_solves
-  int jacobian_evaluations = 0;    // Ceres's num_jacobian_evaluations
   // Wall time of iterations 1..iterations (s): the first also runs the
   // symbolic analysis of the linear solver and first touches its buffers.
   std::vector<double> iteration_times;
+  // Of each of those, the time in Ceres's trust-region step solver (s): the
+  // linear solve (J^T J, factorization, triangular solves).
+  std::vector<double> iteration_step_solver_times;
   std::vector<IterationRecord> history;
   Estimate estimate;
   Rmse rmse;  // zero when the data has no truth
