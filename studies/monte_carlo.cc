@@ -277,6 +277,26 @@ MonteCarloRunStatus RunMonteCarlo(const MonteCarloConfig& config,
     }
     mine = remaining;
   }
+  // One line on every start, so that a log (a requeued Slurm task's, say)
+  // shows where each attempt began, also when there is nothing left to run.
+  if (options.progress != nullptr) {
+    const size_t planned = mine.size() + done.size();
+    if (done.empty()) {
+      std::fprintf(options.progress, "montecarlo: starting %zu trials in %s\n",
+                   planned, dir.c_str());
+    } else if (mine.empty()) {
+      std::fprintf(options.progress,
+                   "montecarlo: nothing left to do: all %zu trials complete in "
+                   "%s\n",
+                   planned, dir.c_str());
+    } else {
+      std::fprintf(options.progress,
+                   "montecarlo: resumed at trial %zu of %zu in %s (%zu "
+                   "complete)\n",
+                   done.size() + 1, planned, dir.c_str(), done.size());
+    }
+    std::fflush(options.progress);
+  }
   // Start the row files with the complete trials only (dropping the partial
   // rows of an interrupted run); new trials are appended as they finish.
   {
@@ -372,7 +392,7 @@ MonteCarloRunStatus RunMonteCarlo(const MonteCarloConfig& config,
 void MergeMonteCarlo(const std::vector<std::string>& shard_dirs,
                      const std::string& out_dir) {
   if (shard_dirs.empty()) {
-    throw std::invalid_argument("montecarlo-merge needs shard directories");
+    throw std::invalid_argument("no shard directories given");
   }
   const std::string first_json = ReadWholeFile(shard_dirs[0] + "/run.json");
   std::map<TrialKey, TrialResult> merged;
@@ -393,8 +413,7 @@ void MergeMonteCarlo(const std::vector<std::string>& shard_dirs,
   }
   const long total = JsonIntField(first_json, "total_trials", shard_dirs[0]);
   if (static_cast<long>(merged.size()) != total) {
-    throw std::invalid_argument("montecarlo-merge: " +
-                                std::to_string(merged.size()) + " of " +
+    throw std::invalid_argument(std::to_string(merged.size()) + " of " +
                                 std::to_string(total) + " trials present");
   }
   std::vector<TrialResult> trials;

@@ -146,8 +146,10 @@ struct MonteCarloRunOptions {
   bool resume = false;
   // Run only this trial.
   std::optional<TrialKey> only;
-  // Progress (trials done, rate, ETA) goes here when not null, at most once
-  // a second: redrawn in place on a terminal, else as plain lines.
+  // Progress goes here when not null: a line at the start (starting, resumed
+  // at trial k of n, or nothing left to do), then trials done, rate and ETA
+  // at most once a second, redrawn in place on a terminal, else as plain
+  // lines.
   std::FILE* progress = nullptr;
   bool progress_is_terminal = false;
   // When it becomes true (a SIGINT handler sets it), no further trial

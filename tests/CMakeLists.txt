@@ -73,3 +73,9 @@ add_test(NAME GetDatasetsScript
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(GetDatasetsScript PROPERTIES TIMEOUT 60 LABELS scripts
   SKIP_REGULAR_EXPRESSION "SKIP: no reference data folder")
+# scripts/slurm_montecarlo.sh's argument and array checks, with the array
+# variables set by hand (scripts/check_sharding.sh runs it on a cluster).
+add_test(NAME SlurmMonteCarloScript
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/slurm_montecarlo_test.sh $<TARGET_FILE:lieslam_cli>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(SlurmMonteCarloScript PROPERTIES TIMEOUT 60 LABELS scripts)

@@ -120,8 +120,7 @@ TEST(MonteCarloTest, MergedShardsEqualTheUnshardedRun) {
   const auto partial =
       RunLieslam("montecarlo-merge --out=" + dir + "/bad " + dir + "/s0", dir);
   EXPECT_NE(partial.exit_status, 0);
-  EXPECT_NE(partial.err.find("of 4 trials present"), std::string::npos)
-      << partial.err;
+  EXPECT_EQ(partial.err, "montecarlo-merge: 2 of 4 trials present\n");
 }
 
 TEST(MonteCarloTest, ResumeAfterAnInterruptionGivesTheSameFiles) {
@@ -140,9 +139,21 @@ TEST(MonteCarloTest, ResumeAfterAnInterruptionGivesTheSameFiles) {
   const auto resumed =
       RunLieslam(std::string(kTinySweep) + "--resume --out=" + dir + "/cut", dir);
   ASSERT_EQ(resumed.exit_status, 0) << resumed.err;
+  EXPECT_EQ(Lines(resumed.err).at(0), "montecarlo: resumed at trial 2 of 4 in " +
+                                           dir + "/cut (1 complete)");
   ExpectSameResults(dir + "/full", dir + "/cut");
   // The first trial was kept, not redone: its wall times are unchanged.
   EXPECT_EQ(Lines(ReadText(dir + "/cut/trials.csv"))[1], rows[1]);
+  // Resuming a finished run says so (a log is never empty) and keeps it.
+  const auto again =
+      RunLieslam(std::string(kTinySweep) + "--resume --out=" + dir + "/cut", dir);
+  ASSERT_EQ(again.exit_status, 0) << again.err;
+  EXPECT_EQ(again.err, "montecarlo: nothing left to do: all 4 trials complete "
+                       "in " + dir + "/cut\n");
+  ExpectSameResults(dir + "/full", dir + "/cut");
+  const auto fresh = RunLieslam(std::string(kTinySweep) + "--out=" + dir + "/cut", dir);
+  ASSERT_EQ(fresh.exit_status, 0) << fresh.err;
+  EXPECT_EQ(Lines(fresh.err).at(0), "montecarlo: starting 4 trials in " + dir + "/cut");
 }
 
 // Starts "$LIESLAM_BINARY ARGS" (split at spaces, output to `log`) and
