@@ -10,6 +10,8 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(LIESLAM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LIESLAM_PRECOMPILED_HEADERS
+  "Precompile Eigen, Ceres (and GoogleTest for the tests) once per build" ON)
 option(LIESLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # Eigen stops assuming that malloc is 16-byte aligned when it sees
 # __SANITIZE_ADDRESS__ and switches to its own over-allocating aligned
@@ -51,10 +53,19 @@ find_package(glog REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
-# Compiler cache: rebuilds after small changes take seconds.
+# Compiler cache: rebuilds after small changes take seconds. With the
+# precompiled headers ccache needs these sloppiness settings to cache the
+# compilations that use them (its manual, "Precompiled headers"): the header
+# is built anew in every build folder, so its time stamps are always recent.
 find_program(LIESLAM_CCACHE ccache)
 if(LIESLAM_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${LIESLAM_CCACHE})
+  if(LIESLAM_PRECOMPILED_HEADERS)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${LIESLAM_CCACHE})
+  else()
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${LIESLAM_CCACHE})
+  endif()
 endif()
 
 # The modules and their targets (docs/ARCHITECTURE.md). Public headers live
@@ -129,6 +140,20 @@ if(LIESLAM_BLAS_LIBRARY)
   target_link_libraries(lieslam_cli PRIVATE
     "-Wl,--push-state,--no-as-needed" ${LIESLAM_BLAS_LIBRARY}
     "-Wl,--pop-state")
+endif()
+
+# Precompiled headers: Eigen and ceres/ceres.h take about 3 s to parse in
+# every translation unit, a third of the command-line tool's compile time
+# (docs/PERFORMANCE.md, "Compile time"). One header for all targets (they
+# share the compile options), built with lieslam_factors. The public headers
+# still include what they use (tests/install compiles each one alone).
+set(LIESLAM_PRECOMPILED_HEADER_LIST <cmath> <memory> <string> <vector>
+  <Eigen/Core> <Eigen/Geometry> <ceres/ceres.h>)
+if(LIESLAM_PRECOMPILED_HEADERS)
+  target_precompile_headers(lieslam_factors PRIVATE ${LIESLAM_PRECOMPILED_HEADER_LIST})
+  foreach(target lieslam_core lieslam_studies lieslam_bench lieslam_cli)
+    target_precompile_headers(${target} REUSE_FROM lieslam_factors)
+  endforeach()
 endif()
 
 if(LIESLAM_BUILD_TESTS)

@@ -7,6 +7,15 @@ target_include_directories(lieslam_testing INTERFACE ${PROJECT_SOURCE_DIR}/tests
 target_link_libraries(lieslam_testing INTERFACE lieslam_studies lieslam_bench GTest::gmock
   GTest::gtest_main)
 
+# The tests' precompiled header (the library's and GoogleTest's), owned by
+# a target of its own so that building one test binary builds no other.
+if(LIESLAM_PRECOMPILED_HEADERS)
+  add_library(lieslam_test_pch OBJECT testing/precompiled_header.cc)
+  target_link_libraries(lieslam_test_pch PRIVATE lieslam_testing)
+  target_precompile_headers(lieslam_test_pch PRIVATE
+    ${LIESLAM_PRECOMPILED_HEADER_LIST} <gmock/gmock.h> <gtest/gtest.h>)
+endif()
+
 # The external benchmark data (g2o/, starry_night/; scripts/get_datasets.sh
 # fetches it), which the tests find through $LIESLAM_DATA
 # (tests/testing/data_folder.h); a test that needs a missing file skips.
@@ -40,6 +49,9 @@ function(lieslam_add_test_folder folder)
   if(sources)
     add_executable(${folder}_tests ${sources})
     target_link_libraries(${folder}_tests PRIVATE lieslam_testing)
+    if(LIESLAM_PRECOMPILED_HEADERS)
+      target_precompile_headers(${folder}_tests REUSE_FROM lieslam_test_pch)
+    endif()
     gtest_discover_tests(${folder}_tests
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
       DISCOVERY_TIMEOUT 60

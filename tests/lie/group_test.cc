@@ -37,6 +37,10 @@ double Scale(const A& a) {
   return std::max(1.0, a.cwiseAbs().maxCoeff());
 }
 
+// Eigen's matrix exponential (Pade with scaling and squaring), on dynamic
+// sizes: one instantiation for all groups instead of one per matrix size.
+Eigen::MatrixXd MatrixExponential(const Eigen::MatrixXd& a) { return a.exp(); }
+
 template <class G>
 class GroupTest : public ::testing::Test {};
 
@@ -73,7 +77,7 @@ TYPED_TEST(GroupTest, ExpMatchesMatrixExponentialOfHat) {
   for (AngleRegime regime : kAllRegimes) {
     for (int n = 0; n < kSamplesPerRegime; ++n) {
       const typename G::Tangent xi = RandomTangent<G>(rng, regime);
-      const typename G::MatrixType expected = G::Hat(xi).exp();
+      const typename G::MatrixType expected = MatrixExponential(G::Hat(xi));
       EXPECT_LE(MaxAbsDiff(G::Exp(xi).Matrix(), expected),
                 kExactTolerance * Scale(expected));
       EXPECT_LE(MaxAbsDiff(G::Vee(G::Hat(xi)), xi), 0.0);

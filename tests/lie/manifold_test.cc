@@ -51,6 +51,17 @@ using Manifolds = ::testing::Types<
     RightPerturbation<ExtendedPoseBiasd>>;
 TYPED_TEST_SUITE(ManifoldTest, Manifolds);
 
+// Through the ceres::Manifold interface, so that Ceres's matchers (Ridders'
+// differentiation of Plus and Minus, heavy templates) are compiled once, not
+// once per manifold type.
+void CheckInvariantsAt(const ceres::Manifold& manifold, const Eigen::VectorXd& x,
+                       const Eigen::VectorXd& delta, const Eigen::VectorXd& y) {
+  // The macro names its matchers and ceres::Vector unqualified.
+  using namespace ceres;  // NOLINT(build/namespaces)
+  EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD(manifold, x, delta, y,
+                                       kManifoldTolerance);
+}
+
 template <class M>
 void CheckInvariantsAt(const Eigen::VectorXd& x, std::mt19937& rng) {
   using G = typename M::GroupType;
@@ -63,10 +74,7 @@ void CheckInvariantsAt(const Eigen::VectorXd& x, std::mt19937& rng) {
   const Eigen::VectorXd step =
       RandomTangent<G>(rng, AngleRegime::kRandom, 0.3) * 0.3;
   manifold.Plus(x.data(), step.data(), y.data());
-  // The macro names its matchers and ceres::Vector unqualified.
-  using namespace ceres;  // NOLINT(build/namespaces)
-  EXPECT_THAT_MANIFOLD_INVARIANTS_HOLD(manifold, x, delta, y,
-                                       kManifoldTolerance);
+  CheckInvariantsAt(manifold, x, delta, y);
 }
 
 TYPED_TEST(ManifoldTest, InvariantsHoldAtIdentityTinyNearPiAndRandom) {

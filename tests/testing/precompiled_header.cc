@@ -1,0 +1,2 @@
+// The translation unit that owns the tests' precompiled header
+// (tests/CMakeLists.txt); the header is all it compiles.
