@@ -65,8 +65,7 @@ shift
 [ -n "${SLURM_ARRAY_TASK_ID:-}" ] || fail "not an array task; $usage"
 task=$SLURM_ARRAY_TASK_ID
 if [ -n "$shards" ]; then
-  case $shards in '' | *[!0-9]*) fail "--shards must be a positive integer, got '$shards'" ;; esac
-  [ "$shards" -ge 1 ] || fail "--shards must be a positive integer, got '$shards'"
+  case $shards in '' | *[!0-9]* | 0*) fail "--shards must be a positive integer, got '$shards'" ;; esac
   [ "$task" -lt "$shards" ] ||
     fail "array task $task is outside the $shards shards 0..$((shards - 1))"
 else

@@ -34,15 +34,17 @@ task() {
   echo "$status $(head -n 1 err.txt)"
 }
 
-check "$(task 0 0 2 2 2 mc "${sweep[@]}")" \
-  "2 $script: the array must be 0-(N-1) with every index (got 0-2, step 2, 2 tasks); to run some shards of N, pass --shards=N" \
-  "a stepped array is refused"
-check "$(task 1 1 3 3 1 mc "${sweep[@]}")" \
-  "2 $script: the array must be 0-(N-1) with every index (got 1-3, step 1, 3 tasks); to run some shards of N, pass --shards=N" \
-  "an array that does not start at 0 is refused"
-check "$(task 2 0 2 2 1 mc "${sweep[@]}")" \
-  "2 $script: the array must be 0-(N-1) with every index (got 0-2, step 1, 2 tasks); to run some shards of N, pass --shards=N" \
-  "an array with a gap (0,2) is refused"
+usage="usage: sbatch --array=0-(N-1) $script [--shards=N] [--fresh] OUT [montecarlo flags...]"
+# Task $1 of an array with minimum $2, maximum $3, $4 tasks and step $5 is
+# refused for the array's shape; $6 names the case.
+expect_shape_refused() {
+  check "$(task "$1" "$2" "$3" "$4" "$5" mc "${sweep[@]}")" \
+    "2 $script: the array must be 0-(N-1) with every index (got $2-$3, step $5, $4 tasks); to run some shards of N, pass --shards=N" \
+    "$6"
+}
+expect_shape_refused 0 0 2 2 2 "a stepped array is refused"
+expect_shape_refused 1 1 3 3 1 "an array that does not start at 0 is refused"
+expect_shape_refused 2 0 2 2 1 "an array with a gap (0,2) is refused"
 check "$(task 3 3 3 1 1 --shards=3 mc "${sweep[@]}")" \
   "2 $script: array task 3 is outside the 3 shards 0..2" \
   "a task outside --shards is refused"
@@ -50,7 +52,7 @@ check "$(task 0 0 0 1 1 --shards=x mc "${sweep[@]}")" \
   "2 $script: --shards must be a positive integer, got 'x'" \
   "--shards must be a number"
 check "$(task 0 0 0 1 1 --bogus mc "${sweep[@]}")" \
-  "2 $script: unknown option '--bogus'; usage: sbatch --array=0-(N-1) $script [--shards=N] [--fresh] OUT [montecarlo flags...]" \
+  "2 $script: unknown option '--bogus'; $usage" \
   "an unknown option is refused"
 check "$(LIESLAM=$work/none task 0 0 0 1 1 mc "${sweep[@]}")" \
   "2 $script: no lieslam binary at $work/none (build it: cmake --build build --target lieslam_cli; or set LIESLAM)" \
@@ -58,7 +60,7 @@ check "$(LIESLAM=$work/none task 0 0 0 1 1 mc "${sweep[@]}")" \
 status=0
 env -u SLURM_ARRAY_TASK_ID bash "$script" mc 2> err.txt || status=$?
 check "$status $(head -n 1 err.txt)" \
-  "2 $script: not an array task; usage: sbatch --array=0-(N-1) $script [--shards=N] [--fresh] OUT [montecarlo flags...]" \
+  "2 $script: not an array task; $usage" \
   "outside an array task"
 
 # Shard 1 of 2 alone, then again: resumed with nothing to do; --fresh
