@@ -27,7 +27,7 @@ DEFINE_int32(window_lag, lieslam::kAllWindows,
              "frees besides the new one (older states keep their solved "
              "values; linear in the run); -1 frees the whole prefix");
 
-DEFINE_int32(repeats, 5, "bench-slam: number of timed solves (median reported)");
+DEFINE_int32(repeats, 5, "bench-slam, bench-marginals: number of timed runs (median reported)");
 
 DEFINE_string(out, "", "simulate: output log file; montecarlo, init-basin: output folder "
               "(written atomically)");

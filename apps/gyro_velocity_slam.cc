@@ -25,10 +25,6 @@
 
 DEFINE_string(truth_output, "",
               "gyro_velocity logs: write the ground truth of the window as TUM");
-DEFINE_string(sigma_output, "",
-              "gyro_velocity logs: write CSV t and the 6 marginal sigmas of "
-              "every pose (attitude about the body axes, position along the "
-              "world axes)");
 
 namespace lieslam::app {
 namespace {
@@ -131,13 +127,17 @@ int RunGyroVelocitySlam(const Dataset& data) {
     std::printf("NOT CONVERGED: %s\n", report.message.c_str());
   }
   std::vector<Vector6d> sigmas;
-  const auto covariance_start = std::chrono::steady_clock::now();
-  if (gyro_velocity::PoseSigmas(*kept.problem, problem.perturbation, &sigmas)) {
-    std::printf("marginal covariance of %d poses: %.3f s\n",
-                kept.problem->num_poses(), SecondsSince(covariance_start));
-  } else {
-    std::printf("marginal covariance: not computable (rank-deficient)\n");
-    sigmas.clear();
+  try {
+    MarginalsTiming timing;
+    const auto start = std::chrono::steady_clock::now();
+    sigmas = gyro_velocity::PoseSigmas(*kept.problem, problem.perturbation,
+                                       &timing);
+    std::printf("marginal covariance of %d poses: %.3f s (factorization "
+                "%.3f s, selected inversion %.3f s)\n",
+                kept.problem->num_poses(), SecondsSince(start),
+                timing.factorize, timing.invert);
+  } catch (const SingularInformationError& error) {
+    std::printf("marginal covariance: not computable (%s)\n", error.what());
   }
   const std::vector<double> all_stamps = data.PoseTimes();
   const std::vector<double> stamps(all_stamps.begin() + window.first,

@@ -4,8 +4,13 @@
 #ifndef LIESLAM_APPS_GYRO_VELOCITY_SLAM_H_
 #define LIESLAM_APPS_GYRO_VELOCITY_SLAM_H_
 
+#include <gflags/gflags.h>
+
 #include "lieslam/gyro_velocity/initialization.h"
 #include "lieslam/gyro_velocity/dataset.h"
+
+// slam_command.cc: the marginal sigmas' CSV of both models.
+DECLARE_string(sigma_output);
 
 namespace lieslam::app {
 

@@ -28,6 +28,12 @@ DEFINE_bool(fix_each_component, false,
             "hold the lowest-id pose of every component not connected to the "
             "gauge constant");
 DEFINE_bool(autodiff, false, "autodiff twins instead of analytic factors");
+DEFINE_string(marginals, "",
+              "write every vertex's marginal covariance at the solution to "
+              "this CSV (one row per vertex, upper triangle)");
+DEFINE_string(marginals_frame, "tangent",
+              "frame of --marginals: tangent (of --perturbation) | physical "
+              "(attitude about the body axes, position along the world axes)");
 
 namespace lieslam::app {
 namespace {
@@ -52,6 +58,16 @@ PoseGraphOptions OptionsFromFlags(TrajectoryFormat* format) {
     *format = TrajectoryFormat::kKitti;
   } else if (FLAGS_trajectory_format != "tum") {
     BadFlag("trajectory_format", FLAGS_trajectory_format, "tum | kitti");
+  }
+  if (FLAGS_marginals_frame != "tangent" && FLAGS_marginals_frame != "physical") {
+    BadFlag("marginals_frame", FLAGS_marginals_frame, "tangent | physical");
+  }
+  if (!FLAGS_marginals.empty()) {
+    options.marginals = FLAGS_marginals_frame == "tangent"
+                            ? MarginalsFrame::kTangent
+                            : MarginalsFrame::kPhysical;
+  } else if (FlagGiven("marginals_frame")) {
+    throw std::invalid_argument("--marginals_frame needs --marginals=FILE");
   }
   options.autodiff = FLAGS_autodiff;
   options.fix_each_component = FLAGS_fix_each_component;
@@ -102,6 +118,12 @@ int RunPgoCommand(int argc, char** argv) {
     }
     if (!FLAGS_trajectory.empty()) {
       WriteTrajectory(optimized, FLAGS_trajectory, format, status);
+    }
+    if (options.marginals) {
+      std::printf("marginal covariance of %zu vertices: %.6f s\n",
+                  summary.marginals.size(), summary.marginals_time);
+      WriteVertexCovariances(summary.marginals, *options.marginals,
+                             options.perturbation, FLAGS_marginals, status);
     }
     if (!summary.solve.converged) {
       std::fprintf(stderr, "lieslam pgo: not converged (%s)%s\n",

@@ -7,6 +7,7 @@
 // truth. With --output it writes the estimate as CSV.
 #include <gflags/gflags.h>
 
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -23,6 +24,14 @@
 #include "lieslam/imu/initialization.h"
 #include "lieslam/imu/estimate_csv.h"
 #include "lieslam/io/input_error.h"
+#include "lieslam/io/sigma_csv.h"
+#include "lieslam/solver/marginals.h"
+#include "lieslam/solver/timing.h"
+
+DEFINE_string(sigma_output, "",
+              "write CSV t and the marginal sigmas of every state: attitude "
+              "about the body axes, position (and for IMU states velocity) "
+              "along the world axes, biases");
 
 namespace lieslam::app {
 namespace {
@@ -65,14 +74,41 @@ void PrintStartLine(const StartRun& run) {
   std::printf(", solve %.3f s\n", r.wall_time);
 }
 
-// Prints the solution, writes --output and gives the exit status.
-int Finish(const imu::Solution& solution, bool has_truth) {
-  PrintSolution(solution, has_truth);
+// With --sigma_output: the marginal sigmas of every state at the solution
+// (imu::StateSigmas on the problem rebuilt at the estimate), written to the
+// file; a rank-deficient problem is reported and writes nothing.
+void WriteSigmas(const imu::Solution& solution, const imu::Dataset& data,
+                 const imu::InitializationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::unique_ptr<imu::SlamProblem> problem = imu::BuildProblem(
+      options.approach, options.mode, data, solution.estimate);
+  std::vector<imu::Vector15> sigmas;
+  try {
+    sigmas = imu::StateSigmas(*problem);
+  } catch (const SingularInformationError& error) {
+    std::printf("marginal covariance: not computable (%s)\n", error.what());
+    return;
+  }
+  std::printf("marginal covariance of %d states: %.3f s\n",
+              problem->num_states(), SecondsSince(start));
+  std::vector<double> stamps = {data.start_time};
+  for (const imu::ImuInput& input : data.inputs) {
+    stamps.push_back(stamps.back() + input.dt);
+  }
+  WriteStateSigmas(FLAGS_sigma_output, stamps, sigmas);
+}
+
+// Prints the solution, writes --output and --sigma_output and gives the
+// exit status.
+int Finish(const imu::Solution& solution, const imu::Dataset& data,
+           const imu::InitializationOptions& options) {
+  PrintSolution(solution, data.has_truth());
   const SolveReport& report = solution.report;
   std::printf("converged: %s\n", report.converged ? "yes" : "no");
   if (!FLAGS_output.empty()) {
     imu::WriteEstimateCsv(solution.estimate, report.converged, FLAGS_output);
   }
+  if (!FLAGS_sigma_output.empty()) WriteSigmas(solution, data, options);
   return SolveExitStatus("slam", report.converged, report.termination,
                          report.iterations,
                          FLAGS_output.empty() ? "" : "converged = 0");
@@ -104,8 +140,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
                 data.num_landmarks);
     if (init != InitStrategy::kCompare) {
       StartRun run;
-      return Finish(imu::SolveFrom(init, data, options, &run),
-                    data.has_truth());
+      return Finish(imu::SolveFrom(init, data, options, &run), data, options);
     }
     const imu::Comparison comparison =
         imu::CompareInitializations(data, options);
@@ -126,7 +161,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
     }
     std::printf("kept %s (lowest final cost)\n",
                 InitStrategyName(starts.runs[starts.kept].strategy));
-    return Finish(starts.solution, data.has_truth());
+    return Finish(starts.solution, data, options);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "slam: %s\n", e.what());
     return kExitFailure;

@@ -15,9 +15,8 @@
 #include <thread>
 #include <tuple>
 
-#include <ceres/covariance.h>
-
 #include "lieslam/io/atomic_file.h"
+#include "lieslam/solver/marginals.h"
 #include "studies/monte_carlo_files.h"
 
 namespace lieslam::imu {
@@ -32,13 +31,10 @@ std::uint64_t SplitMix64(std::uint64_t x) {
 
 double FinalStateNees(SlamProblem& problem, const Dataset& data) {
   const int last = problem.num_states() - 1;
-  double* block = problem.state(last);
-  ceres::Covariance covariance(ceres::Covariance::Options{});
-  const std::vector<std::pair<const double*, const double*>> blocks = {
-      {block, block}};
-  Eigen::Matrix<double, kTangentSize, kTangentSize, Eigen::RowMajor> p;
-  if (!covariance.Compute(blocks, &problem.problem()) ||
-      !covariance.GetCovarianceBlockInTangentSpace(block, block, p.data())) {
+  Matrix15 p;
+  try {
+    p = CovarianceBlocks(problem.problem(), {problem.state(last)}).front();
+  } catch (const SingularInformationError&) {
     return std::numeric_limits<double>::quiet_NaN();
   }
   const ExtendedPoseBiasd estimate = problem.estimate().states[last];

@@ -6,12 +6,12 @@
 #include <limits>
 #include <stdexcept>
 
-#include <ceres/covariance.h>
 #include <ceres/solver.h>
 
 #include "lieslam/factors/prior_factor.h"
 #include "lieslam/factors/se3_point_factor.h"
 #include "lieslam/factors/stereo_camera_factor.h"
+#include "lieslam/lie/pose_axes.h"
 #include "lieslam/models/gyro_velocity_process_model.h"
 
 namespace lieslam::gyro_velocity {
@@ -243,40 +243,20 @@ Vector6d PoseAxisError(const SE3d& estimate, const SE3d& truth) {
   return error;
 }
 
-bool PoseSigmas(SlamProblem& problem, Perturbation side,
-                std::vector<Vector6d>* sigmas) {
-  ceres::Covariance::Options covariance_options;
-  covariance_options.num_threads = 1;
-  ceres::Covariance covariance(covariance_options);
-  std::vector<std::pair<const double*, const double*>> blocks;
+std::vector<Vector6d> PoseSigmas(SlamProblem& problem, Perturbation side,
+                                 MarginalsTiming* timing) {
+  std::vector<const double*> blocks;
+  for (int i = 0; i < problem.num_poses(); ++i) blocks.push_back(problem.pose(i));
+  const std::vector<Eigen::MatrixXd> covariances =
+      CovarianceBlocks(problem.problem(), blocks, 1, timing);
+  std::vector<Vector6d> sigmas;
   for (int i = 0; i < problem.num_poses(); ++i) {
-    blocks.emplace_back(problem.pose(i), problem.pose(i));
-  }
-  if (!covariance.Compute(blocks, &problem.problem())) return false;
-  sigmas->clear();
-  Eigen::Matrix<double, 6, 6, Eigen::RowMajor> tangent_covariance;
-  for (int i = 0; i < problem.num_poses(); ++i) {
-    if (!covariance.GetCovarianceBlockInTangentSpace(
-            problem.pose(i), problem.pose(i), tangent_covariance.data())) {
-      return false;
-    }
     const SE3d estimate{SE3d::ViewType<ConstMap>(problem.pose(i))};
-    Matrix6d tangent_to_axes = Matrix6d::Zero();
-    if (side == Perturbation::kRight) {
-      tangent_to_axes.topLeftCorner<3, 3>().setIdentity();
-      tangent_to_axes.bottomRightCorner<3, 3>() = estimate.rotation();
-    } else {
-      tangent_to_axes.topLeftCorner<3, 3>() = estimate.rotation().transpose();
-      tangent_to_axes.bottomLeftCorner<3, 3>() =
-          -rotation::Skew<double>(estimate.vector(0));
-      tangent_to_axes.bottomRightCorner<3, 3>().setIdentity();
-    }
-    sigmas->push_back(
-        (tangent_to_axes * tangent_covariance * tangent_to_axes.transpose())
-            .diagonal()
-            .cwiseSqrt());
+    const Matrix6d a = TangentToPoseAxes(estimate, side);
+    sigmas.push_back(
+        (a * covariances[i] * a.transpose()).diagonal().cwiseSqrt());
   }
-  return true;
+  return sigmas;
 }
 
 Accuracy EvaluateAgainstTruth(const Dataset& data, const ProblemOptions& options,

@@ -16,6 +16,8 @@
 #include "lieslam/factors/invariant_landmark_factor.h"
 #include "lieslam/factors/landmark_factor.h"
 #include "lieslam/factors/prior_factor.h"
+#include "lieslam/lie/pose_axes.h"
+#include "lieslam/solver/marginals.h"
 
 namespace lieslam::imu {
 namespace {
@@ -235,6 +237,24 @@ double* SlamProblem::state(int k) { return parameters_.data() + kStateSize * k; 
 
 double* SlamProblem::landmark(int j) {
   return parameters_.data() + kStateSize * num_states_ + 3 * j;
+}
+
+std::vector<Vector15> StateSigmas(SlamProblem& problem) {
+  std::vector<const double*> blocks;
+  for (int k = 0; k < problem.num_states(); ++k) {
+    blocks.push_back(problem.state(k));
+  }
+  const std::vector<Eigen::MatrixXd> covariances =
+      CovarianceBlocks(problem.problem(), blocks);
+  const Estimate estimate = problem.estimate();
+  const Perturbation side = ApproachPerturbation(problem.approach());
+  std::vector<Vector15> sigmas;
+  for (int k = 0; k < problem.num_states(); ++k) {
+    const Matrix15 a = TangentToPoseAxes(estimate.states[k], side);
+    sigmas.push_back(
+        (a * covariances[k] * a.transpose()).diagonal().cwiseSqrt());
+  }
+  return sigmas;
 }
 
 Estimate SlamProblem::estimate() const {

@@ -7,25 +7,50 @@
 
 namespace lieslam {
 
-void WritePoseSigmas(const std::string& path, const std::vector<double>& stamps,
-                     const std::vector<Eigen::Matrix<double, 6, 1>>& sigmas) {
+namespace {
+
+void WriteSigmas(const std::string& path, const std::string& comment,
+                 const std::string& header, const std::vector<double>& stamps,
+                 const double* sigmas, int columns) {
   AtomicFile file(path);
   std::ostream& out = file.stream();
-  out << "# marginal sigmas of the attitude error about the body axes (rad) "
-         "and the position error along the world axes (m)\n"
-      << "t,attitude_x,attitude_y,attitude_z,position_x,position_y,"
-         "position_z\n";
+  out << "# " << comment << "\n" << header << "\n";
   char buffer[32];
-  for (size_t i = 0; i < sigmas.size(); ++i) {
+  for (size_t i = 0; i < stamps.size(); ++i) {
     std::snprintf(buffer, sizeof(buffer), "%.17g", stamps[i]);
     out << buffer;
-    for (int a = 0; a < 6; ++a) {
-      std::snprintf(buffer, sizeof(buffer), ",%.17g", sigmas[i](a));
+    for (int a = 0; a < columns; ++a) {
+      std::snprintf(buffer, sizeof(buffer), ",%.17g", sigmas[i * columns + a]);
       out << buffer;
     }
     out << "\n";
   }
   file.Commit();
+}
+
+}  // namespace
+
+void WritePoseSigmas(const std::string& path, const std::vector<double>& stamps,
+                     const std::vector<Eigen::Matrix<double, 6, 1>>& sigmas) {
+  WriteSigmas(path,
+              "marginal sigmas of the attitude error about the body axes (rad) "
+              "and the position error along the world axes (m)",
+              "t,attitude_x,attitude_y,attitude_z,position_x,position_y,"
+              "position_z",
+              stamps, sigmas.empty() ? nullptr : sigmas.front().data(), 6);
+}
+
+void WriteStateSigmas(const std::string& path,
+                      const std::vector<double>& stamps,
+                      const std::vector<Eigen::Matrix<double, 15, 1>>& sigmas) {
+  WriteSigmas(path,
+              "marginal sigmas of the attitude error about the body axes "
+              "(rad), the velocity (m/s) and position (m) errors along the "
+              "world axes, the gyro (rad/s) and accelerometer (m/s^2) biases",
+              "t,attitude_x,attitude_y,attitude_z,velocity_x,velocity_y,"
+              "velocity_z,position_x,position_y,position_z,gyro_bias_x,"
+              "gyro_bias_y,gyro_bias_z,accel_bias_x,accel_bias_y,accel_bias_z",
+              stamps, sigmas.empty() ? nullptr : sigmas.front().data(), 15);
 }
 
 }  // namespace lieslam

@@ -1,6 +1,10 @@
 // Reading, solving (from one start or several) and writing g2o pose graphs:
 // the command-level operations over PoseGraph.
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
+#include <memory>
+#include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -8,6 +12,7 @@
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/tum.h"
 #include "lieslam/pgo/pose_graph.h"
+#include "lieslam/solver/timing.h"
 
 namespace lieslam {
 
@@ -17,10 +22,10 @@ PoseGraphSummary OptimizeG2o(const std::string& path,
   std::vector<std::string> warnings;
   G2oGraph graph = ReadG2o(path, options.read, &warnings);
   PoseGraphSummary summary;
+  std::unique_ptr<PoseGraph> kept;
   if (RequestedStart(options) != InitStrategy::kCompare) {
-    PoseGraph pose_graph(std::move(graph), options);
-    summary = pose_graph.Optimize();
-    *optimized = pose_graph.graph();
+    kept = std::make_unique<PoseGraph>(std::move(graph), options);
+    summary = kept->Optimize();
   } else {
     std::vector<InitStrategy> strategies = {InitStrategy::kSpanningTree,
                                             InitStrategy::kChordal};
@@ -29,21 +34,28 @@ PoseGraphSummary OptimizeG2o(const std::string& path,
     }
     struct Solved {
       PoseGraphSummary summary;
-      G2oGraph graph;
+      std::unique_ptr<PoseGraph> pose_graph;
     };
     MultiStart<Solved> starts = SolveFromEach<Solved>(
         strategies, [&](InitStrategy strategy, StartRun* run) {
           PoseGraphOptions strategy_options = options;
           strategy_options.initialization = strategy;
-          PoseGraph pose_graph(graph, strategy_options);
-          Solved solved{pose_graph.Optimize(), pose_graph.graph()};
+          Solved solved;
+          solved.pose_graph = std::make_unique<PoseGraph>(graph, strategy_options);
+          solved.summary = solved.pose_graph->Optimize();
           run->init_time = solved.summary.init_time;
           run->report = solved.summary.solve;
           return solved;
         });
     summary = std::move(starts.solution.summary);
-    *optimized = std::move(starts.solution.graph);
+    kept = std::move(starts.solution.pose_graph);
     summary.comparison = std::move(starts.runs);
+  }
+  *optimized = kept->graph();
+  if (options.marginals) {
+    const auto start = std::chrono::steady_clock::now();
+    summary.marginals = kept->VertexCovariances(*options.marginals);
+    summary.marginals_time = SecondsSince(start);
   }
   summary.notes.insert(summary.notes.begin(), warnings.begin(), warnings.end());
   return summary;
@@ -109,6 +121,47 @@ void WriteG2oFile(const G2oGraph& graph, const std::string& path,
   AtomicFile file(path);
   if (!status.empty()) file.stream() << "# " << status << '\n';
   WriteG2o(graph, file.stream());
+  file.Commit();
+}
+
+void WriteVertexCovariances(const std::vector<VertexCovariance>& marginals,
+                            MarginalsFrame frame, Perturbation perturbation,
+                            const std::string& path, const std::string& status) {
+  long dimension = 0;
+  for (const VertexCovariance& c : marginals) {
+    dimension = std::max<long>(dimension, c.covariance.rows());
+  }
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "# marginal covariance of each vertex at the solution, "
+      << (frame == MarginalsFrame::kTangent
+              ? std::string("in the tangent of the ") +
+                    PerturbationName(perturbation) +
+                    " perturbation (rotation first)"
+              : std::string("in the pose axes (attitude about the body axes, "
+                            "position along the world axes)"))
+      << "; upper triangle row by row; held vertices (the gauge) are exact"
+      << (status.empty() ? "" : "; " + status) << '\n';
+  out << "id,tag,dimension,held";
+  for (long r = 0; r < dimension; ++r) {
+    for (long c = r; c < dimension; ++c) out << ",c_" << r << '_' << c;
+  }
+  out << '\n';
+  char buffer[32];
+  for (const VertexCovariance& v : marginals) {
+    const long n = v.covariance.rows();
+    out << v.id << ',' << G2oTag(v.type) << ',' << n << ','
+        << (v.held ? 1 : 0);
+    for (long r = 0; r < dimension; ++r) {
+      for (long c = r; c < dimension; ++c) {
+        out << ',';
+        if (r >= n || c >= n) continue;
+        std::snprintf(buffer, sizeof(buffer), "%.17g", v.covariance(r, c));
+        out << buffer;
+      }
+    }
+    out << '\n';
+  }
   file.Commit();
 }
 

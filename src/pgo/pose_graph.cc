@@ -11,10 +11,12 @@
 
 #include "lieslam/io/g2o_lie.h"
 #include "lieslam/io/input_error.h"
+#include "lieslam/lie/pose_axes.h"
 #include "lieslam/lie/se2.h"
 #include "lieslam/lie/se3.h"
 #include "lieslam/pgo/chordal_initialization.h"
 #include "lieslam/solver/blas.h"
+#include "lieslam/solver/marginals.h"
 #include "src/pgo/disjoint_sets.h"
 #include "src/pgo/edge_costs.h"
 #include "src/pgo/metis_ordering.h"
@@ -424,6 +426,51 @@ PoseGraphSummary PoseGraph::Optimize() {
   }
   graph_.has_vertex_lines = true;
   return summary;
+}
+
+ceres::Problem& PoseGraph::problem() { return *impl_->problem; }
+
+double* PoseGraph::vertex_block(int index) { return impl_->Block(index); }
+
+std::vector<VertexCovariance> PoseGraph::VertexCovariances(
+    MarginalsFrame frame) const {
+  Impl& m = *impl_;
+  std::vector<const double*> blocks;
+  std::vector<VertexCovariance> marginals(graph_.vertices.size());
+  for (size_t i = 0; i < graph_.vertices.size(); ++i) {
+    const G2oVertex& v = graph_.vertices[i];
+    VertexCovariance& c = marginals[i];
+    c.id = v.id;
+    c.type = v.type;
+    const double* block = m.Block(static_cast<int>(i));
+    c.held = m.constant[i] || !m.problem->HasParameterBlock(block);
+    const int dimension = v.type == G2oVertexType::kSE2       ? 3
+                          : v.type == G2oVertexType::kSE3Quat ? 6
+                          : v.type == G2oVertexType::kXY      ? 2
+                                                              : 3;
+    c.covariance = Eigen::MatrixXd::Zero(dimension, dimension);
+    if (!c.held) blocks.push_back(block);
+  }
+  const std::vector<Eigen::MatrixXd> covariances =
+      CovarianceBlocks(*m.problem, blocks, options_.solve.threads);
+  size_t next = 0;
+  for (size_t i = 0; i < marginals.size(); ++i) {
+    VertexCovariance& c = marginals[i];
+    if (c.held) continue;
+    c.covariance = covariances[next++];
+    if (frame == MarginalsFrame::kTangent) continue;
+    const Eigen::VectorXd& estimate = graph_.vertices[i].estimate;
+    if (c.type == G2oVertexType::kSE2) {
+      const Eigen::Matrix3d a =
+          TangentToPoseAxes(SE2FromG2o(estimate), options_.perturbation);
+      c.covariance = a * c.covariance * a.transpose();
+    } else if (c.type == G2oVertexType::kSE3Quat) {
+      const Eigen::Matrix<double, 6, 6> a =
+          TangentToPoseAxes(SE3FromG2o(estimate), options_.perturbation);
+      c.covariance = a * c.covariance * a.transpose();
+    }
+  }
+  return marginals;
 }
 
 ceres::CRSMatrix PoseGraph::Jacobian() const {

@@ -98,8 +98,7 @@ TEST(GyroVelocitySlam, NoisyDataIsConsistent) {
   SlamProblem problem(data, options, dead_reckoning);
   const SolveReport report = Solve(problem, SolveOptions());
   ASSERT_TRUE(report.converged);
-  std::vector<Vector6d> sigmas;
-  ASSERT_TRUE(PoseSigmas(problem, options.perturbation, &sigmas));
+  const std::vector<Vector6d> sigmas = PoseSigmas(problem, options.perturbation);
   const Accuracy estimate =
       EvaluateAgainstTruth(data, options, problem.estimate().states, sigmas);
   const Accuracy drift =
@@ -127,7 +126,7 @@ TEST(GyroVelocitySlam, PoseSigmasDoNotDependOnThePerturbation) {
     options.perturbation = side;
     SlamProblem problem(data, options, DeadReckon(data, options));
     ASSERT_TRUE(Solve(problem, SolveOptions()).converged);
-    ASSERT_TRUE(PoseSigmas(problem, side, &sigmas[k++]));
+    sigmas[k++] = PoseSigmas(problem, side);
   }
   ASSERT_EQ(sigmas[0].size(), sigmas[1].size());
   for (size_t i = 0; i < sigmas[0].size(); ++i) {
@@ -269,8 +268,7 @@ TEST(StarryNight, ConvertAndSolveAWindow) {
   SlamProblem problem(data, options, DeadReckon(data, options));
   const SolveReport report = Solve(problem, SolveOptions());
   ASSERT_TRUE(report.converged);
-  std::vector<Vector6d> sigmas;
-  ASSERT_TRUE(PoseSigmas(problem, options.perturbation, &sigmas));
+  const std::vector<Vector6d> sigmas = PoseSigmas(problem, options.perturbation);
   const Accuracy accuracy =
       EvaluateAgainstTruth(data, options, problem.estimate().states, sigmas);
   const Accuracy drift = EvaluateAgainstTruth(

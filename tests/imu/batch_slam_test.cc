@@ -3,6 +3,7 @@
 // noise-free data, and the exact-mode equivalence of all six (docs/THEORY.md key
 // finding 7) on noisy data; the factorization library chosen by size.
 #include <algorithm>
+#include <memory>
 
 #include <ceres/crs_matrix.h>
 #include <gmock/gmock.h>
@@ -180,6 +181,45 @@ TEST(Solve, ExactApproachesAreOneMapProblem) {
     // Same estimate: to far below the estimation error (RMSE ~1e-2).
     EXPECT_LT(EstimateDistance(solution.estimate, reference.estimate), 1e-6)
         << "approach " << approach;
+  }
+}
+
+// StateSigmas on a solved run, both perturbations: the first state is held
+// by the prior (sigma 1e-3 in attitude, velocity and position; its marginal
+// can only be tighter), and the errors against the truth in the pose axes
+// lie inside three sigmas (data drawn from the model: 99.7% expected; 95%
+// leaves room for the sample of 1001 states x 15 axes, which are strongly
+// correlated along the trajectory).
+TEST(StateSigmas, BoundTheErrorsInThePoseAxesForBothPerturbations) {
+  const Dataset data = Simulate(SimulationOptions());
+  for (const int approach : {1, 3}) {
+    const std::unique_ptr<SlamProblem> problem =
+        BuildProblem(approach, JacobianMode::kExact, data, Initialize(data));
+    ASSERT_TRUE(Solve(*problem, SolveOptions(), data).report.converged);
+    const std::vector<Vector15> sigmas = StateSigmas(*problem);
+    ASSERT_EQ(static_cast<int>(sigmas.size()), data.num_states());
+    for (int a = 0; a < 9; ++a) {
+      EXPECT_GT(sigmas[0](a), 0.0);
+      EXPECT_LE(sigmas[0](a), 1e-3);
+    }
+    const Estimate estimate = problem->estimate();
+    int inside = 0;
+    for (int k = 0; k < data.num_states(); ++k) {
+      const ExtendedPoseBiasd& x = estimate.states[k];
+      const ExtendedPoseBiasd& t = data.true_states[k];
+      Vector15 error;
+      error.head<3>() = rotation::LogQuaternion<double>(
+          x.quaternion().conjugate() * t.quaternion());
+      error.segment<3>(epb::kVel) =
+          t.vector(epb::kVelocity) - x.vector(epb::kVelocity);
+      error.segment<3>(epb::kPos) =
+          t.vector(epb::kPosition) - x.vector(epb::kPosition);
+      error.segment<3>(epb::kGyroBias) = t.bias(epb::kGyro) - x.bias(epb::kGyro);
+      error.segment<3>(epb::kAccelBias) =
+          t.bias(epb::kAccel) - x.bias(epb::kAccel);
+      inside += (error.cwiseAbs().array() <= 3.0 * sigmas[k].array()).count();
+    }
+    EXPECT_GT(inside, 0.95 * 15 * data.num_states()) << "approach " << approach;
   }
 }
 

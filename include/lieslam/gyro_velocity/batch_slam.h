@@ -24,6 +24,7 @@
 #include "lieslam/gyro_velocity/dataset.h"
 #include "lieslam/lie/manifold.h"
 #include "lieslam/solver/estimate.h"
+#include "lieslam/solver/marginals.h"
 #include "lieslam/solver/robust_loss.h"
 #include "lieslam/solver/solve.h"
 
@@ -144,16 +145,12 @@ Solution SolveFromStart(const Dataset& data, const ProblemOptions& problem,
 // body axes (rad) and position along the world axes (m).
 Vector6d PoseAxisError(const SE3d& estimate, const SE3d& truth);
 
-// Marginal standard deviations of every pose of the window in the axes of
-// PoseAxisError, from ceres::Covariance on the diagonal 6x6 tangent blocks P
-// only, as sqrt(diag(A P A^T)) with A the first-order map from the manifold's
-// tangent to those axes (right: d_phi_b = phi, d_r = C_hat rho; left:
-// d_phi_b = C_hat^T phi, d_r = rho - r_hat^ phi). The tangent coordinates
-// themselves are not used: the left tangent's rho mixes attitude into
-// position through the lever arm r_hat, which depends on where the world
-// origin is. False if Ceres cannot compute them (rank-deficient problem).
-bool PoseSigmas(SlamProblem& problem, Perturbation side,
-                std::vector<Vector6d>* sigmas);
+// Marginal standard deviations of every pose of the window in the pose axes
+// of PoseAxisError (lieslam/lie/pose_axes.h), sqrt(diag(A P A^T)) with P the
+// pose's 6x6 tangent covariance (lieslam/solver/marginals.h). Throws
+// SingularInformationError for a rank-deficient problem.
+std::vector<Vector6d> PoseSigmas(SlamProblem& problem, Perturbation side,
+                                 MarginalsTiming* timing = nullptr);
 
 // Errors of the poses of the window against the ground truth: attitude and
 // position RMSE and max, and of the 6 per-axis errors of every pose

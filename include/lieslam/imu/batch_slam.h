@@ -23,6 +23,7 @@
 #include "lieslam/imu/dataset.h"
 #include "lieslam/lie/manifold.h"
 #include "lieslam/factors/jacobian_mode.h"
+#include "lieslam/models/imu_process_model.h"
 #include "lieslam/solver/estimate.h"
 #include "lieslam/solver/solve.h"
 
@@ -80,6 +81,13 @@ class SlamProblem {
 std::unique_ptr<SlamProblem> BuildProblem(int approach, JacobianMode mode,
                                           const Dataset& data,
                                           const Estimate& initial);
+
+// Marginal standard deviations of every state of `problem` at its current
+// values in the pose axes of lieslam/lie/pose_axes.h (attitude about the
+// body axes; velocity and position along the world axes; biases), from the
+// 15x15 tangent covariances of lieslam/solver/marginals.h, marginalizing the
+// landmarks. Throws SingularInformationError for a rank-deficient problem.
+std::vector<Vector15> StateSigmas(SlamProblem& problem);
 
 // Error of one state against the truth: |Log(C_hat^T C)| (deg), |dv|, |dr|,
 // |db_g|, |db_a|.

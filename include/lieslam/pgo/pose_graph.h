@@ -11,6 +11,7 @@
 #define LIESLAM_PGO_POSE_GRAPH_H_
 
 #include <ceres/crs_matrix.h>
+#include <ceres/problem.h>
 #include <ceres/types.h>
 
 #include <initializer_list>
@@ -64,6 +65,22 @@ struct PoseGraphSolverSettings {
   bool metis_ordering = false;
 };
 
+// The frame of a vertex's marginal covariance: kTangent, the tangent of the
+// chosen perturbation (rotation first; a point's own coordinates);
+// kPhysical, the pose axes of lieslam/lie/pose_axes.h (attitude about the
+// body axes, position along the world axes), which do not depend on the
+// perturbation.
+enum class MarginalsFrame { kTangent, kPhysical };
+
+// The marginal covariance of one vertex at the solution. A held vertex (the
+// gauge) is known exactly: its covariance is zero.
+struct VertexCovariance {
+  int id = 0;
+  G2oVertexType type = G2oVertexType::kSE2;
+  bool held = false;
+  Eigen::MatrixXd covariance;
+};
+
 struct PoseGraphOptions {
   Perturbation perturbation = Perturbation::kRight;
   InvariantError error = InvariantError::kLeft;
@@ -81,6 +98,9 @@ struct PoseGraphOptions {
   // One line per solver iteration on stdout.
   bool progress = false;
   G2oReadOptions read;
+  // Compute every vertex's marginal covariance at the solution, in this
+  // frame (lieslam/solver/marginals.h).
+  std::optional<MarginalsFrame> marginals;
 };
 
 // The start that `options` ask for (resolving an unset initialization).
@@ -103,6 +123,9 @@ struct PoseGraphSummary {
   double init_time = 0;
   // --init=compare: every strategy solved, in order; empty otherwise.
   std::vector<StartRun> comparison;
+  // options.marginals: one per vertex, in file order, and their time (s).
+  std::vector<VertexCovariance> marginals;
+  double marginals_time = 0;
 };
 
 // A g2o graph turned into a Ceres problem; Optimize() writes the estimates
@@ -124,6 +147,15 @@ class PoseGraph {
   // vertices left out) at the current estimate (after Optimize(), the
   // solution): the system whose factorization the benchmark times.
   ceres::CRSMatrix Jacobian() const;
+  // Every vertex's marginal covariance at the current estimate (after
+  // Optimize(), the solution), in file order. Throws
+  // SingularInformationError (lieslam/solver/marginals.h) for a graph whose
+  // information is singular.
+  std::vector<VertexCovariance> VertexCovariances(MarginalsFrame frame) const;
+  // The Ceres problem and vertex `index`'s parameter block (file order), for
+  // benchmarks and tests that drive Ceres directly.
+  ceres::Problem& problem();
+  double* vertex_block(int index);
 
  private:
   struct Impl;
@@ -146,6 +178,15 @@ PoseGraphSummary OptimizeG2o(const std::string& path,
 
 // The summary as printed by `lieslam pgo`, one line per item.
 std::vector<std::string> SummaryLines(const PoseGraphSummary& summary);
+
+// Writes summary.marginals as CSV (atomically): a comment line with the
+// frame and `status`, the header "id,tag,dimension,held,c_0_0,c_0_1,...",
+// the upper triangle row by row for the largest vertex dimension of the
+// graph, and one row per vertex (smaller vertices leave the trailing columns
+// empty), every number to 17 significant digits.
+void WriteVertexCovariances(const std::vector<VertexCovariance>& marginals,
+                            MarginalsFrame frame, Perturbation perturbation,
+                            const std::string& path, const std::string& status);
 
 // "converged: yes (TERMINATION: message)" or "converged: no (...)", the
 // line that SummaryLines prints and the writers put in their files.
