@@ -168,10 +168,11 @@ MarginalsBenchmarkRow BenchmarkImuScenario(
 std::string MarginalsTableHeader() {
   char buffer[512];
   std::snprintf(buffer, sizeof(buffer),
-                "%-52s %7s %8s %10s %9s %9s %9s %9s %9s %9s %10s %9s %9s",
+                "%-52s %7s %8s %10s %9s %9s %9s %9s %9s %9s %9s %9s %10s %9s "
+                "%9s",
                 "problem", "blocks", "vars", "nnz(L)", "solve", "total",
-                "jacobian", "factor", "invert", "inv/fac", "reference",
-                "diag", "offdiag");
+                "jacobian", "analyze", "factor", "invert", "extract", "inv/fac",
+                "reference", "diag", "offdiag");
   return buffer;
 }
 
@@ -179,11 +180,12 @@ std::string MarginalsTableLine(const MarginalsBenchmarkRow& row) {
   char buffer[512];
   std::snprintf(
       buffer, sizeof(buffer),
-      "%-52s %7d %8d %10.0f %9.4f %9.4f %9.4f %9.4f %9.4f %9.2f %10.4f %9.1e %9.1e",
+      "%-52s %7d %8d %10.0f %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f %9.2f "
+      "%10.4f %9.1e %9.1e",
       row.problem.substr(std::max<long>(0, static_cast<long>(row.problem.size()) - 52))
           .c_str(),
       row.blocks, row.variables, row.nonzeros_in_factor, row.solve, row.total,
-      row.jacobian, row.factorize, row.invert,
+      row.jacobian, row.analyze, row.factorize, row.invert, row.extract,
       row.factorize > 0 ? row.invert / row.factorize : 0.0, row.reference,
       row.diagonal_difference, row.off_diagonal_difference);
   return buffer;

@@ -77,7 +77,8 @@ def main():
                 points = sorted(
                     (float(r["level"]), float(r[f"mean_rmse_{state}"]))
                     for r in sweep_rows
-                    if int(r["approach"]) == approach and r["jacobians"] == jacobians)
+                    if int(r["approach"]) == approach and r["jacobians"] == jacobians
+            and r["mean_nees"] not in ("", "nan", "-nan"))
                 ax.plot(*zip(*points), line_style(jacobians), marker=".",
                         color=f"C{approach - 1}", linewidth=line_width(approach),
                         label=f"A{approach} {jacobians}")
@@ -122,7 +123,7 @@ def main():
 
 def plot_nees(directory, sweep, sweep_rows, series):
     """Average NEES of the final state against the level, with its 95% band."""
-    if all(r["mean_nees"] in ("nan", "-nan") for r in sweep_rows):
+    if all(r["mean_nees"] in ("", "nan", "-nan") for r in sweep_rows):
         return
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for approach, jacobians in series:
@@ -130,7 +131,8 @@ def plot_nees(directory, sweep, sweep_rows, series):
             (float(r["level"]), float(r["mean_nees"]), float(r["nees_lower_95"]),
              float(r["nees_upper_95"]))
             for r in sweep_rows
-            if int(r["approach"]) == approach and r["jacobians"] == jacobians)
+            if int(r["approach"]) == approach and r["jacobians"] == jacobians
+            and r["mean_nees"] not in ("", "nan", "-nan"))
         levels, nees, lower, upper = zip(*points)
         ax.plot(levels, nees, line_style(jacobians), marker=".",
                 color=f"C{approach - 1}", linewidth=line_width(approach), label=f"A{approach} {jacobians}")

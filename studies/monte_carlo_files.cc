@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -42,6 +43,15 @@ bool ParseDouble(const std::string& text, double* value) {
   return *end == '\0';
 }
 
+// The inverse of OptionalNumber; "nan" is read too (files of older versions).
+bool ParseOptionalDouble(const std::string& text, double* value) {
+  if (text.empty()) {
+    *value = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  return ParseDouble(text, value);
+}
+
 bool ParseInt(const std::string& text, int* value) {
   if (text.empty()) return false;
   char* end = nullptr;
@@ -56,6 +66,12 @@ std::string Number(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.17g", value);
   return buffer;
+}
+
+// A value that may be absent (the NEES without --nees or without a
+// covariance): empty for NaN, so that no file holds "nan".
+std::string OptionalNumber(double value) {
+  return std::isnan(value) ? std::string() : Number(value);
 }
 
 std::string KeyColumns(const PlannedTrial& trial, const SolveResult& solve) {
@@ -78,7 +94,7 @@ std::string TrialRows(const TrialResult& result) {
     std::snprintf(time, sizeof(time), "%.6f", s.time);
     rows += KeyColumns(result.planned, s) + "," + Number(s.final_cost) + "," +
             std::to_string(s.iterations) + "," + (s.converged ? "1" : "0") +
-            "," + AccuracyColumns(s.accuracy) + "," + Number(s.nees) + "," + time +
+            "," + AccuracyColumns(s.accuracy) + "," + OptionalNumber(s.nees) + "," + time +
             "\n";
   }
   return rows;
@@ -161,7 +177,7 @@ std::map<TrialKey, TrialResult> ReadCompleteTrials(const std::string& dir,
         !ParseKeyColumns(f, &planned, &solve.approach, &solve.mode) ||
         !ParseDouble(f[6], &solve.final_cost) ||
         !ParseInt(f[7], &solve.iterations) || !ParseInt(f[8], &converged) ||
-        !ParseAccuracy(f, 9, &solve.accuracy) || !ParseDouble(f[15], &solve.nees) ||
+        !ParseAccuracy(f, 9, &solve.accuracy) || !ParseOptionalDouble(f[15], &solve.nees) ||
         !ParseDouble(f[16], &solve.time)) {
       continue;
     }
@@ -282,7 +298,7 @@ std::string SummaryText(const std::vector<TrialResult>& trials,
     }
     const auto [lower, upper] =
         AverageNeesBounds(kTangentSize, static_cast<int>(g.solves.size()));
-    text += "," + Number(Mean(nees)) + "," + Number(lower) + "," +
+    text += "," + OptionalNumber(Mean(nees)) + "," + Number(lower) + "," +
             Number(upper) + "," + time;
     for (int i = 0; i <= max_iterations; ++i) {
       int by_i = 0;

@@ -16,6 +16,7 @@
 #include "lieslam/solver/marginals.h"
 
 #include <cholmod.h>
+#include <cholmod_camd.h>
 #include <dlfcn.h>
 
 #include <algorithm>
@@ -127,9 +128,12 @@ struct Blas {
 };
 
 // Z on the factor's pattern, by the recurrences at the top of the file.
+// Only the supernodes flagged in `needed` (closed under taking ancestors)
+// are computed.
 std::vector<double> SelectedInverse(const SupernodalFactor& f,
                                     size_t num_values,
-                                    const std::vector<int>& column_supernode) {
+                                    const std::vector<int>& column_supernode,
+                                    const std::vector<char>& needed) {
   static const Blas blas;
   const double one = 1.0, minus_one = -1.0, zero = 0.0;
   std::vector<double> z(num_values);
@@ -143,6 +147,7 @@ std::vector<double> SelectedInverse(const SupernodalFactor& f,
   std::vector<double> u(static_cast<size_t>(max_height) * max_width);
   std::vector<double> inverse(static_cast<size_t>(max_width) * max_width);
   for (int k = f.num_supernodes - 1; k >= 0; --k) {
+    if (!needed[k]) continue;
     const int w = f.width(k), height = f.height(k), m = height - w;
     const int* r = f.rows + f.row_start[k] + w;  // the rows R, ascending
     const double* l = f.values + f.value_start[k];  // [L_JJ; L_RJ], ld height
@@ -188,10 +193,74 @@ std::vector<double> SelectedInverse(const SupernodalFactor& f,
   return z;
 }
 
+// A few requested blocks (at most this many tangent coordinates in all) are
+// ordered last, so that their covariance lies in the last supernodes and the
+// selected inversion has almost nothing to do (one block: the NEES). More
+// would be eliminated after everything they connect to, and the dense
+// trailing block that makes would cost more than the inversion saves.
+constexpr int kMaxCoordinatesOrderedLast = 100;
+
+// The fill-reducing permutation of the columns of J: CAMD on the graph of
+// the blocks (two blocks adjacent when a residual involves both; a tenth of
+// the scalar graph's size or less), with the blocks flagged in `last` in a
+// second constraint set when given, expanded to the blocks' columns.
+std::vector<int> BlockOrdering(const ceres::CRSMatrix& jacobian,
+                               const std::vector<int>& block_start,
+                               const std::vector<int>& column_block,
+                               const std::vector<int>* last,
+                               cholmod_common* common) {
+  const int num_blocks = static_cast<int>(block_start.size()) - 1;
+  // The block pattern of J^T (blocks x distinct row patterns); CAMD orders
+  // its product with its transpose, the block graph of J^T J.
+  std::vector<int> column_start = {0}, row_blocks, blocks_of_row;
+  std::vector<int> previous;
+  for (int r = 0; r < jacobian.num_rows; ++r) {
+    blocks_of_row.clear();
+    for (int e = jacobian.rows[r]; e < jacobian.rows[r + 1]; ++e) {
+      blocks_of_row.push_back(column_block[jacobian.cols[e]]);
+    }
+    std::sort(blocks_of_row.begin(), blocks_of_row.end());
+    blocks_of_row.erase(std::unique(blocks_of_row.begin(), blocks_of_row.end()),
+                        blocks_of_row.end());
+    if (blocks_of_row.empty() || blocks_of_row == previous) continue;
+    row_blocks.insert(row_blocks.end(), blocks_of_row.begin(),
+                      blocks_of_row.end());
+    column_start.push_back(static_cast<int>(row_blocks.size()));
+    previous = blocks_of_row;
+  }
+  cholmod_sparse pattern{};
+  pattern.nrow = num_blocks;
+  pattern.ncol = column_start.size() - 1;
+  pattern.nzmax = row_blocks.size();
+  pattern.p = column_start.data();
+  pattern.i = row_blocks.data();
+  pattern.stype = 0;
+  pattern.itype = CHOLMOD_INT;
+  pattern.xtype = CHOLMOD_PATTERN;
+  pattern.dtype = CHOLMOD_DOUBLE;
+  pattern.sorted = 1;
+  pattern.packed = 1;
+  std::vector<int> block_order(num_blocks);
+  std::vector<int> constraint_sets;
+  if (last != nullptr) constraint_sets = *last;
+  if (!cholmod_camd(&pattern, nullptr, 0,
+                    last != nullptr ? constraint_sets.data() : nullptr,
+                    block_order.data(), common)) {
+    throw std::runtime_error("marginals: CHOLMOD could not order J^T J");
+  }
+  std::vector<int> order;
+  order.reserve(jacobian.num_cols);
+  for (int a : block_order) {
+    for (int c = block_start[a]; c < block_start[a + 1]; ++c) order.push_back(c);
+  }
+  return order;
+}
+
 }  // namespace
 
 Marginals::Marginals(const ceres::CRSMatrix& jacobian,
                      std::vector<int> block_sizes,
+                     const std::vector<int>& blocks,
                      const std::vector<std::pair<int, int>>& off_diagonal)
     : block_sizes_(std::move(block_sizes)) {
   const int num_blocks = static_cast<int>(block_sizes_.size());
@@ -208,18 +277,34 @@ Marginals::Marginals(const ceres::CRSMatrix& jacobian,
         std::to_string(block_start.back()) + ", the Jacobian has " +
         std::to_string(jacobian.num_cols) + " columns");
   }
+  // The requested blocks (diagonal, or in a pair), flagged with 1.
+  std::vector<int> requested(num_blocks, 0);
+  for (int a : blocks) {
+    if (a < 0 || a >= num_blocks) {
+      throw std::invalid_argument("marginals: no block " + std::to_string(a));
+    }
+    requested[a] = 1;
+  }
   for (const auto& [a, b] : off_diagonal) {
     if (a == b || a < 0 || b < 0 || a >= num_blocks || b >= num_blocks) {
       throw std::invalid_argument("marginals: off-diagonal pair (" +
                                   std::to_string(a) + ", " + std::to_string(b) +
                                   ") is not two distinct blocks");
     }
+    requested[a] = requested[b] = 1;
+  }
+  int requested_coordinates = 0;
+  for (int a = 0; a < num_blocks; ++a) {
+    requested_coordinates += requested[a] * block_sizes_[a];
+  }
+  std::vector<int> column_block(jacobian.num_cols);
+  for (int a = 0; a < num_blocks; ++a) {
+    std::fill(column_block.begin() + block_start[a],
+              column_block.begin() + block_start[a + 1], a);
   }
   // The block and coordinate of a column, for messages.
   const auto describe = [&](int column) {
-    const int a = static_cast<int>(
-        std::upper_bound(block_start.begin(), block_start.end(), column) -
-        block_start.begin() - 1);
+    const int a = column_block[column];
     return "coordinate " + std::to_string(column - block_start[a]) +
            " of block " + std::to_string(a) + " (of " +
            std::to_string(num_blocks) + ")";
@@ -228,9 +313,17 @@ Marginals::Marginals(const ceres::CRSMatrix& jacobian,
   Cholmod cholmod;
   cholmod_common& common = cholmod.common;
   common.supernodal = CHOLMOD_SUPERNODAL;
+  common.nmethods = 1;
+  common.method[0].ordering = CHOLMOD_GIVEN;
   auto start = std::chrono::steady_clock::now();
   cholmod.normal = NormalEquations(jacobian, &common);
-  cholmod.factor = cholmod_analyze(cholmod.normal, &common);
+  const bool order_last = requested_coordinates <= kMaxCoordinatesOrderedLast &&
+                          requested_coordinates < jacobian.num_cols;
+  std::vector<int> order = BlockOrdering(jacobian, block_start, column_block,
+                                         order_last ? &requested : nullptr,
+                                         &common);
+  cholmod.factor =
+      cholmod_analyze_p(cholmod.normal, order.data(), nullptr, 0, &common);
   timing_.analyze = SecondsSince(start);
   if (cholmod.factor == nullptr) {
     throw std::runtime_error("marginals: CHOLMOD could not analyze J^T J");
@@ -283,19 +376,16 @@ Marginals::Marginals(const ceres::CRSMatrix& jacobian,
     }
   }
 
-  start = std::chrono::steady_clock::now();
-  const std::vector<double> z =
-      SelectedInverse(f, factor.xsize, column_supernode);
-  timing_.invert = SecondsSince(start);
-
-  start = std::chrono::steady_clock::now();
+  // Where entry (p, q) of H^{-1} (original order) is stored: column
+  // min(P p, P q) of Z at row max(P p, P q), in the supernode that owns the
+  // column; the supernodes holding requested entries are flagged. Throws for
+  // entries off the factor's pattern.
   std::vector<int> permuted(f.n);
   for (int j = 0; j < f.n; ++j) permuted[f.permutation[j]] = j;
-  // Entry (p, q) of H^{-1} in the original order lives in column
-  // min(P p, P q) of Z at row max(P p, P q). Throws for entries off the
-  // factor's pattern.
-  const auto fill = [&](int a, int b, Eigen::MatrixXd* block) {
-    block->resize(block_sizes_[a], block_sizes_[b]);
+  std::vector<char> needed(f.num_supernodes, 0);
+  const auto locate = [&](int a, int b) {
+    std::vector<size_t> where;
+    where.reserve(static_cast<size_t>(block_sizes_[a]) * block_sizes_[b]);
     for (int q = 0; q < block_sizes_[b]; ++q) {
       for (int p = 0; p < block_sizes_[a]; ++p) {
         int i = permuted[block_start[a] + p], j = permuted[block_start[b] + q];
@@ -310,24 +400,62 @@ Marginals::Marginals(const ceres::CRSMatrix& jacobian,
               " and " + std::to_string(b) +
               " is not on the factor's pattern (they share no residual)");
         }
-        (*block)(p, q) = z[f.value_start[t] +
-                           static_cast<size_t>(j - f.first_column[t]) *
-                               f.height(t) +
-                           (row - first)];
+        needed[t] = 1;
+        where.push_back(f.value_start[t] +
+                        static_cast<size_t>(j - f.first_column[t]) *
+                            f.height(t) +
+                        (row - first));
       }
     }
+    return where;
+  };
+  std::vector<std::vector<size_t>> diagonal_where(num_blocks);
+  for (int a : blocks) {
+    if (diagonal_where[a].empty()) diagonal_where[a] = locate(a, a);
+  }
+  std::vector<std::vector<size_t>> pair_where;
+  for (const auto& [a, b] : off_diagonal) pair_where.push_back(locate(a, b));
+  // Z_RR of a supernode lies in its ancestors, the owners of its rows R
+  // (higher-numbered): close the flags upwards.
+  for (int k = 0; k < f.num_supernodes; ++k) {
+    if (!needed[k]) continue;
+    for (int q = f.width(k); q < f.height(k); ++q) {
+      needed[column_supernode[f.rows[f.row_start[k] + q]]] = 1;
+    }
+  }
+
+  start = std::chrono::steady_clock::now();
+  const std::vector<double> z =
+      SelectedInverse(f, factor.xsize, column_supernode, needed);
+  timing_.invert = SecondsSince(start);
+
+  start = std::chrono::steady_clock::now();
+  const auto gather = [&](int a, int b, const std::vector<size_t>& where) {
+    Eigen::MatrixXd block(block_sizes_[a], block_sizes_[b]);
+    for (Eigen::Index e = 0; e < block.size(); ++e) block(e) = z[where[e]];
+    return block;
   };
   diagonal_.resize(num_blocks);
   for (int a = 0; a < num_blocks; ++a) {
-    fill(a, a, &diagonal_[a]);
+    if (diagonal_where[a].empty()) continue;
+    const Eigen::MatrixXd block = gather(a, a, diagonal_where[a]);
     // Both triangles come from the same stored entries; make the symmetry
     // exact for callers that factorize the block.
-    diagonal_[a] = 0.5 * (diagonal_[a] + diagonal_[a].transpose()).eval();
+    diagonal_[a] = 0.5 * (block + block.transpose());
   }
-  for (const auto& [a, b] : off_diagonal) {
-    fill(a, b, &off_diagonal_[{a, b}]);
+  for (size_t k = 0; k < off_diagonal.size(); ++k) {
+    const auto& [a, b] = off_diagonal[k];
+    off_diagonal_[{a, b}] = gather(a, b, pair_where[k]);
   }
   timing_.extract = SecondsSince(start);
+}
+
+const Eigen::MatrixXd& Marginals::Block(int a) const {
+  if (a < 0 || a >= num_blocks() || diagonal_[a].size() == 0) {
+    throw std::out_of_range("marginals: block " + std::to_string(a) +
+                            " was not requested");
+  }
+  return diagonal_[a];
 }
 
 Eigen::MatrixXd Marginals::Block(int a, int b) const {
@@ -367,7 +495,7 @@ std::vector<Eigen::MatrixXd> CovarianceBlocks(
   }
   ceres::CRSMatrix jacobian;
   problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian);
-  const Marginals marginals(jacobian, std::move(sizes));
+  const Marginals marginals(jacobian, std::move(sizes), wanted);
   if (timing != nullptr) *timing = marginals.timing();
   std::vector<Eigen::MatrixXd> covariances;
   for (int a : wanted) covariances.push_back(marginals.Block(a));

@@ -35,6 +35,11 @@ struct RandomSystem {
   ceres::CRSMatrix jacobian;
   std::vector<int> sizes;
   std::vector<std::pair<int, int>> pairs;  // the blocks each residual links
+  std::vector<int> AllBlocks() const {
+    std::vector<int> all(sizes.size());
+    for (size_t a = 0; a < all.size(); ++a) all[a] = static_cast<int>(a);
+    return all;
+  }
 };
 
 RandomSystem MakeRandomSystem(int num_blocks, int num_extra, unsigned seed) {
@@ -95,7 +100,7 @@ TEST(Marginals, EqualTheDenseInverseOnRandomSystemsWithFill) {
       SCOPED_TRACE("seed " + std::to_string(seed) + ", " +
                    std::to_string(num_blocks) + " blocks");
       const RandomSystem s = MakeRandomSystem(num_blocks, num_extra, seed);
-      const Marginals marginals(s.jacobian, s.sizes, s.pairs);
+      const Marginals marginals(s.jacobian, s.sizes, s.AllBlocks(), s.pairs);
       const Eigen::MatrixXd dense = Dense(s.jacobian);
       const Eigen::MatrixXd h = dense.transpose() * dense;
       const Eigen::MatrixXd inverse =
@@ -128,9 +133,47 @@ TEST(Marginals, EqualTheDenseInverseOnRandomSystemsWithFill) {
   }
 }
 
+// Asking for a few blocks orders them last and computes only the part of the
+// inverse they need; asking for many computes more of it. Either way the
+// blocks are those of the full computation.
+TEST(Marginals, OfASubsetEqualThoseOfTheWholeSet) {
+  const RandomSystem s = MakeRandomSystem(120, 200, 4);
+  const Marginals all(s.jacobian, s.sizes, s.AllBlocks());
+  for (const std::vector<int>& subset :
+       std::vector<std::vector<int>>{{119}, {0}, {5, 77}, {0, 1, 2, 3, 4, 5, 6,
+                                                           7, 8, 9, 10, 11,
+                                                           12, 13, 14, 15,
+                                                           16, 17, 18, 19,
+                                                           20, 21, 22, 23,
+                                                           24, 25, 26, 27,
+                                                           28, 29, 30, 31}}) {
+    const Marginals some(s.jacobian, s.sizes, subset);
+    for (int a : subset) {
+      // Different orderings round differently: 1e-9 of the block's scale as
+      // in the dense comparison above.
+      EXPECT_LT((some.Block(a) - all.Block(a)).cwiseAbs().maxCoeff(),
+                1e-9 * all.Block(a).cwiseAbs().maxCoeff())
+          << "block " << a << " of a subset of " << subset.size();
+    }
+  }
+}
+
+TEST(Marginals, OfAFewBlocksIncludeTheirCrossCovarianceAnywhere) {
+  const RandomSystem chain = MakeRandomSystem(40, 0, 2);
+  const Marginals marginals(chain.jacobian, chain.sizes, {}, {{0, 39}});
+  const Eigen::MatrixXd dense = Dense(chain.jacobian);
+  const Eigen::MatrixXd inverse = (dense.transpose() * dense).inverse();
+  const int last = chain.jacobian.num_cols - chain.sizes[39];
+  EXPECT_LT((marginals.Block(0, 39) -
+             inverse.block(0, last, chain.sizes[0], chain.sizes[39]))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9 * inverse.cwiseAbs().maxCoeff());
+}
+
 TEST(Marginals, ReportTheirTimingAndTheFactorSize) {
   const RandomSystem s = MakeRandomSystem(40, 30, 3);
-  const Marginals marginals(s.jacobian, s.sizes);
+  const Marginals marginals(s.jacobian, s.sizes, s.AllBlocks());
   EXPECT_GT(marginals.timing().nonzeros_in_factor, 0);
   EXPECT_GE(marginals.timing().invert, 0);
 }
@@ -237,7 +280,7 @@ TEST(Marginals, NameAnUnobservedCoordinate) {
     if (s.jacobian.cols[e] == 4) s.jacobian.values[e] = 0.0;
   }
   try {
-    Marginals marginals(s.jacobian, s.sizes);
+    Marginals marginals(s.jacobian, s.sizes, s.AllBlocks());
     FAIL() << "returned covariances with an unobserved coordinate";
   } catch (const SingularInformationError& e) {
     EXPECT_THAT(e.what(), HasSubstr("coordinate 1 of block 1 (of 7)"));
@@ -248,19 +291,25 @@ TEST(Marginals, RefuseSizesThatDoNotFitAndPairsOffThePattern) {
   const RandomSystem s = MakeRandomSystem(7, 0, 2);
   std::vector<int> wrong = s.sizes;
   wrong.back() += 1;
-  EXPECT_THROW(Marginals(s.jacobian, wrong), std::invalid_argument);
-  EXPECT_THROW(Marginals(s.jacobian, s.sizes, {{2, 2}}), std::invalid_argument);
+  EXPECT_THROW(Marginals(s.jacobian, wrong, {0}), std::invalid_argument);
+  EXPECT_THROW(Marginals(s.jacobian, s.sizes, {7}), std::invalid_argument);
+  EXPECT_THROW(Marginals(s.jacobian, s.sizes, {}, {{2, 2}}), std::invalid_argument);
   // The two ends of a chain of forty share no residual and meet in no
-  // supernode of its (fill-free) factor.
+  // supernode of its (fill-free) factor when every block is asked for. (Asked
+  // for alone, the two would be ordered last, next to each other, and their
+  // cross-covariance computed.)
   const RandomSystem chain = MakeRandomSystem(40, 0, 2);
   try {
-    Marginals marginals(chain.jacobian, chain.sizes, {{0, 39}});
+    Marginals marginals(chain.jacobian, chain.sizes, chain.AllBlocks(),
+                        {{0, 39}});
     FAIL() << "returned a block off the pattern";
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("not on the factor's pattern"));
   }
-  const Marginals marginals(s.jacobian, s.sizes, {{0, 1}});
+  const Marginals marginals(s.jacobian, s.sizes, {3}, {{0, 1}});
   EXPECT_THROW(marginals.Block(0, 2), std::out_of_range);
+  EXPECT_THROW(marginals.Block(2), std::out_of_range);
+  EXPECT_NO_THROW(marginals.Block(3));
 }
 
 }  // namespace

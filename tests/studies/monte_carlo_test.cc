@@ -412,7 +412,9 @@ TEST(MonteCarloTest, NeesIsComputedOnlyWhenAsked) {
                         end - row.rfind(',', end - 1) - 1);
     }(nees[i]);
     EXPECT_GT(std::stod(value), 0.0) << nees[i];
-    EXPECT_NE(plain[i].find(",nan,"), std::string::npos) << plain[i];
+    // Absent, not "nan": the field before time_s is empty.
+    EXPECT_EQ(plain[i].find("nan"), std::string::npos) << plain[i];
+    EXPECT_NE(plain[i].find(",,"), std::string::npos) << plain[i];
   }
 }
 

@@ -41,19 +41,24 @@ struct MarginalsTiming {
 class Marginals {
  public:
   // `jacobian` has its columns in blocks of `block_sizes` (in order; they sum
-  // to its column count). Computes the covariance of every block and the
-  // cross-covariance of each pair in `off_diagonal` (a, b) with a != b, which
-  // must lie on the factor's pattern (two blocks that share a residual always
-  // do). Throws SingularInformationError as above and std::invalid_argument
-  // for sizes or pairs that do not fit the Jacobian.
+  // to its column count). Computes the covariance of each block in `blocks`
+  // and the cross-covariance of each pair in `off_diagonal` (a, b) with
+  // a != b, which must lie on the factor's pattern (two blocks that share a
+  // residual always do); only the part of the inverse these need is
+  // computed. Throws SingularInformationError as above and
+  // std::invalid_argument for sizes, blocks or pairs that do not fit the
+  // Jacobian.
   Marginals(const ceres::CRSMatrix& jacobian, std::vector<int> block_sizes,
+            const std::vector<int>& blocks,
             const std::vector<std::pair<int, int>>& off_diagonal = {});
 
   int num_blocks() const { return static_cast<int>(block_sizes_.size()); }
-  // The covariance of block a (size_a x size_a).
-  const Eigen::MatrixXd& Block(int a) const { return diagonal_.at(a); }
-  // The cross-covariance E[d_a d_b^T] of a requested pair, either order;
-  // throws std::out_of_range for a pair that was not requested.
+  // The covariance of requested block a (size_a x size_a); throws
+  // std::out_of_range for a block that was not requested.
+  const Eigen::MatrixXd& Block(int a) const;
+  // The cross-covariance E[d_a d_b^T] of a requested pair, either order, or
+  // Block(a) for a == b; throws std::out_of_range for a pair that was not
+  // requested.
   Eigen::MatrixXd Block(int a, int b) const;
   const MarginalsTiming& timing() const { return timing_; }
 
