@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lieslam/solver/timing.h"
+#include "src/solver/cholmod_view.h"
 
 namespace lieslam {
 
@@ -34,24 +35,7 @@ NormalEquationsTiming TimeNormalEquations(const ceres::CRSMatrix& jacobian,
                                   : CHOLMOD_NESDIS;
   common.postorder = 1;
   common.supernodal = allow_supernodal ? CHOLMOD_AUTO : CHOLMOD_SIMPLICIAL;
-  // J in compressed rows is J^T in compressed columns; CHOLMOD reads the
-  // arrays without copying.
-  std::vector<int> rows = jacobian.rows;
-  std::vector<int> cols = jacobian.cols;
-  std::vector<double> values = jacobian.values;
-  cholmod_sparse jt{};
-  jt.nrow = jacobian.num_cols;
-  jt.ncol = jacobian.num_rows;
-  jt.nzmax = values.size();
-  jt.p = rows.data();
-  jt.i = cols.data();
-  jt.x = values.data();
-  jt.stype = 0;
-  jt.itype = CHOLMOD_INT;
-  jt.xtype = CHOLMOD_REAL;
-  jt.dtype = CHOLMOD_DOUBLE;
-  jt.sorted = 1;
-  jt.packed = 1;
+  cholmod_sparse jt = TransposedJacobianView(jacobian);
 
   NormalEquationsTiming timing;
   std::vector<double> normal_seconds, factor_seconds;

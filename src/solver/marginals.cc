@@ -25,6 +25,7 @@
 #include <string>
 
 #include "lieslam/solver/timing.h"
+#include "src/solver/cholmod_view.h"
 
 namespace lieslam {
 namespace {
@@ -54,23 +55,10 @@ struct Cholmod {
   }
 };
 
-// The upper triangle of J^T J. J in compressed rows is J^T in compressed
-// columns; CHOLMOD reads the arrays in place.
+// The upper triangle of J^T J.
 cholmod_sparse* NormalEquations(const ceres::CRSMatrix& jacobian,
                                 cholmod_common* common) {
-  cholmod_sparse jt{};
-  jt.nrow = jacobian.num_cols;
-  jt.ncol = jacobian.num_rows;
-  jt.nzmax = jacobian.values.size();
-  jt.p = const_cast<int*>(jacobian.rows.data());
-  jt.i = const_cast<int*>(jacobian.cols.data());
-  jt.x = const_cast<double*>(jacobian.values.data());
-  jt.stype = 0;
-  jt.itype = CHOLMOD_INT;
-  jt.xtype = CHOLMOD_REAL;
-  jt.dtype = CHOLMOD_DOUBLE;
-  jt.sorted = 1;
-  jt.packed = 1;
+  cholmod_sparse jt = TransposedJacobianView(jacobian);
   cholmod_sparse* full = cholmod_aat(&jt, nullptr, 0, 1, common);
   cholmod_sparse* upper = cholmod_copy(full, 1, 1, common);
   cholmod_free_sparse(&full, common);
@@ -228,18 +216,9 @@ std::vector<int> BlockOrdering(const ceres::CRSMatrix& jacobian,
     column_start.push_back(static_cast<int>(row_blocks.size()));
     previous = blocks_of_row;
   }
-  cholmod_sparse pattern{};
-  pattern.nrow = num_blocks;
-  pattern.ncol = column_start.size() - 1;
-  pattern.nzmax = row_blocks.size();
-  pattern.p = column_start.data();
-  pattern.i = row_blocks.data();
-  pattern.stype = 0;
-  pattern.itype = CHOLMOD_INT;
-  pattern.xtype = CHOLMOD_PATTERN;
-  pattern.dtype = CHOLMOD_DOUBLE;
-  pattern.sorted = 1;
-  pattern.packed = 1;
+  cholmod_sparse pattern =
+      CholmodView(num_blocks, static_cast<int>(column_start.size()) - 1,
+                  column_start.data(), row_blocks.data(), nullptr);
   std::vector<int> block_order(num_blocks);
   std::vector<int> constraint_sets;
   if (last != nullptr) constraint_sets = *last;
