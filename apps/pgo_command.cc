@@ -119,6 +119,11 @@ int RunPgoCommand(int argc, char** argv) {
     if (!FLAGS_trajectory.empty()) {
       WriteTrajectory(optimized, FLAGS_trajectory, format, status);
     }
+    if (options.marginals && !summary.marginals_error.empty()) {
+      std::fprintf(stderr, "lieslam pgo: %s; %s not written\n",
+                   summary.marginals_error.c_str(), FLAGS_marginals.c_str());
+      return kExitFailure;
+    }
     if (options.marginals) {
       std::printf("marginal covariance of %zu vertices: %.6f s\n",
                   summary.marginals.size(), summary.marginals_time);

@@ -78,13 +78,17 @@ MarginalsBenchmarkRow BenchmarkMarginals(
           const_cast<double*>(blocks[k]));
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
           expected(size, size);
-      reference.GetCovarianceBlockInTangentSpace(blocks[k], blocks[k],
-                                                 expected.data());
+      if (!reference.GetCovarianceBlockInTangentSpace(blocks[k], blocks[k],
+                                                      expected.data())) {
+        throw std::runtime_error(name + ": ceres::Covariance has no block " +
+                                 std::to_string(k));
+      }
       const double scale = expected.cwiseAbs().maxCoeff();
       for (int r = 0; r < size; ++r) {
         for (int c = 0; c < size; ++c) {
           const double difference = std::abs(covariances[k](r, c) - expected(r, c));
           if (r == c) {
+            // A variance is positive (the system is not singular).
             row.diagonal_difference = std::max(
                 row.diagonal_difference, difference / std::abs(expected(r, c)));
           } else {

@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 
 #include "lieslam/io/atomic_file.h"
 
@@ -11,7 +13,12 @@ namespace {
 
 void WriteSigmas(const std::string& path, const std::string& comment,
                  const std::string& header, const std::vector<double>& stamps,
-                 const double* sigmas, int columns) {
+                 const double* sigmas, size_t num_sigmas, int columns) {
+  if (num_sigmas != stamps.size()) {
+    throw std::invalid_argument(path + ": " + std::to_string(stamps.size()) +
+                                " stamps for " + std::to_string(num_sigmas) +
+                                " rows of sigmas");
+  }
   AtomicFile file(path);
   std::ostream& out = file.stream();
   out << "# " << comment << "\n" << header << "\n";
@@ -37,7 +44,8 @@ void WritePoseSigmas(const std::string& path, const std::vector<double>& stamps,
               "and the position error along the world axes (m)",
               "t,attitude_x,attitude_y,attitude_z,position_x,position_y,"
               "position_z",
-              stamps, sigmas.empty() ? nullptr : sigmas.front().data(), 6);
+              stamps, sigmas.empty() ? nullptr : sigmas.front().data(),
+              sigmas.size(), 6);
 }
 
 void WriteStateSigmas(const std::string& path,
@@ -50,7 +58,8 @@ void WriteStateSigmas(const std::string& path,
               "t,attitude_x,attitude_y,attitude_z,velocity_x,velocity_y,"
               "velocity_z,position_x,position_y,position_z,gyro_bias_x,"
               "gyro_bias_y,gyro_bias_z,accel_bias_x,accel_bias_y,accel_bias_z",
-              stamps, sigmas.empty() ? nullptr : sigmas.front().data(), 15);
+              stamps, sigmas.empty() ? nullptr : sigmas.front().data(),
+              sigmas.size(), 15);
 }
 
 }  // namespace lieslam

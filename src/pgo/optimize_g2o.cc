@@ -12,6 +12,7 @@
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/tum.h"
 #include "lieslam/pgo/pose_graph.h"
+#include "lieslam/solver/marginals.h"
 #include "lieslam/solver/timing.h"
 
 namespace lieslam {
@@ -54,8 +55,12 @@ PoseGraphSummary OptimizeG2o(const std::string& path,
   *optimized = kept->graph();
   if (options.marginals) {
     const auto start = std::chrono::steady_clock::now();
-    summary.marginals = kept->VertexCovariances(*options.marginals);
-    summary.marginals_time = SecondsSince(start);
+    try {
+      summary.marginals = kept->VertexCovariances(*options.marginals);
+      summary.marginals_time = SecondsSince(start);
+    } catch (const SingularInformationError& error) {
+      summary.marginals_error = error.what();
+    }
   }
   summary.notes.insert(summary.notes.begin(), warnings.begin(), warnings.end());
   return summary;

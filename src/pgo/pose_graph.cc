@@ -459,14 +459,14 @@ std::vector<VertexCovariance> PoseGraph::VertexCovariances(
     if (c.held) continue;
     c.covariance = covariances[next++];
     if (frame == MarginalsFrame::kTangent) continue;
-    const Eigen::VectorXd& estimate = graph_.vertices[i].estimate;
+    const double* block = m.Block(static_cast<int>(i));
     if (c.type == G2oVertexType::kSE2) {
-      const Eigen::Matrix3d a =
-          TangentToPoseAxes(SE2FromG2o(estimate), options_.perturbation);
+      const Eigen::Matrix3d a = TangentToPoseAxes(
+          SE2d(SE2<double, ConstMap>(block)), options_.perturbation);
       c.covariance = a * c.covariance * a.transpose();
     } else if (c.type == G2oVertexType::kSE3Quat) {
-      const Eigen::Matrix<double, 6, 6> a =
-          TangentToPoseAxes(SE3FromG2o(estimate), options_.perturbation);
+      const Eigen::Matrix<double, 6, 6> a = TangentToPoseAxes(
+          SE3d(SE3<double, ConstMap>(block)), options_.perturbation);
       c.covariance = a * c.covariance * a.transpose();
     }
   }

@@ -1,9 +1,11 @@
 // Selected inversion on CHOLMOD's supernodal Cholesky factor.
 //
 // With P H P^T = L L^T (H = J^T J, P the fill-reducing permutation) and
-// Z = (P H P^T)^{-1}, L^T Z = L^{-1} is upper triangular. For a supernode
-// with columns J (w of them, L_JJ lower triangular) and below-diagonal rows R
-// (m of them, L_RJ), this gives, with U = L_RJ L_JJ^{-1} (m x w):
+// Z = (P H P^T)^{-1}: Z L = L^{-T} is upper triangular and L^T Z = L^{-1}
+// lower triangular with diagonal blocks L_JJ^{-1}. For a supernode with
+// columns J (w of them, L_JJ lower triangular) and below-diagonal rows R
+// (m of them, L_RJ), the (R, J) block of the first and the (J, J) block of
+// the second give, with U = L_RJ L_JJ^{-1} (m x w):
 //   Z_RJ = -Z_RR U,
 //   Z_JJ = L_JJ^{-T} L_JJ^{-1} - U^T Z_RJ.
 // The rows R of a supernode form a clique of the factor's graph (its update
@@ -21,6 +23,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -31,8 +34,8 @@ namespace lieslam {
 namespace {
 
 // A pivot L_jj^2 below this fraction of H_jj means that column j of J is a
-// combination of the columns eliminated before it to within 1e-10 of its
-// norm: the covariance along it would carry fewer than 6 of the 16 digits
+// combination of the columns eliminated before it to within 1e-5 of its
+// norm (1e-10 of its squared norm): the covariance along it would carry fewer than 6 of the 16 digits
 // of the data, and at a true singularity (an unfixed gauge) the ratio is at
 // rounding level, 1e-16 times the conditioning of the rest.
 constexpr double kSingularPivotRatio = 1e-10;
@@ -472,8 +475,15 @@ std::vector<Eigen::MatrixXd> CovarianceBlocks(
     }
     wanted.push_back(found->second);
   }
+  if (wanted.empty()) return {};
   ceres::CRSMatrix jacobian;
-  problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian);
+  if (!problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian) ||
+      !std::all_of(jacobian.values.begin(), jacobian.values.end(),
+                   [](double v) { return std::isfinite(v); })) {
+    throw std::runtime_error(
+        "marginals: the Jacobian cannot be evaluated (or is not finite) at "
+        "the current estimate");
+  }
   const Marginals marginals(jacobian, std::move(sizes), wanted);
   if (timing != nullptr) *timing = marginals.timing();
   std::vector<Eigen::MatrixXd> covariances;

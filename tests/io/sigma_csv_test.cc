@@ -2,6 +2,8 @@
 // header lines, one row per pose at full precision, and an atomic write.
 #include "lieslam/io/sigma_csv.h"
 
+#include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,7 +34,31 @@ TEST(WritePoseSigmas, WritesTheHeaderAndOneRowPerPose) {
 TEST(WritePoseSigmas, LeavesNoFileWhenTheFolderIsMissing) {
   const std::string path =
       testing::MakeTestDirectory() + "/no/such/folder/sigmas.csv";
-  EXPECT_ANY_THROW(WritePoseSigmas(path, {0.0}, {Eigen::Matrix<double, 6, 1>()}));
+  EXPECT_ANY_THROW(
+      WritePoseSigmas(path, {0.0}, {Eigen::Matrix<double, 6, 1>::Zero()}));
+}
+
+TEST(WriteStateSigmas, WritesFifteenColumnsAndRefusesMismatchedLengths) {
+  const std::string dir = testing::MakeTestDirectory();
+  Eigen::Matrix<double, 15, 1> sigma;
+  for (int a = 0; a < 15; ++a) sigma(a) = 0.5 * (a + 1);
+  WriteStateSigmas(dir + "/states.csv", {0.0, 0.01}, {sigma, sigma});
+  const std::string text = testing::ReadText(dir + "/states.csv");
+  EXPECT_NE(text.find("\nt,attitude_x,attitude_y,attitude_z,velocity_x,"
+                      "velocity_y,velocity_z,position_x,position_y,position_z,"
+                      "gyro_bias_x,gyro_bias_y,gyro_bias_z,accel_bias_x,"
+                      "accel_bias_y,accel_bias_z\n0,0.5,1,1.5,"),
+            std::string::npos)
+      << text;
+  try {
+    WriteStateSigmas(dir + "/short.csv", {0.0, 0.01}, {sigma});
+    FAIL() << "wrote 2 stamps with 1 row of sigmas";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("2 stamps for 1 rows of sigmas"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(std::ifstream(dir + "/short.csv").good());
 }
 
 }  // namespace

@@ -15,7 +15,8 @@
 
 namespace lieslam {
 
-// Atomic (AtomicFile); stamps and sigmas of equal length.
+// Atomic (AtomicFile); throws std::invalid_argument unless stamps and sigmas
+// have equal lengths.
 void WritePoseSigmas(const std::string& path, const std::vector<double>& stamps,
                      const std::vector<Eigen::Matrix<double, 6, 1>>& sigmas);
 void WriteStateSigmas(const std::string& path,

@@ -123,9 +123,12 @@ struct PoseGraphSummary {
   double init_time = 0;
   // --init=compare: every strategy solved, in order; empty otherwise.
   std::vector<StartRun> comparison;
-  // options.marginals: one per vertex, in file order, and their time (s).
+  // options.marginals: one per vertex, in file order, and their time (s);
+  // or, when the graph's information is singular, no marginals and the
+  // reason (the solve and its outputs are still valid).
   std::vector<VertexCovariance> marginals;
   double marginals_time = 0;
+  std::string marginals_error;
 };
 
 // A g2o graph turned into a Ceres problem; Optimize() writes the estimates
@@ -182,8 +185,9 @@ std::vector<std::string> SummaryLines(const PoseGraphSummary& summary);
 // Writes summary.marginals as CSV (atomically): a comment line with the
 // frame and `status`, the header "id,tag,dimension,held,c_0_0,c_0_1,...",
 // the upper triangle row by row for the largest vertex dimension of the
-// graph, and one row per vertex (smaller vertices leave the trailing columns
-// empty), every number to 17 significant digits.
+// graph, and one row per vertex (a smaller vertex fills the columns c_r_c of
+// its own dimension and leaves the others empty), every number to 17
+// significant digits.
 void WriteVertexCovariances(const std::vector<VertexCovariance>& marginals,
                             MarginalsFrame frame, Perturbation perturbation,
                             const std::string& path, const std::string& status);

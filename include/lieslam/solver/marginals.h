@@ -31,7 +31,7 @@ class SingularInformationError : public std::runtime_error {
 
 // Where the time of one computation went (s).
 struct MarginalsTiming {
-  double analyze = 0;      // fill-reducing ordering and symbolic factorization
+  double analyze = 0;      // J^T J, the ordering and the symbolic factorization
   double factorize = 0;    // numeric supernodal Cholesky of J^T J
   double invert = 0;       // selected inversion on the factor's pattern
   double extract = 0;      // copying the requested blocks out
@@ -71,9 +71,10 @@ class Marginals {
 
 // The covariance of each of `blocks` (parameter blocks of `problem`, none
 // held constant) in its tangent space, at the problem's current values,
-// marginalizing every other variable block of the problem. Throws as
-// Marginals does, and std::invalid_argument for a block that is not a
-// variable block of `problem`.
+// marginalizing every other variable block of the problem (none asked for:
+// none returned). Throws as Marginals does, std::invalid_argument for a
+// block that is not a variable block of `problem`, and std::runtime_error
+// for a Jacobian that cannot be evaluated or is not finite.
 std::vector<Eigen::MatrixXd> CovarianceBlocks(
     ceres::Problem& problem, const std::vector<const double*>& blocks,
     int threads = 1, MarginalsTiming* timing = nullptr);
