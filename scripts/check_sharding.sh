@@ -153,7 +153,7 @@ SlurmdPort=16818
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
-AuthInfo=socket=$cluster/munge.socket
+AuthInfo=socket=$cluster/munge.socket,cred_expire=10
 CredType=cred/munge
 StateSaveLocation=$cluster/state
 SlurmdSpoolDir=$cluster/spool/slurmd
@@ -256,14 +256,10 @@ for _ in $(seq 600); do
   state=$(squeue -h -j "${job}_0" -o %T 2> /dev/null || true)
   # One trial (12 rows and the header) on disk and the task still running.
   if [ "$rows" -gt 13 ] && [ "$state" = RUNNING ]; then
+    # It starts again once the credential of its first run has expired:
+    # cred_expire (10 s in this cluster's slurm.conf, 120 s by default).
+    # Sooner, slurmd refuses the revoked credential and the task fails.
     scontrol requeue "${job}_0"
-    # Slurm holds a requeued job back for a while (its begin time moves
-    # about two minutes ahead); let it start as soon as it is pending.
-    for _ in $(seq 100); do
-      [ "$(squeue -h -j "${job}_0" -o %T 2> /dev/null)" != PENDING ] || break
-      sleep 0.1
-    done
-    scontrol update JobId="${job}_0" StartTime=now
     requeued=true
     break
   fi
@@ -272,13 +268,18 @@ for _ in $(seq 600); do
   sleep 0.1
 done
 $requeued || fail "slurm: task 0 finished before it could be requeued ($rows rows)"
+# Done when the array has left the queue and task 0 has started twice (for a
+# moment after the requeue the task is listed nowhere while it is being
+# completed).
+log=slurm-"${job}"_0.out
+starts=0
 for _ in $(seq 1200); do
-  [ -n "$(squeue -h -j "$job" 2> /dev/null)" ] || break
+  starts=$(grep -c "^$script: job .* task 0: shard 0/2" "$log" 2> /dev/null || true)
+  [ -n "$(squeue -h -j "$job" 2> /dev/null)" ] || [ "$starts" != 2 ] || break
   sleep 0.1
 done
 [ -z "$(squeue -h -j "$job")" ] || fail "slurm: the requeued array did not finish in 120 s"
-log=$(ls slurm-"${job}"_0.out)
-[ "$(grep -c "^$script: job .* task 0: shard 0/2" "$log")" = 2 ] ||
+[ "$starts" = 2 ] ||
   fail "slurm: the requeued task's log does not hold both starts: $(cat "$log")"
 grep -q "^montecarlo: starting 8 trials in long.shard0\$" "$log" ||
   fail "slurm: the first start is missing from the requeued log (truncated?): $(cat "$log")"
