@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <string>
 
+#include "lieslam/solver/blas.h"
 #include "lieslam/solver/timing.h"
 #include "src/solver/cholmod_view.h"
 
@@ -476,6 +477,10 @@ std::vector<Eigen::MatrixXd> CovarianceBlocks(
     wanted.push_back(found->second);
   }
   if (wanted.empty()) return {};
+  // Two OpenBLAS threads on the small dense blocks of a busy 2-core machine
+  // made the call 2.5 to 5 times slower than one (docs/PERFORMANCE.md,
+  // "Marginal covariances"); the solves bound them the same way.
+  SetBlasThreads(threads);
   ceres::CRSMatrix jacobian;
   if (!problem.Evaluate(evaluate, nullptr, nullptr, nullptr, &jacobian) ||
       !std::all_of(jacobian.values.begin(), jacobian.values.end(),

@@ -72,7 +72,8 @@ class Marginals {
 // The covariance of each of `blocks` (parameter blocks of `problem`, none
 // held constant) in its tangent space, at the problem's current values,
 // marginalizing every other variable block of the problem (none asked for:
-// none returned). Throws as Marginals does, std::invalid_argument for a
+// none returned). Sets the BLAS (OpenBLAS: process-wide) to `threads`
+// threads, as the solves do. Throws as Marginals does, std::invalid_argument for a
 // block that is not a variable block of `problem`, and std::runtime_error
 // for a Jacobian that cannot be evaluated or is not finite.
 std::vector<Eigen::MatrixXd> CovarianceBlocks(
