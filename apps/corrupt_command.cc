@@ -44,6 +44,9 @@ int RunCorruptCommand(int argc, char** argv) {
       throw std::invalid_argument("--output=OUT.g2o and --truth=LIST.csv are "
                                   "required");
     }
+    if (FLAGS_output == FLAGS_truth) {
+      throw std::invalid_argument("--output and --truth name the same file");
+    }
     CheckOutlierFraction(options.fraction);
   } catch (const std::invalid_argument& error) {
     std::fprintf(stderr, "lieslam corrupt: %s\n", error.what());
@@ -57,8 +60,12 @@ int RunCorruptCommand(int argc, char** argv) {
     }
     const Corruption corruption = CorruptLoopClosures(graph, options);
     WriteOutlierList(corruption, options, FLAGS_truth);
+    // A file without vertex lines stays without them: the reader's stand-in
+    // vertices carry no estimate.
+    G2oGraph output = corruption.graph;
+    if (!output.has_vertex_lines) output.vertices.clear();
     try {
-      WriteG2oFile(corruption.graph, FLAGS_output, "");
+      WriteG2oFile(output, FLAGS_output, "");
     } catch (const std::exception&) {
       // Both files or neither.
       std::remove(FLAGS_truth.c_str());

@@ -22,16 +22,15 @@ bool IsRelativePose(G2oEdgeType type) {
 }
 
 // The position of every pose vertex (file's estimates, or chordal ones for a
-// file without vertex lines), by id.
+// file without vertex lines, each component held at its lowest-id pose),
+// by id.
 std::map<int, Eigen::Vector3d> PosePositions(const G2oGraph& graph) {
   G2oGraph estimated = graph;
   if (!graph.has_vertex_lines) {
     PoseGraphOptions options;
     options.initialization = InitStrategy::kChordal;
-    options.solve.max_iterations = 0;
-    PoseGraph pose_graph(graph, options);
-    pose_graph.Optimize();
-    estimated = pose_graph.graph();
+    options.fix_each_component = true;
+    estimated = PoseGraph(graph, options).graph();
   }
   std::map<int, Eigen::Vector3d> positions;
   for (const G2oVertex& v : estimated.vertices) {
@@ -42,6 +41,27 @@ std::map<int, Eigen::Vector3d> PosePositions(const G2oGraph& graph) {
     }
   }
   return positions;
+}
+
+// The extent of the positions of `ids` along each axis.
+Eigen::Vector3d Extent(const std::vector<int>& ids,
+                       const std::map<int, Eigen::Vector3d>& positions) {
+  Eigen::Vector3d low = Eigen::Vector3d::Zero(), high = low;
+  bool first = true;
+  for (int id : ids) {
+    const Eigen::Vector3d& p = positions.at(id);
+    low = first ? p : low.cwiseMin(p);
+    high = first ? p : high.cwiseMax(p);
+    first = false;
+  }
+  return high - low;
+}
+
+// Whether two distinct, non-consecutive ids can be drawn from `ids`: any
+// three distinct ids hold such a pair; two must not be consecutive.
+bool HasNonConsecutivePair(const std::vector<int>& ids) {
+  return ids.size() >= 3 ||
+         (ids.size() == 2 && std::abs(static_cast<long>(ids[0]) - ids[1]) != 1);
 }
 
 // A relative pose of the edge's kind with a uniform rotation and a
@@ -83,6 +103,7 @@ const char* CorruptionModeName(CorruptionMode mode) {
 
 bool IsLoopClosure(const G2oEdge& edge) {
   return IsRelativePose(edge.type) && edge.vertices.size() == 2 &&
+         edge.vertices[0] != edge.vertices[1] &&
          std::abs(static_cast<long>(edge.vertices[0]) - edge.vertices[1]) != 1;
 }
 
@@ -109,19 +130,24 @@ Corruption CorruptLoopClosures(const G2oGraph& graph,
                      "no loop closures (relative-pose edges between poses "
                      "whose ids are not consecutive): nothing to corrupt");
   }
-  const std::map<int, Eigen::Vector3d> positions = PosePositions(graph);
-  Eigen::Vector3d low = Eigen::Vector3d::Constant(INFINITY);
-  Eigen::Vector3d high = -low;
-  for (const auto& [id, p] : positions) {
-    low = low.cwiseMin(p);
-    high = high.cwiseMax(p);
-  }
-  const Eigen::Vector3d extent = high - low;
   std::vector<int> se2_poses, se3_poses;
   for (const G2oVertex& v : graph.vertices) {
     if (v.type == G2oVertexType::kSE2) se2_poses.push_back(v.id);
     if (v.type == G2oVertexType::kSE3Quat) se3_poses.push_back(v.id);
   }
+  for (int e : loop_closures) {
+    const std::vector<int>& poses =
+        graph.edges[e].type == G2oEdgeType::kSE2 ? se2_poses : se3_poses;
+    if (!HasNonConsecutivePair(poses)) {
+      throw InputError(graph.path, graph.edges[e].line,
+                       "a loop closure between poses that are not vertices "
+                       "of its kind");
+    }
+  }
+  // Outliers of each kind of pose are drawn within that kind's extent.
+  const std::map<int, Eigen::Vector3d> positions = PosePositions(graph);
+  const Eigen::Vector3d se2_extent = Extent(se2_poses, positions);
+  const Eigen::Vector3d se3_extent = Extent(se3_poses, positions);
 
   Corruption corruption;
   corruption.graph = graph;
@@ -136,7 +162,9 @@ Corruption CorruptLoopClosures(const G2oGraph& graph,
       std::uniform_int_distribution<size_t> pick(k, order.size() - 1);
       std::swap(order[k], order[pick(rng)]);
       G2oEdge& edge = corruption.graph.edges[order[k]];
-      edge.measurement = RandomRelativePose(edge.type, extent, rng);
+      edge.measurement = RandomRelativePose(
+          edge.type, edge.type == G2oEdgeType::kSE2 ? se2_extent : se3_extent,
+          rng);
       corruption.outliers.push_back(order[k]);
     }
     std::sort(corruption.outliers.begin(), corruption.outliers.end());
@@ -156,7 +184,9 @@ Corruption CorruptLoopClosures(const G2oGraph& graph,
     G2oEdge edge;
     edge.type = model.type;
     edge.vertices = {from, to};
-    edge.measurement = RandomRelativePose(model.type, extent, rng);
+    edge.measurement = RandomRelativePose(
+        model.type, model.type == G2oEdgeType::kSE2 ? se2_extent : se3_extent,
+        rng);
     edge.information = model.information;
     corruption.outliers.push_back(static_cast<int>(corruption.graph.edges.size()));
     corruption.graph.edges.push_back(std::move(edge));

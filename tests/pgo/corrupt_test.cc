@@ -203,6 +203,31 @@ TEST(CorruptCommand, WritesTheGraphAndTheListOrNeither) {
   EXPECT_FALSE(std::ifstream(dir + "/chain.g2o").good());
   EXPECT_FALSE(std::ifstream(dir + "/chain.csv").good());
 
+  // A file without vertex lines (the ring's edges only) is written without
+  // them, and its extent comes from chordal estimates.
+  {
+    std::ofstream edges_only(dir + "/edges.g2o");
+    std::istringstream ring(RingText(60, true));
+    std::string line;
+    while (std::getline(ring, line)) {
+      if (line.rfind("EDGE", 0) == 0) edges_only << line << "\n";
+    }
+  }
+  r = testing::RunLieslam("corrupt " + dir + "/edges.g2o --outliers=0.5 --output=" +
+                              dir + "/edges_out.g2o --truth=" + dir +
+                              "/edges.csv",
+                          dir);
+  ASSERT_EQ(r.exit_status, 0) << r.out << r.err;
+  const std::string edges_out = testing::ReadText(dir + "/edges_out.g2o");
+  EXPECT_EQ(edges_out.find("VERTEX"), std::string::npos);
+  EXPECT_THAT(r.out, HasSubstr("10 outliers (add) among 19 loop closures"));
+
+  r = testing::RunLieslam("corrupt " + dir + "/ring.g2o --output=" + dir +
+                              "/same --truth=" + dir + "/same",
+                          dir);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_THAT(r.err, HasSubstr("--output and --truth name the same file"));
+
   r = testing::RunLieslam("corrupt " + dir + "/ring.g2o --outliers=1 --output=" +
                               dir + "/x.g2o --truth=" + dir + "/x.csv",
                           dir);
