@@ -235,14 +235,6 @@ Solution SolveFromStart(const Dataset& data, const ProblemOptions& problem,
   return solution;
 }
 
-Vector6d PoseAxisError(const SE3d& estimate, const SE3d& truth) {
-  Vector6d error;
-  error.head<3>() = rotation::LogQuaternion<double>(
-      estimate.quaternion().conjugate() * truth.quaternion());
-  error.tail<3>() = truth.vector(0) - estimate.vector(0);
-  return error;
-}
-
 std::vector<Vector6d> PoseSigmas(SlamProblem& problem, Perturbation side,
                                  MarginalsTiming* timing) {
   std::vector<const double*> blocks;
@@ -268,7 +260,7 @@ Accuracy EvaluateAgainstTruth(const Dataset& data, const ProblemOptions& options
   int inside = 0;
   for (size_t i = 0; i < poses.size(); ++i) {
     const Vector6d error =
-        PoseAxisError(poses[i], data.true_poses[window.first + i]);
+        PoseAxesError(poses[i], data.true_poses[window.first + i]);
     const double attitude = error.head<3>().norm() * 180.0 / M_PI;
     const double position = error.tail<3>().norm();
     attitude_sum += attitude * attitude;

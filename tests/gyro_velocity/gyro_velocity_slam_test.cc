@@ -110,7 +110,7 @@ TEST(GyroVelocitySlam, NoisyDataIsConsistent) {
 }
 
 // Both perturbations describe the same posterior; PoseSigmas maps each
-// tangent covariance to the physical axes of PoseAxisError, so the sigmas
+// tangent covariance to the physical axes of PoseAxesError, so the sigmas
 // must agree to first order. The residual difference is second order in the
 // posterior spread (sigmas of a few mrad and mm here), hence 2%; mapping the
 // left tangent without its lever-arm term -r_hat^ phi misses by far more

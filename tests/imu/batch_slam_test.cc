@@ -13,6 +13,7 @@
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/estimate_csv.h"
 #include "lieslam/io/input_error.h"
+#include "lieslam/lie/pose_axes.h"
 #include "lieslam/imu/simulator.h"
 #include "lieslam/solver/solve.h"
 #include "testing/command_line.h"
@@ -205,18 +206,8 @@ TEST(StateSigmas, BoundTheErrorsInThePoseAxesForBothPerturbations) {
     const Estimate estimate = problem->estimate();
     int inside = 0;
     for (int k = 0; k < data.num_states(); ++k) {
-      const ExtendedPoseBiasd& x = estimate.states[k];
-      const ExtendedPoseBiasd& t = data.true_states[k];
-      Vector15 error;
-      error.head<3>() = rotation::LogQuaternion<double>(
-          x.quaternion().conjugate() * t.quaternion());
-      error.segment<3>(epb::kVel) =
-          t.vector(epb::kVelocity) - x.vector(epb::kVelocity);
-      error.segment<3>(epb::kPos) =
-          t.vector(epb::kPosition) - x.vector(epb::kPosition);
-      error.segment<3>(epb::kGyroBias) = t.bias(epb::kGyro) - x.bias(epb::kGyro);
-      error.segment<3>(epb::kAccelBias) =
-          t.bias(epb::kAccel) - x.bias(epb::kAccel);
+      const Vector15 error =
+          PoseAxesError(estimate.states[k], data.true_states[k]);
       inside += (error.cwiseAbs().array() <= 3.0 * sigmas[k].array()).count();
     }
     EXPECT_GT(inside, 0.95 * 15 * data.num_states()) << "approach " << approach;

@@ -140,13 +140,8 @@ SolveReport Solve(SlamProblem& problem, const SolveOptions& options);
 Solution SolveFromStart(const Dataset& data, const ProblemOptions& problem,
                         const SolveOptions& solve, const Estimate& start);
 
-// The per-axis error of a pose estimate in physical axes, the same for both
-// perturbations: [Log(C_hat^T C); r - r_hat], attitude about the estimate's
-// body axes (rad) and position along the world axes (m).
-Vector6d PoseAxisError(const SE3d& estimate, const SE3d& truth);
-
 // Marginal standard deviations of every pose of the window in the pose axes
-// of PoseAxisError (lieslam/lie/pose_axes.h), sqrt(diag(A P A^T)) with P the
+// of PoseAxesError (lieslam/lie/pose_axes.h), sqrt(diag(A P A^T)) with P the
 // pose's 6x6 tangent covariance (lieslam/solver/marginals.h). Throws
 // SingularInformationError for a rank-deficient problem.
 std::vector<Vector6d> PoseSigmas(SlamProblem& problem, Perturbation side,
@@ -154,7 +149,7 @@ std::vector<Vector6d> PoseSigmas(SlamProblem& problem, Perturbation side,
 
 // Errors of the poses of the window against the ground truth: attitude and
 // position RMSE and max, and of the 6 per-axis errors of every pose
-// (PoseAxisError) the fraction inside 3 of their sigmas (PoseSigmas; NaN
+// (PoseAxesError, lieslam/lie/pose_axes.h) the fraction inside 3 of their sigmas (PoseSigmas; NaN
 // without sigmas). Requires data.has_truth(); sigmas empty or one per pose
 // of the window.
 Accuracy EvaluateAgainstTruth(const Dataset& data, const ProblemOptions& options,

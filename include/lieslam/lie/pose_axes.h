@@ -14,6 +14,7 @@
 #define LIESLAM_LIE_POSE_AXES_H_
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "lieslam/lie/extended_pose_bias.h"
 #include "lieslam/lie/manifold.h"
@@ -23,6 +24,44 @@
 
 namespace lieslam {
 
+// The error of `truth` from `estimate` in the pose axes, the same for both
+// perturbations: [Log(C_hat^T C); r - r_hat] (2D: the heading difference),
+// and for the 15-DOF state velocity and biases as differences too.
+inline Eigen::Vector3d PoseAxesError(const SE2d& estimate, const SE2d& truth) {
+  const Eigen::Matrix2d dc = estimate.rotation().transpose() * truth.rotation();
+  Eigen::Vector3d e;
+  e(0) = std::atan2(dc(1, 0), dc(0, 0));
+  e.tail<2>() = truth.translation() - estimate.translation();
+  return e;
+}
+
+inline Eigen::Matrix<double, 6, 1> PoseAxesError(const SE3d& estimate,
+                                                 const SE3d& truth) {
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = rotation::LogQuaternion<double>(
+      estimate.quaternion().conjugate() * truth.quaternion());
+  e.tail<3>() = truth.vector(0) - estimate.vector(0);
+  return e;
+}
+
+inline Eigen::Matrix<double, 15, 1> PoseAxesError(
+    const ExtendedPoseBiasd& estimate, const ExtendedPoseBiasd& truth) {
+  Eigen::Matrix<double, 15, 1> e;
+  e.head<3>() = rotation::LogQuaternion<double>(
+      estimate.quaternion().conjugate() * truth.quaternion());
+  e.segment<3>(epb::kVel) =
+      truth.vector(epb::kVelocity) - estimate.vector(epb::kVelocity);
+  e.segment<3>(epb::kPos) =
+      truth.vector(epb::kPosition) - estimate.vector(epb::kPosition);
+  e.segment<3>(epb::kGyroBias) =
+      truth.bias(epb::kGyro) - estimate.bias(epb::kGyro);
+  e.segment<3>(epb::kAccelBias) =
+      truth.bias(epb::kAccel) - estimate.bias(epb::kAccel);
+  return e;
+}
+
+// The first-order map A from a tangent perturbation d of the estimate to
+// PoseAxesError: PoseAxesError(X, Plus(X, d)) = A d + O(|d|^2).
 inline Eigen::Matrix<double, 6, 6> TangentToPoseAxes(const SE3d& estimate,
                                                      Perturbation side) {
   Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
