@@ -11,7 +11,6 @@
 
 #include <cstdio>
 #include <exception>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -20,7 +19,8 @@
 #include "bench/marginals_benchmark.h"
 #include "lieslam/solver/blas.h"
 
-DEFINE_string(g2o, "", "bench-marginals: comma-separated g2o files");
+DEFINE_string(g2o, "",
+              "bench-marginals, bench-robust: comma-separated g2o files");
 DEFINE_string(imu_states, "",
               "bench-marginals: comma-separated lengths of the IMU scenario");
 DEFINE_bool(imu_solve, false,
@@ -31,16 +31,6 @@ DEFINE_int32(reference_runs, 0,
 
 namespace lieslam::app {
 namespace {
-
-std::vector<std::string> CommaSeparated(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    if (!item.empty()) items.push_back(item);
-  }
-  return items;
-}
 
 int RunBenchMarginalsCommand(int argc, char** /*argv*/) {
   if (argc != 1) {

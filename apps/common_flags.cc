@@ -1,5 +1,6 @@
 #include "apps/common_flags.h"
 
+#include <sstream>
 #include <stdexcept>
 
 DEFINE_string(output, "",
@@ -11,7 +12,9 @@ DEFINE_string(solver, "lm",
 DEFINE_int32(max_iterations, 100,
              "maximum solver iterations; 0 only evaluates the cost");
 DEFINE_int32(threads, 1, "threads");
-DEFINE_string(robust, "none", "robust loss: none | huber | cauchy");
+DEFINE_string(robust, "none",
+              "robust loss: none | huber | cauchy; pgo also gnc_tls | gnc_gm "
+              "(graduated non-convexity)");
 DEFINE_double(robust_width, 1.0, "robust loss width (whitened units)");
 DEFINE_uint64(seed, 1, "random seed");
 DEFINE_string(data, "", "input data file (log format, docs/LOG_FORMAT.md)");
@@ -147,6 +150,16 @@ IncrementalOptions IncrementalOptionsFromFlags() {
   options.window = ParseWindowLength(FLAGS_window_length);
   options.window_lag = FLAGS_window_lag;
   return options;
+}
+
+std::vector<std::string> CommaSeparated(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
 }
 
 }  // namespace lieslam::app

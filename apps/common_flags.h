@@ -10,6 +10,7 @@
 
 #include <initializer_list>
 #include <string>
+#include <vector>
 
 #include "lieslam/factors/invariant_error.h"
 #include "lieslam/lie/manifold.h"
@@ -71,6 +72,9 @@ InitStrategy InitStrategyFromFlag(InitStrategy command_default,
                                   std::initializer_list<InitStrategy> allowed);
 // --window_length and --window_lag (>= -1).
 IncrementalOptions IncrementalOptionsFromFlags();
+
+// The non-empty items of a comma-separated list.
+std::vector<std::string> CommaSeparated(const std::string& text);
 
 }  // namespace lieslam::app
 

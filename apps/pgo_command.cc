@@ -7,6 +7,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -35,6 +36,25 @@ DEFINE_string(marginals_frame, "tangent",
               "frame of --marginals: tangent (of --perturbation) | physical "
               "(attitude about the body axes, position along the world axes)");
 
+DEFINE_double(inlier_probability, 0.99,
+              "inlier threshold of each edge: this quantile of the "
+              "chi-squared distribution of its residual's dimension (GNC and "
+              "--edge_report)");
+DEFINE_string(known_inliers, "none",
+              "edges GNC keeps at weight 1: none | odometry (between "
+              "consecutive ids) | FILE (edge indices, 0-based, one per line)");
+DEFINE_string(edge_report, "",
+              "write each edge's chi2, threshold, weight and inlier flag at "
+              "the solution to this CSV");
+DEFINE_int32(gnc_inner_iterations, lieslam::GncOptions().inner_iterations,
+             "Levenberg-Marquardt iterations of each of GNC's weighted solves");
+DEFINE_int32(gnc_cg_iterations, lieslam::GncOptions().inner_cg_iterations,
+             "conjugate-gradient iterations of each step of GNC's weighted "
+             "solves (0: sparse Cholesky)");
+DEFINE_bool(keep_rejected, false,
+            "--output keeps the edges GNC rejected, as comments (default: "
+            "left out)");
+
 namespace lieslam::app {
 namespace {
 
@@ -44,8 +64,35 @@ PoseGraphOptions OptionsFromFlags(TrajectoryFormat* format) {
   options.perturbation = PerturbationFromFlag();
   options.error = InvariantErrorFromFlag(options.error);
   options.solve = SolveOptionsFromFlags();
-  options.robust = RobustLossFromFlags();
+  if (FLAGS_robust == "gnc_tls" || FLAGS_robust == "gnc_gm") {
+    GncOptions gnc;
+    gnc.surrogate = FLAGS_robust == "gnc_tls"
+                        ? GncSurrogate::kTruncatedLeastSquares
+                        : GncSurrogate::kGemanMcClure;
+    if (FLAGS_known_inliers == "odometry") {
+      gnc.known = KnownInliers::kOdometry;
+    } else if (FLAGS_known_inliers != "none") {
+      gnc.known = KnownInliers::kList;
+      gnc.known_edges_path = FLAGS_known_inliers;
+    }
+    gnc.inner_iterations = FLAGS_gnc_inner_iterations;
+    gnc.inner_cg_iterations = FLAGS_gnc_cg_iterations;
+    options.gnc = gnc;
+  } else {
+    options.robust = RobustLossFromFlags();
+    for (const char* flag : {"known_inliers", "keep_rejected"}) {
+      if (FlagGiven(flag)) {
+        throw std::invalid_argument(std::string("--") + flag +
+                                    " needs --robust=gnc_tls or gnc_gm");
+      }
+    }
+  }
   options.robust_width = FLAGS_robust_width;
+  if (!(FLAGS_inlier_probability > 0 && FLAGS_inlier_probability < 1)) {
+    BadFlag("inlier_probability", std::to_string(FLAGS_inlier_probability),
+            "a probability in (0, 1)");
+  }
+  options.inlier_probability = FLAGS_inlier_probability;
   if (FlagGiven("init")) {
     options.initialization = ParseInitStrategy(FLAGS_init, kPoseGraphStarts);
   }
@@ -100,7 +147,13 @@ int RunPgoCommand(int argc, char** argv) {
                 options.autodiff ? "autodiff" : "analytic",
                 PerturbationName(options.perturbation),
                 InvariantErrorName(options.error), FLAGS_information.c_str());
-    if (options.robust != RobustLoss::kNone) {
+    if (options.gnc) {
+      std::printf(
+          "robust: graduated non-convexity, %s, inlier probability %g, "
+          "known inliers %s (costs below are of the inliers' final solve)\n",
+          FLAGS_robust.c_str(), options.inlier_probability,
+          FLAGS_known_inliers.c_str());
+    } else if (options.robust != RobustLoss::kNone) {
       std::printf(
           "robust loss: %s, width %g (costs below are robustified: chi2 = "
           "sum rho(r^2))\n",
@@ -114,7 +167,12 @@ int RunPgoCommand(int argc, char** argv) {
     }
     const std::string status = ConvergenceLine(summary);
     if (!FLAGS_output.empty()) {
-      WriteG2oFile(optimized, FLAGS_output, status);
+      WriteG2oFile(optimized, FLAGS_output, status,
+                   options.gnc ? summary.edges : std::vector<EdgeOutcome>{},
+                   FLAGS_keep_rejected);
+    }
+    if (!FLAGS_edge_report.empty()) {
+      WriteEdgeReport(optimized, summary.edges, FLAGS_edge_report, status);
     }
     if (!FLAGS_trajectory.empty()) {
       WriteTrajectory(optimized, FLAGS_trajectory, format, status);

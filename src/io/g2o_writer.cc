@@ -4,6 +4,7 @@
 #include <charconv>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "lieslam/io/g2o.h"
 #include "src/io/g2o_layout.h"
@@ -25,7 +26,8 @@ void AppendNumber(double value, std::string* text) {
 
 }  // namespace
 
-void WriteG2o(const G2oGraph& graph, std::ostream& out) {
+void WriteG2o(const G2oGraph& graph, std::ostream& out,
+              const std::vector<bool>& commented) {
   // The whole text is built in memory and written at once: the per-value
   // cost of std::ostream insertion is most of a write otherwise.
   std::string text;
@@ -53,7 +55,9 @@ void WriteG2o(const G2oGraph& graph, std::ostream& out) {
     append_id(id);
     text += '\n';
   }
-  for (const G2oEdge& edge : graph.edges) {
+  for (size_t e = 0; e < graph.edges.size(); ++e) {
+    const G2oEdge& edge = graph.edges[e];
+    if (!commented.empty() && commented[e]) text += "# ";
     text += G2oTag(edge.type);
     for (const int id : edge.vertices) append_id(id);
     if (LayoutOf(edge.type).has_offset_id) append_id(edge.offset_id);

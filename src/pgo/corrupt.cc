@@ -17,10 +17,6 @@
 namespace lieslam {
 namespace {
 
-bool IsRelativePose(G2oEdgeType type) {
-  return type == G2oEdgeType::kSE2 || type == G2oEdgeType::kSE3Quat;
-}
-
 // The position of every pose vertex (file's estimates, or chordal ones for a
 // file without vertex lines, each component held at its lowest-id pose),
 // by id.
@@ -99,12 +95,6 @@ CorruptionMode ParseCorruptionMode(const std::string& name) {
 
 const char* CorruptionModeName(CorruptionMode mode) {
   return mode == CorruptionMode::kAdd ? "add" : "replace";
-}
-
-bool IsLoopClosure(const G2oEdge& edge) {
-  return IsRelativePose(edge.type) && edge.vertices.size() == 2 &&
-         edge.vertices[0] != edge.vertices[1] &&
-         std::abs(static_cast<long>(edge.vertices[0]) - edge.vertices[1]) != 1;
 }
 
 void CheckOutlierFraction(double fraction) {

@@ -22,6 +22,20 @@ PoseGraphSummary OptimizeG2o(const std::string& path,
                              G2oGraph* optimized) {
   std::vector<std::string> warnings;
   G2oGraph graph = ReadG2o(path, options.read, &warnings);
+  if (options.gnc && !options.gnc->known_edges_path.empty()) {
+    PoseGraphOptions with_list = options;
+    with_list.gnc->known_edges =
+        ReadEdgeIndices(options.gnc->known_edges_path,
+                        static_cast<int>(graph.edges.size()));
+    with_list.gnc->known_edges_path.clear();
+    return OptimizeG2o(std::move(graph), with_list, optimized, warnings);
+  }
+  return OptimizeG2o(std::move(graph), options, optimized, warnings);
+}
+
+PoseGraphSummary OptimizeG2o(G2oGraph graph, const PoseGraphOptions& options,
+                             G2oGraph* optimized,
+                             const std::vector<std::string>& warnings) {
   PoseGraphSummary summary;
   std::unique_ptr<PoseGraph> kept;
   if (RequestedStart(options) != InitStrategy::kCompare) {
@@ -100,6 +114,25 @@ std::vector<std::string> SummaryLines(const PoseGraphSummary& s) {
   std::snprintf(buffer, sizeof(buffer), "initialization time: %.6f s (%s)",
                 s.init_time, InitStrategyName(s.initialization));
   lines.push_back(buffer);
+  if (s.gnc) {
+    const GncReport& g = *s.gnc;
+    std::snprintf(buffer, sizeof(buffer),
+                  "gnc: %s, %d weight updates (final mu %.6g), %d "
+                  "Levenberg-Marquardt iterations, weights converged: %s, "
+                  "%.6f s",
+                  GncSurrogateName(g.surrogate), g.outer_iterations,
+                  g.final_mu, g.inner_iterations, g.converged ? "yes" : "no",
+                  g.time);
+    lines.push_back(buffer);
+    std::snprintf(buffer, sizeof(buffer),
+                  "loop closures: kept %d, rejected %d (of %d); other edges "
+                  "rejected: %d; known inliers: %d",
+                  g.loop_closures - g.rejected_loop_closures,
+                  g.rejected_loop_closures, g.loop_closures,
+                  g.rejected_edges - g.rejected_loop_closures,
+                  g.known_inliers);
+    lines.push_back(buffer);
+  }
   for (const StartRun& c : s.comparison) {
     std::snprintf(buffer, sizeof(buffer),
                   "compare: %-13s initial cost %.6e  final cost %.15e  "
@@ -122,10 +155,44 @@ std::string ConvergenceLine(const PoseGraphSummary& summary) {
 }
 
 void WriteG2oFile(const G2oGraph& graph, const std::string& path,
-                  const std::string& status) {
+                  const std::string& status,
+                  const std::vector<EdgeOutcome>& edges, bool keep_rejected) {
   AtomicFile file(path);
   if (!status.empty()) file.stream() << "# " << status << '\n';
-  WriteG2o(graph, file.stream());
+  std::vector<bool> rejected;
+  for (const EdgeOutcome& e : edges) rejected.push_back(!e.inlier);
+  if (keep_rejected || rejected.empty()) {
+    WriteG2o(graph, file.stream(), rejected);
+  } else {
+    G2oGraph kept = graph;
+    kept.edges.clear();
+    for (size_t e = 0; e < graph.edges.size(); ++e) {
+      if (!rejected[e]) kept.edges.push_back(graph.edges[e]);
+    }
+    WriteG2o(kept, file.stream());
+  }
+  file.Commit();
+}
+
+void WriteEdgeReport(const G2oGraph& graph,
+                     const std::vector<EdgeOutcome>& edges,
+                     const std::string& path, const std::string& status) {
+  AtomicFile file(path);
+  std::ostream& out = file.stream();
+  out << "# chi2 = |r|^2 of the whitened residual at the solution, threshold "
+         "c^2 its inlier bound, weight the robust solve's"
+      << (status.empty() ? "" : "; " + status) << '\n';
+  out << "index,from,to,tag,chi2,threshold,weight,inlier,known\n";
+  char buffer[128];
+  for (const EdgeOutcome& o : edges) {
+    const G2oEdge& e = graph.edges[o.index];
+    out << o.index << ',' << e.vertices[0] << ',';
+    if (e.vertices.size() > 1) out << e.vertices[1];
+    std::snprintf(buffer, sizeof(buffer), ",%s,%.17g,%.17g,%.17g,%d,%d\n",
+                  G2oTag(e.type), o.chi2, o.threshold, o.weight,
+                  o.inlier ? 1 : 0, o.known ? 1 : 0);
+    out << buffer;
+  }
   file.Commit();
 }
 

@@ -16,7 +16,9 @@
 #include "lieslam/lie/se3.h"
 #include "lieslam/pgo/chordal_initialization.h"
 #include "lieslam/solver/blas.h"
+#include "lieslam/solver/chi_squared.h"
 #include "lieslam/solver/marginals.h"
+#include "lieslam/solver/timing.h"
 #include "src/pgo/disjoint_sets.h"
 #include "src/pgo/edge_costs.h"
 #include "src/pgo/metis_ordering.h"
@@ -52,6 +54,22 @@ class ProgressPrinter final : public ceres::IterationCallback {
   }
 };
 
+// rho(s) = w s: the edge's squared residual scaled by its GNC weight, which
+// the solve reads through the pointer (Ceres then scales the residual and
+// its Jacobian by sqrt(w)).
+class WeightLoss final : public ceres::LossFunction {
+ public:
+  explicit WeightLoss(const double* weight) : weight_(weight) {}
+  void Evaluate(double s, double rho[3]) const override {
+    rho[0] = *weight_ * s;
+    rho[1] = *weight_;
+    rho[2] = 0;
+  }
+
+ private:
+  const double* weight_;
+};
+
 }  // namespace
 
 struct PoseGraph::Impl {
@@ -61,10 +79,20 @@ struct PoseGraph::Impl {
   std::unique_ptr<ceres::Manifold> se2_manifold;
   std::unique_ptr<ceres::Manifold> se3_manifold;
   std::unique_ptr<ceres::LossFunction> loss;
+  // Per edge: its cost, its vertices' blocks, and with GNC its weight and
+  // the loss that applies it (the problems do not own them).
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs;
+  std::vector<std::vector<double*>> edge_blocks;
+  std::vector<double> weights;
+  std::vector<std::unique_ptr<WeightLoss>> weight_losses;
+  std::vector<bool> known;  // GNC's known inliers
   std::unique_ptr<ceres::Problem> problem;
   std::vector<bool> constant;
 
   double* Block(int index) { return parameters.data() + offset[index]; }
+  ceres::LossFunction* EdgeLoss(size_t e) const {
+    return weight_losses.empty() ? loss.get() : weight_losses[e].get();
+  }
 };
 
 namespace {
@@ -95,6 +123,21 @@ std::shared_ptr<ceres::ParameterBlockOrdering> MetisBlockOrdering(
     }
   }
   return ordering;
+}
+
+// Solves `problem`, with one progress line per iteration when asked; throws
+// std::runtime_error naming `path` when the solver fails.
+SolveReport SolveProblem(ceres::Solver::Options solver_options, bool progress,
+                         ceres::Problem* problem, const std::string& path) {
+  ProgressPrinter printer;
+  if (progress) solver_options.callbacks.push_back(&printer);
+  ceres::Solver::Summary ceres_summary;
+  ceres::Solve(solver_options, problem, &ceres_summary);
+  if (!ceres_summary.IsSolutionUsable() ||
+      !std::isfinite(ceres_summary.final_cost)) {
+    throw std::runtime_error(path + ": solver failed: " + ceres_summary.message);
+  }
+  return ReportFromSummary(ceres_summary);
 }
 
 // First line at which vertex `index` appears: its VERTEX line or, for files
@@ -208,6 +251,22 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
                      std::to_string(graph_.vertices[r].id) + " constant");
   }
 
+  if (options_.gnc) {
+    m.known.assign(graph_.edges.size(), false);
+    for (size_t e = 0; e < graph_.edges.size(); ++e) {
+      m.known[e] = options_.gnc->known == KnownInliers::kOdometry &&
+                   IsOdometry(graph_.edges[e]);
+    }
+    for (const int e : options_.gnc->known_edges) {
+      if (e < 0 || e >= static_cast<int>(graph_.edges.size())) {
+        throw std::invalid_argument("PoseGraph: known inlier " +
+                                    std::to_string(e) +
+                                    " is not an edge index");
+      }
+      m.known[e] = true;
+    }
+  }
+
   // Initial estimate: the file's, chained outward from each component's
   // anchor by breadth-first search, or chordal (the default for files
   // without vertex lines).
@@ -231,8 +290,6 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
   }
   const auto start = std::chrono::steady_clock::now();
   if (initialization_used_ == InitStrategy::kSpanningTree) {
-    notes_.push_back("initialization: " + reason +
-                     "spanning tree from the gauge");
     std::vector<int> roots;
     for (int i = 0; i < n; ++i) {
       if (m.constant[i]) roots.push_back(i);
@@ -240,7 +297,25 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
     for (const auto& [root, vertices] : members) {
       roots.push_back(representative(root));
     }
-    InitializeBySpanningTree(roots, m.index_of_id, &graph_);
+    const bool any_known =
+        std::find(m.known.begin(), m.known.end(), true) != m.known.end();
+    if (any_known) {
+      // GNC's start over the edges it trusts: the outliers would bend a
+      // tree that passed through them.
+      notes_.push_back("initialization: " + reason +
+                       "spanning tree of the known inliers from the gauge");
+      G2oGraph trusted = graph_;
+      trusted.edges.clear();
+      for (size_t e = 0; e < graph_.edges.size(); ++e) {
+        if (m.known[e]) trusted.edges.push_back(graph_.edges[e]);
+      }
+      InitializeBySpanningTree(roots, m.index_of_id, &trusted);
+      graph_.vertices = std::move(trusted.vertices);
+    } else {
+      notes_.push_back("initialization: " + reason +
+                       "spanning tree from the gauge");
+      InitializeBySpanningTree(roots, m.index_of_id, &graph_);
+    }
   } else if (initialization_used_ == InitStrategy::kChordal) {
     notes_.push_back("initialization: " + reason +
                      "chordal (rotations, then translations)");
@@ -281,36 +356,97 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
     m.se2_manifold = std::make_unique<RightPerturbation<SE2d>>();
     m.se3_manifold = std::make_unique<RightPerturbation<SE3d>>();
   }
+  if (options_.gnc && options_.robust != RobustLoss::kNone) {
+    throw std::invalid_argument(
+        std::string("PoseGraph: graduated non-convexity replaces the robust "
+                    "loss; got both ") +
+        GncSurrogateName(options_.gnc->surrogate) + " and " +
+        RobustLossName(options_.robust));
+  }
   m.loss = MakeRobustLoss(options_.robust, options_.robust_width);
-  ceres::Problem::Options problem_options;
-  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  m.problem = std::make_unique<ceres::Problem>(problem_options);
-  ceres::Problem& problem = *m.problem;
   for (const G2oEdge& e : graph_.edges) {
-    ceres::CostFunction* cost = MakeCostFunction(graph_, e, options_);
+    m.costs.emplace_back(MakeCostFunction(graph_, e, options_));
     std::vector<double*> blocks;
     for (const int id : e.vertices) blocks.push_back(m.Block(index(id)));
-    problem.AddResidualBlock(cost, m.loss.get(), blocks);
+    m.edge_blocks.push_back(std::move(blocks));
   }
-  for (int i = 0; i < n; ++i) {
-    double* block = m.Block(i);
-    if (!problem.HasParameterBlock(block)) continue;
+  if (options_.gnc) {
+    m.weights.assign(graph_.edges.size(), 1.0);
+    for (const double& w : m.weights) {
+      m.weight_losses.push_back(std::make_unique<WeightLoss>(&w));
+    }
+  }
+  m.problem = WeightedProblem();
+}
+
+std::unique_ptr<ceres::Problem> PoseGraph::WeightedProblem() const {
+  Impl& m = *impl_;
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  auto problem = std::make_unique<ceres::Problem>(problem_options);
+  for (size_t e = 0; e < m.costs.size(); ++e) {
+    if (!m.weights.empty() && !(m.weights[e] > 0)) continue;
+    problem->AddResidualBlock(m.costs[e].get(), m.EdgeLoss(e),
+                              m.edge_blocks[e]);
+  }
+  for (size_t i = 0; i < graph_.vertices.size(); ++i) {
+    double* block = m.Block(static_cast<int>(i));
+    if (!problem->HasParameterBlock(block)) continue;
     switch (graph_.vertices[i].type) {
       case G2oVertexType::kSE2:
-        problem.SetManifold(block, m.se2_manifold.get());
+        problem->SetManifold(block, m.se2_manifold.get());
         break;
       case G2oVertexType::kSE3Quat:
-        problem.SetManifold(block, m.se3_manifold.get());
+        problem->SetManifold(block, m.se3_manifold.get());
         break;
       default:
         break;
     }
-    if (m.constant[i]) problem.SetParameterBlockConstant(block);
+    if (m.constant[i]) problem->SetParameterBlockConstant(block);
   }
+  return problem;
 }
 
 PoseGraph::~PoseGraph() = default;
+
+ceres::Solver::Options PoseGraph::SolverOptions(
+    int max_iterations, const ceres::Problem& problem) const {
+  const PoseGraphSolverSettings& settings = options_.settings;
+  ceres::Solver::Options solver_options;
+  solver_options.linear_solver_type = settings.linear_solver;
+  solver_options.preconditioner_type = settings.preconditioner;
+  solver_options.use_postordering = settings.use_postordering;
+  solver_options.jacobi_scaling = settings.jacobi_scaling;
+  solver_options.use_nonmonotonic_steps = settings.nonmonotonic_steps;
+  solver_options.max_num_iterations = max_iterations;
+  solver_options.num_threads = options_.solve.threads;
+  solver_options.function_tolerance = kFunctionTolerance;
+  solver_options.gradient_tolerance = kGradientTolerance;
+  solver_options.parameter_tolerance = kParameterTolerance;
+  solver_options.logging_type = ceres::SILENT;
+  // Before SetTrustRegionStrategy, which sets its own radius for
+  // kGaussNewton.
+  solver_options.initial_trust_region_radius =
+      settings.initial_trust_region_radius;
+  SetTrustRegionStrategy(options_.solve.solver, &solver_options);
+  if (settings.metis_ordering &&
+      settings.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY) {
+    Impl& m = *impl_;
+    std::vector<double*> blocks(graph_.vertices.size());
+    for (size_t i = 0; i < blocks.size(); ++i) {
+      blocks[i] = m.Block(static_cast<int>(i));
+    }
+    solver_options.linear_solver_ordering =
+        MetisBlockOrdering(graph_, m.index_of_id, blocks, problem);
+  }
+  // CHOLMOD's supernodal kernels run on OpenBLAS's threads when it is
+  // loaded; --threads bounds them too (two OpenBLAS threads on a busy
+  // 2-core machine are several times slower than one).
+  SetBlasThreads(options_.solve.threads);
+  return solver_options;
+}
 
 PoseGraphSummary PoseGraph::Optimize() {
   Impl& m = *impl_;
@@ -357,48 +493,12 @@ PoseGraphSummary PoseGraph::Optimize() {
     summary.solve.termination = "cost evaluated only (--max_iterations=0)";
     summary.solve.converged = true;
     summary.solve.wall_time = summary.solve.evaluation_time = seconds;
+  } else if (options_.gnc) {
+    OptimizeGnc(&summary);
   } else {
-    const PoseGraphSolverSettings& settings = options_.settings;
-    ceres::Solver::Options solver_options;
-    solver_options.linear_solver_type = settings.linear_solver;
-    solver_options.preconditioner_type = settings.preconditioner;
-    solver_options.use_postordering = settings.use_postordering;
-    solver_options.jacobi_scaling = settings.jacobi_scaling;
-    solver_options.use_nonmonotonic_steps = settings.nonmonotonic_steps;
-    solver_options.max_num_iterations = options_.solve.max_iterations;
-    solver_options.num_threads = options_.solve.threads;
-    solver_options.function_tolerance = kFunctionTolerance;
-    solver_options.gradient_tolerance = kGradientTolerance;
-    solver_options.parameter_tolerance = kParameterTolerance;
-    solver_options.logging_type = ceres::SILENT;
-    // Before SetTrustRegionStrategy, which sets its own radius for
-    // kGaussNewton.
-    solver_options.initial_trust_region_radius =
-        settings.initial_trust_region_radius;
-    SetTrustRegionStrategy(options_.solve.solver, &solver_options);
-    if (settings.metis_ordering &&
-        settings.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY) {
-      std::vector<double*> blocks(graph_.vertices.size());
-      for (size_t i = 0; i < blocks.size(); ++i) {
-        blocks[i] = m.Block(static_cast<int>(i));
-      }
-      solver_options.linear_solver_ordering =
-          MetisBlockOrdering(graph_, m.index_of_id, blocks, *m.problem);
-    }
-    // CHOLMOD's supernodal kernels run on OpenBLAS's threads when it is
-    // loaded; --threads bounds them too (two OpenBLAS threads on a busy
-    // 2-core machine are several times slower than one).
-    SetBlasThreads(options_.solve.threads);
-    ProgressPrinter progress;
-    if (options_.progress) solver_options.callbacks.push_back(&progress);
-    ceres::Solver::Summary ceres_summary;
-    ceres::Solve(solver_options, m.problem.get(), &ceres_summary);
-    if (!ceres_summary.IsSolutionUsable() ||
-        !std::isfinite(ceres_summary.final_cost)) {
-      throw std::runtime_error(graph_.path +
-                               ": solver failed: " + ceres_summary.message);
-    }
-    summary.solve = ReportFromSummary(ceres_summary);
+    summary.solve = SolveProblem(SolverOptions(options_.solve.max_iterations, *m.problem),
+                                 options_.progress, m.problem.get(),
+                                 graph_.path);
   }
   if (!std::isfinite(summary.solve.final_cost)) {
     throw std::runtime_error(graph_.path + ": the cost is not finite");
@@ -425,7 +525,140 @@ PoseGraphSummary PoseGraph::Optimize() {
     }
   }
   graph_.has_vertex_lines = true;
+  if (!summary.gnc) summary.edges = EdgeOutcomes();
   return summary;
+}
+
+std::vector<double> PoseGraph::EdgeChi2() const {
+  Impl& m = *impl_;
+  std::vector<double> chi2(m.costs.size());
+  Eigen::VectorXd residuals;
+  for (size_t e = 0; e < m.costs.size(); ++e) {
+    residuals.resize(m.costs[e]->num_residuals());
+    m.costs[e]->Evaluate(m.edge_blocks[e].data(), residuals.data(), nullptr);
+    chi2[e] = residuals.squaredNorm();
+  }
+  return chi2;
+}
+
+std::vector<EdgeOutcome> PoseGraph::EdgeOutcomes() const {
+  Impl& m = *impl_;
+  const std::vector<double> chi2 = EdgeChi2();
+  std::vector<EdgeOutcome> outcomes(chi2.size());
+  for (size_t e = 0; e < chi2.size(); ++e) {
+    EdgeOutcome& o = outcomes[e];
+    o.index = static_cast<int>(e);
+    o.chi2 = chi2[e];
+    o.threshold = ChiSquaredQuantile(m.costs[e]->num_residuals(),
+                                     options_.inlier_probability);
+    o.inlier = o.chi2 <= o.threshold;
+    if (m.loss) {
+      double rho[3];
+      m.loss->Evaluate(o.chi2, rho);
+      o.weight = rho[1];
+    }
+  }
+  return outcomes;
+}
+
+void PoseGraph::OptimizeGnc(PoseGraphSummary* summary) {
+  Impl& m = *impl_;
+  const GncOptions& gnc = *options_.gnc;
+  const auto start = std::chrono::steady_clock::now();
+  const size_t num_edges = graph_.edges.size();
+  std::vector<double> threshold(num_edges);
+  const std::vector<bool>& known = m.known;
+  for (size_t e = 0; e < num_edges; ++e) {
+    threshold[e] = ChiSquaredQuantile(m.costs[e]->num_residuals(),
+                                      options_.inlier_probability);
+  }
+
+  GncReport report;
+  report.surrogate = gnc.surrogate;
+  std::vector<double> chi2 = EdgeChi2();
+  double max_ratio = 0;
+  for (size_t e = 0; e < num_edges; ++e) {
+    if (!known[e]) max_ratio = std::max(max_ratio, chi2[e] / threshold[e]);
+  }
+  const auto update_weights = [&](double mu) {
+    double change = 0;
+    bool binary = true;
+    for (size_t e = 0; e < num_edges; ++e) {
+      const double w =
+          known[e] ? 1.0 : GncWeight(gnc.surrogate, chi2[e], threshold[e], mu);
+      change = std::max(change, std::fabs(w - m.weights[e]));
+      binary = binary && (w == 0 || w == 1);
+      m.weights[e] = w;
+    }
+    return gnc.surrogate == GncSurrogate::kTruncatedLeastSquares
+               ? binary
+               : mu == 1.0 && change <= gnc.weight_tolerance;
+  };
+  double initial_cost = 0;
+  for (const double c : chi2) initial_cost += 0.5 * c;
+  const auto solve = [&](int max_iterations, bool inexact) {
+    std::unique_ptr<ceres::Problem> problem = WeightedProblem();
+    ceres::Solver::Options solver_options =
+        SolverOptions(max_iterations, *problem);
+    if (inexact) solver_options.function_tolerance = gnc.inner_function_tolerance;
+    if (inexact && gnc.inner_cg_iterations > 0) {
+      solver_options.linear_solver_type = ceres::CGNR;
+      solver_options.preconditioner_type = ceres::JACOBI;
+      solver_options.max_linear_solver_iterations = gnc.inner_cg_iterations;
+    }
+    const SolveReport solved = SolveProblem(solver_options, options_.progress,
+                                            problem.get(), graph_.path);
+    report.inner_iterations += solved.iterations;
+    chi2 = EdgeChi2();
+    return solved;
+  };
+  // With every ratio at most 1 at the start all edges are inliers: the
+  // graduated part is skipped and the solve below is the plain one.
+  if (max_ratio > 1) {
+    double mu = GncInitialMu(gnc.surrogate, max_ratio);
+    update_weights(mu);
+    while (report.outer_iterations < gnc.max_outer_iterations) {
+      solve(gnc.inner_iterations, true);
+      ++report.outer_iterations;
+      report.final_mu = mu;
+      if (options_.progress) {
+        std::printf("gnc: outer iteration %d, mu %.6e\n",
+                    report.outer_iterations, mu);
+      }
+      if (update_weights(mu)) {
+        report.converged = true;
+        break;
+      }
+      mu = GncNextMu(gnc.surrogate, mu, gnc.mu_step);
+      update_weights(mu);
+    }
+  } else {
+    report.converged = true;
+  }
+  // The inliers, known or below their threshold at GNC's estimate, solved
+  // to convergence with weight 1; the others drop out.
+  const std::vector<double> gnc_weights = m.weights;
+  for (size_t e = 0; e < num_edges; ++e) {
+    m.weights[e] = known[e] || chi2[e] <= threshold[e] ? 1.0 : 0.0;
+  }
+  summary->solve = solve(options_.solve.max_iterations, false);
+  for (size_t e = 0; e < num_edges; ++e) {
+    if (m.weights[e] == 0) {
+      ++report.rejected_edges;
+      if (IsLoopClosure(graph_.edges[e])) ++report.rejected_loop_closures;
+    }
+    if (IsLoopClosure(graph_.edges[e])) ++report.loop_closures;
+    if (known[e]) ++report.known_inliers;
+  }
+  summary->solve.initial_cost = initial_cost;
+  report.time = SecondsSince(start);
+  summary->gnc = report;
+  summary->edges = EdgeOutcomes();
+  for (size_t e = 0; e < num_edges; ++e) {
+    summary->edges[e].weight = gnc_weights[e];
+    summary->edges[e].inlier = m.weights[e] > 0;
+    summary->edges[e].known = known[e];
+  }
 }
 
 ceres::Problem& PoseGraph::problem() { return *impl_->problem; }
@@ -488,8 +721,32 @@ ceres::CRSMatrix PoseGraph::Jacobian() const {
   return jacobian;
 }
 
+namespace {
+
+bool IsRelativePose(G2oEdgeType type) {
+  return type == G2oEdgeType::kSE2 || type == G2oEdgeType::kSE3Quat;
+}
+
+}  // namespace
+
+bool IsOdometry(const G2oEdge& edge) {
+  return IsRelativePose(edge.type) && edge.vertices.size() == 2 &&
+         std::abs(static_cast<long>(edge.vertices[0]) - edge.vertices[1]) == 1;
+}
+
+bool IsLoopClosure(const G2oEdge& edge) {
+  return IsRelativePose(edge.type) && edge.vertices.size() == 2 &&
+         edge.vertices[0] != edge.vertices[1] && !IsOdometry(edge);
+}
+
 InitStrategy RequestedStart(const PoseGraphOptions& options) {
   if (options.initialization) return *options.initialization;
+  if (options.gnc && options.solve.max_iterations != 0 &&
+      (options.gnc->known != KnownInliers::kNone ||
+       !options.gnc->known_edges.empty() ||
+       !options.gnc->known_edges_path.empty())) {
+    return InitStrategy::kSpanningTree;
+  }
   return options.solve.max_iterations == 0 ? InitStrategy::kFile
                                            : InitStrategy::kChordal;
 }

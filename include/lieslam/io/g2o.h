@@ -97,8 +97,10 @@ G2oGraph ReadG2o(std::istream& in, const std::string& path,
                  std::vector<std::string>* warnings);
 
 // Writes offsets, vertices, FIX and edges, in that order (each in file
-// order), every double with %.17g.
-void WriteG2o(const G2oGraph& graph, std::ostream& out);
+// order), every double with %.17g. Edge e with commented[e] is written as a
+// "# " comment (commented: empty, or one flag per edge).
+void WriteG2o(const G2oGraph& graph, std::ostream& out,
+              const std::vector<bool>& commented = {});
 
 // Vertex, offset and FIX ids must lie in 0..kMaxG2oId: real files number
 // their vertices from 0, and a limit well inside int keeps id arithmetic and

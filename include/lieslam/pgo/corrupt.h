@@ -1,6 +1,6 @@
 // Wrong loop closures injected into a g2o pose graph, for robustness
-// benchmarks (`lieslam corrupt`). A loop closure is a relative-pose edge
-// (EDGE_SE2, EDGE_SE3:QUAT) between poses whose ids are not consecutive.
+// benchmarks (`lieslam corrupt`), among the loop closures of
+// lieslam/pgo/pose_graph.h.
 //
 // An outlier is a relative pose drawn with a uniformly random rotation
 // (SO(2): angle uniform in [-pi, pi); SO(3): a normalized 4D Gaussian, the
@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "lieslam/io/g2o.h"
+#include "lieslam/pgo/pose_graph.h"
 
 namespace lieslam {
 
@@ -44,8 +45,6 @@ struct Corruption {
   std::vector<int> outliers;
   int loop_closures = 0;  // in the input
 };
-
-bool IsLoopClosure(const G2oEdge& edge);
 
 // Throws std::invalid_argument, in words, unless 0 <= fraction < 1.
 void CheckOutlierFraction(double fraction);

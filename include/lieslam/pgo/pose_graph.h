@@ -12,6 +12,7 @@
 
 #include <ceres/crs_matrix.h>
 #include <ceres/problem.h>
+#include <ceres/solver.h>
 #include <ceres/types.h>
 
 #include <initializer_list>
@@ -25,6 +26,7 @@
 #include "lieslam/io/g2o.h"
 #include "lieslam/io/g2o_lie.h"
 #include "lieslam/lie/manifold.h"
+#include "lieslam/pgo/gnc.h"
 #include "lieslam/solver/init_strategy.h"
 #include "lieslam/solver/multi_start.h"
 #include "lieslam/solver/robust_loss.h"
@@ -89,8 +91,16 @@ struct PoseGraphOptions {
   PoseGraphSolverSettings settings;
   RobustLoss robust = RobustLoss::kNone;
   double robust_width = 1.0;
+  // Graduated non-convexity (lieslam/pgo/gnc.h) instead of `robust`, which
+  // must then be kNone.
+  std::optional<GncOptions> gnc;
+  // The inlier thresholds c^2 of the edge outcomes (and of GNC): this
+  // quantile of the chi-squared distribution of each edge's dimension.
+  double inlier_probability = 0.99;
   // One of kPoseGraphStarts; unset: chordal, or the file's vertices when
-  // solve.max_iterations is 0 (evaluating the cost of the file's estimate).
+  // solve.max_iterations is 0 (evaluating the cost of the file's estimate),
+  // or with GNC and known inliers the spanning tree of the known inliers
+  // (the outliers are in every other start).
   std::optional<InitStrategy> initialization;
   InformationSemantics information = InformationSemantics::kG2o;
   bool autodiff = false;
@@ -102,6 +112,12 @@ struct PoseGraphOptions {
   // frame (lieslam/solver/marginals.h).
   std::optional<MarginalsFrame> marginals;
 };
+
+// Odometry: a relative-pose edge (EDGE_SE2, EDGE_SE3:QUAT) between poses
+// with consecutive ids; a loop closure: one between distinct poses whose ids
+// are not consecutive.
+bool IsOdometry(const G2oEdge& edge);
+bool IsLoopClosure(const G2oEdge& edge);
 
 // The start that `options` ask for (resolving an unset initialization).
 InitStrategy RequestedStart(const PoseGraphOptions& options);
@@ -129,6 +145,11 @@ struct PoseGraphSummary {
   std::vector<VertexCovariance> marginals;
   double marginals_time = 0;
   std::string marginals_error;
+  // One per edge, in file order, at the solution.
+  std::vector<EdgeOutcome> edges;
+  // options.gnc: the graduated solve (summary.solve is then the final solve
+  // over the inliers, from GNC's estimate).
+  std::optional<GncReport> gnc;
 };
 
 // A g2o graph turned into a Ceres problem; Optimize() writes the estimates
@@ -137,7 +158,8 @@ class PoseGraph {
  public:
   // Throws InputError for a graph that is not connected to the gauge or
   // whose information cannot be converted, std::invalid_argument for
-  // InitStrategy::kCompare or a strategy not in kPoseGraphStarts.
+  // InitStrategy::kCompare, a strategy not in kPoseGraphStarts, GNC with a
+  // robust loss or a known-inlier index outside the edges.
   PoseGraph(G2oGraph graph, const PoseGraphOptions& options);
   ~PoseGraph();
   PoseGraph(const PoseGraph&) = delete;
@@ -162,6 +184,16 @@ class PoseGraph {
 
  private:
   struct Impl;
+  // The solve's settings for `problem` (one of this graph's).
+  ceres::Solver::Options SolverOptions(int max_iterations,
+                                       const ceres::Problem& problem) const;
+  // The squared whitened residual of every edge at the current estimate.
+  std::vector<double> EdgeChi2() const;
+  // A problem over the edges with a positive weight, each scaled by it.
+  std::unique_ptr<ceres::Problem> WeightedProblem() const;
+  // GNC from the current estimate, then the solve over its inliers.
+  void OptimizeGnc(PoseGraphSummary* summary);
+  std::vector<EdgeOutcome> EdgeOutcomes() const;
   G2oGraph graph_;
   PoseGraphOptions options_;
   std::unique_ptr<Impl> impl_;
@@ -178,6 +210,10 @@ class PoseGraph {
 PoseGraphSummary OptimizeG2o(const std::string& path,
                              const PoseGraphOptions& options,
                              G2oGraph* optimized);
+// The same for a graph already read, with the reader's warnings.
+PoseGraphSummary OptimizeG2o(G2oGraph graph, const PoseGraphOptions& options,
+                             G2oGraph* optimized,
+                             const std::vector<std::string>& warnings = {});
 
 // The summary as printed by `lieslam pgo`, one line per item.
 std::vector<std::string> SummaryLines(const PoseGraphSummary& summary);
@@ -199,8 +235,18 @@ std::string ConvergenceLine(const PoseGraphSummary& summary);
 // Atomic writers (temporary file + rename). A non-empty `status` (one line,
 // ConvergenceLine) is written first as a '#' comment, which g2o readers and
 // TUM tools skip; KITTI files have no comment syntax and omit it.
+// With `edges` (a robust solve's outcomes, one per edge) the edges that are
+// not inliers are left out or, with keep_rejected, written as "# " comments.
 void WriteG2oFile(const G2oGraph& graph, const std::string& path,
-                  const std::string& status);
+                  const std::string& status,
+                  const std::vector<EdgeOutcome>& edges = {},
+                  bool keep_rejected = false);
+// The edge outcomes as CSV (atomically): a comment line with `status`, the
+// header "index,from,to,tag,chi2,threshold,weight,inlier,known" and one row
+// per edge (a prior leaves `to` empty), numbers to 17 significant digits.
+void WriteEdgeReport(const G2oGraph& graph,
+                     const std::vector<EdgeOutcome>& edges,
+                     const std::string& path, const std::string& status);
 // TUM: "id x y z qx qy qz qw" (the vertex id stands in for the time stamp);
 // KITTI: the 3x4 matrix [C t] row-major. Poses sorted by id; 2D poses get
 // z = 0 and a rotation about z.
