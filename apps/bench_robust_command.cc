@@ -14,6 +14,7 @@
 #include "lieslam/io/atomic_file.h"
 
 DECLARE_string(g2o);
+DECLARE_double(inlier_probability);
 DEFINE_string(fractions, "0.1,0.3,0.5",
               "bench-robust: outlier fractions of the loop closures");
 DEFINE_string(seeds, "1,2,3,4,5", "bench-robust: corruption seeds");
@@ -51,17 +52,22 @@ int RunBenchRobustCommand(int argc, char** /*argv*/) {
       if (method != "gnc_tls" && method != "gnc_gm") ParseRobustLoss(method);
     }
     options.mode = ParseCorruptionMode(FLAGS_corruption);
+    if (!(FLAGS_inlier_probability > 0 && FLAGS_inlier_probability < 1)) {
+      throw std::invalid_argument("--inlier_probability must be in (0, 1)");
+    }
     if (FLAGS_repeats < 1 || FLAGS_max_iterations < 1) {
       throw std::invalid_argument("--repeats and --max_iterations must be >= 1");
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr,
                  "lieslam bench-robust: bad --fractions, --seeds, --methods, "
-                 "--corruption, --repeats or --max_iterations: %s\n",
+                 "--corruption, --inlier_probability, --repeats or "
+                 "--max_iterations: %s\n",
                  error.what());
     return kExitUsage;
   }
   options.known_odometry = FLAGS_gnc_known_odometry;
+  options.inlier_probability = FLAGS_inlier_probability;
   options.max_iterations = FLAGS_max_iterations;
   options.reference_runs = FLAGS_repeats;
   try {

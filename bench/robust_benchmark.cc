@@ -47,6 +47,7 @@ PoseGraphOptions MethodOptions(const std::string& method,
                                const RobustBenchmarkOptions& options) {
   PoseGraphOptions pose_graph;
   pose_graph.solve.max_iterations = options.max_iterations;
+  pose_graph.inlier_probability = options.inlier_probability;
   if (method == "gnc_tls" || method == "gnc_gm") {
     GncOptions gnc;
     gnc.surrogate = method == "gnc_tls" ? GncSurrogate::kTruncatedLeastSquares

@@ -31,6 +31,8 @@ struct RobustBenchmarkOptions {
   CorruptionMode mode = CorruptionMode::kAdd;
   // GNC keeps the odometry at weight 1 (and starts from its chain).
   bool known_odometry = true;
+  // The edges' inlier thresholds (GNC and the losses' reports).
+  double inlier_probability = 0.99;
   // Levenberg-Marquardt iterations of the plain and robust-loss solves.
   int max_iterations = 100;
   // Timed runs of the outlier-free solve (median).

@@ -80,6 +80,17 @@ PoseGraphSummary OptimizeG2o(G2oGraph graph, const PoseGraphOptions& options,
   return summary;
 }
 
+namespace {
+
+// Below this variance factor the inliers' chi2 is a tenth of what their
+// information predicts or less. The bundled graphs where the default
+// thresholds keep outliers are far below it (intel 0.012, parking-garage
+// 4.5e-5), those where they work mostly above (MIT 0.69, manhattan 0.61,
+// smallGrid3D 0.45; sphere2500, 0.050, works below it).
+constexpr double kLooseThreshold = 0.1;
+
+}  // namespace
+
 std::vector<std::string> SummaryLines(const PoseGraphSummary& s) {
   const auto counts = [](const std::vector<std::pair<std::string, int>>& c) {
     std::string text;
@@ -131,6 +142,16 @@ std::vector<std::string> SummaryLines(const PoseGraphSummary& s) {
                   g.rejected_loop_closures, g.loop_closures,
                   g.rejected_edges - g.rejected_loop_closures,
                   g.known_inliers);
+    lines.push_back(buffer);
+    std::snprintf(buffer, sizeof(buffer),
+                  "inliers' variance factor (chi2 per degree of freedom): "
+                  "%.3g%s",
+                  g.variance_factor,
+                  g.variance_factor > 0 && g.variance_factor < kLooseThreshold
+                      ? "; the information is under-confident and the "
+                        "chi-squared thresholds are loose: a smaller "
+                        "--inlier_probability fits the data better"
+                      : "");
     lines.push_back(buffer);
   }
   for (const StartRun& c : s.comparison) {

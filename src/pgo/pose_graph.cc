@@ -140,6 +140,21 @@ SolveReport SolveProblem(ceres::Solver::Options solver_options, bool progress,
   return ReportFromSummary(ceres_summary);
 }
 
+// Degrees of freedom of a vertex: its tangent's dimension.
+int TangentDimension(G2oVertexType type) {
+  switch (type) {
+    case G2oVertexType::kSE2:
+      return 3;
+    case G2oVertexType::kSE3Quat:
+      return 6;
+    case G2oVertexType::kXY:
+      return 2;
+    case G2oVertexType::kTrackXYZ:
+      return 3;
+  }
+  return 0;
+}
+
 // First line at which vertex `index` appears: its VERTEX line or, for files
 // without vertex lines, the first edge naming it.
 int FirstLineOf(const G2oGraph& graph, int index) {
@@ -651,6 +666,25 @@ void PoseGraph::OptimizeGnc(PoseGraphSummary* summary) {
     if (known[e]) ++report.known_inliers;
   }
   summary->solve.initial_cost = initial_cost;
+  // The inliers' variance factor: their chi2 over their redundancy
+  // (residuals minus the free vertices' degrees of freedom).
+  std::vector<bool> free_vertex(graph_.vertices.size(), false);
+  double inlier_chi2 = 0;
+  long redundancy = 0;
+  for (size_t e = 0; e < num_edges; ++e) {
+    if (m.weights[e] == 0) continue;
+    inlier_chi2 += chi2[e];
+    redundancy += m.costs[e]->num_residuals();
+    for (const int id : graph_.edges[e].vertices) {
+      const int i = m.index_of_id.at(id);
+      if (!m.constant[i]) free_vertex[i] = true;
+    }
+  }
+  for (size_t i = 0; i < free_vertex.size(); ++i) {
+    if (free_vertex[i]) redundancy -= TangentDimension(graph_.vertices[i].type);
+  }
+  report.variance_factor =
+      redundancy > 0 ? inlier_chi2 / static_cast<double>(redundancy) : 0;
   report.time = SecondsSince(start);
   summary->gnc = report;
   summary->edges = EdgeOutcomes();
@@ -677,10 +711,7 @@ std::vector<VertexCovariance> PoseGraph::VertexCovariances(
     c.type = v.type;
     const double* block = m.Block(static_cast<int>(i));
     c.held = m.constant[i] || !m.problem->HasParameterBlock(block);
-    const int dimension = v.type == G2oVertexType::kSE2       ? 3
-                          : v.type == G2oVertexType::kSE3Quat ? 6
-                          : v.type == G2oVertexType::kXY      ? 2
-                                                              : 3;
+    const int dimension = TangentDimension(v.type);
     c.covariance = Eigen::MatrixXd::Zero(dimension, dimension);
     if (!c.held) blocks.push_back(block);
   }

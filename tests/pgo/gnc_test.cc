@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -192,6 +193,24 @@ TEST_P(GncRing, WithoutOutliersReturnsThePlainSolution) {
     // function tolerance 1e-10, from GNC's estimate.
     EXPECT_NEAR(gnc.solve.final_cost, plain.solve.final_cost,
                 1e-9 * plain.solve.final_cost);
+  }
+}
+
+TEST(GncVarianceFactor, MeasuresTheNoiseAgainstTheInformation) {
+  // Noise at k times the information's deviations: the inliers' chi2 per
+  // degree of freedom is about k^2. 115 edges of 3 residuals less 59 free
+  // poses of 3 leave 168 degrees of freedom, so the estimate's relative
+  // deviation is sqrt(2/168) = 0.11; the bands are 3.5 of them (the
+  // measurements are a fixed draw, so the check is deterministic).
+  for (const auto& [scale, low, high] :
+       {std::tuple{1.0, 0.6, 1.4}, std::tuple{0.3, 0.054, 0.126}}) {
+    G2oGraph out;
+    const PoseGraphSummary summary = OptimizeG2o(
+        Ring(60, scale, 2),
+        Gnc(GncSurrogate::kTruncatedLeastSquares, KnownInliers::kOdometry),
+        &out);
+    EXPECT_GT(summary.gnc->variance_factor, low) << scale;
+    EXPECT_LT(summary.gnc->variance_factor, high) << scale;
   }
 }
 

@@ -98,6 +98,11 @@ struct GncReport {
   int rejected_loop_closures = 0;
   int rejected_edges = 0;
   int known_inliers = 0;
+  // sum chi2 / (residuals - free degrees of freedom) of the inliers at the
+  // solution (0 without redundancy): near 1 when the file's information is
+  // the measurements' inverse covariance. Far below 1 the chi-squared
+  // thresholds are loose (docs/THEORY.md section 9).
+  double variance_factor = 0;
 };
 
 // Edge indices from a file: one per line, the first comma- or
