@@ -13,6 +13,29 @@ option(LIESLAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(LIESLAM_PRECOMPILED_HEADERS
   "Precompile Eigen, Ceres (and GoogleTest for the tests) once per build" ON)
 option(LIESLAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The Python package (python/): on when Debian's pybind11 is found, except in
+# sanitized builds (an instrumented extension module would need the
+# sanitizer runtimes preloaded into the interpreter). The static libraries
+# then compile as position-independent code, to link into the module.
+# Debian's numpy, pytest and pybind11 serve /usr/bin/python3, not whatever
+# interpreter a version manager puts first on PATH.
+if(NOT PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python of the package")
+endif()
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND NOT LIESLAM_SANITIZE)
+  set(lieslam_python_default ON)
+else()
+  set(lieslam_python_default OFF)
+endif()
+option(LIESLAM_PYTHON "Build the Python package lieslam (pybind11)"
+  ${lieslam_python_default})
+if(LIESLAM_PYTHON)
+  # -fPIC for every target, not CMAKE_POSITION_INDEPENDENT_CODE: that gives
+  # the programs -fPIE, and the one precompiled header (built with a
+  # library) would then be refused by them.
+  add_compile_options(-fPIC)
+endif()
 # Eigen stops assuming that malloc is 16-byte aligned when it sees
 # __SANITIZE_ADDRESS__ and switches to its own over-allocating aligned
 # malloc, whose free cannot release the Eigen matrices that the (uninstrumented)
@@ -154,6 +177,31 @@ if(LIESLAM_PRECOMPILED_HEADERS)
   foreach(target lieslam_core lieslam_studies lieslam_bench lieslam_cli)
     target_precompile_headers(${target} REUSE_FROM lieslam_factors)
   endforeach()
+endif()
+
+# The Python package: the extension module _lieslam and python/lieslam/,
+# importable from the build tree with PYTHONPATH=build/python.
+if(LIESLAM_PYTHON)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB LIESLAM_PYTHON_SOURCES CONFIGURE_DEPENDS python/*.cc)
+  pybind11_add_module(lieslam_python ${LIESLAM_PYTHON_SOURCES})
+  set_target_properties(lieslam_python PROPERTIES OUTPUT_NAME _lieslam
+    LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/lieslam)
+  target_include_directories(lieslam_python PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(lieslam_python PRIVATE lieslam_core)
+  configure_file(python/lieslam/__init__.py
+    ${PROJECT_BINARY_DIR}/python/lieslam/__init__.py COPYONLY)
+  # Debian's layout: lib/python3.X/dist-packages under the prefix, which
+  # /usr/bin/python3 searches for the prefix /usr/local (the default).
+  execute_process(COMMAND ${PYTHON_EXECUTABLE} -c
+    "import sys; print('lib/python%d.%d/dist-packages' % sys.version_info[:2])"
+    OUTPUT_VARIABLE lieslam_python_site OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(LIESLAM_PYTHON_INSTALL_DIR ${lieslam_python_site} CACHE STRING
+    "where cmake --install puts the Python package, relative to the prefix")
+  install(TARGETS lieslam_python
+    LIBRARY DESTINATION ${LIESLAM_PYTHON_INSTALL_DIR}/lieslam)
+  install(FILES python/lieslam/__init__.py
+    DESTINATION ${LIESLAM_PYTHON_INSTALL_DIR}/lieslam)
 endif()
 
 if(LIESLAM_BUILD_TESTS)

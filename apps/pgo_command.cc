@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -64,19 +65,10 @@ PoseGraphOptions OptionsFromFlags(TrajectoryFormat* format) {
   options.perturbation = PerturbationFromFlag();
   options.error = InvariantErrorFromFlag(options.error);
   options.solve = SolveOptionsFromFlags();
-  if (FLAGS_robust == "gnc_tls" || FLAGS_robust == "gnc_gm") {
-    GncOptions gnc;
-    gnc.surrogate = FLAGS_robust == "gnc_tls"
-                        ? GncSurrogate::kTruncatedLeastSquares
-                        : GncSurrogate::kGemanMcClure;
-    if (FLAGS_known_inliers == "odometry") {
-      gnc.known = KnownInliers::kOdometry;
-    } else if (FLAGS_known_inliers != "none") {
-      gnc.known = KnownInliers::kList;
-      gnc.known_edges_path = FLAGS_known_inliers;
-    }
-    gnc.inner_iterations = FLAGS_gnc_inner_iterations;
-    gnc.inner_cg_iterations = FLAGS_gnc_cg_iterations;
+  if (std::optional<GncOptions> gnc =
+          GncOptionsFromNames(FLAGS_robust, FLAGS_known_inliers)) {
+    gnc->inner_iterations = FLAGS_gnc_inner_iterations;
+    gnc->inner_cg_iterations = FLAGS_gnc_cg_iterations;
     options.gnc = gnc;
   } else {
     options.robust = RobustLossFromFlags();

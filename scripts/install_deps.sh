@@ -12,6 +12,8 @@ packages=(
   # docs/notebook/2026-12-13-factorization-blas.md "BLAS" for the figure.
   libopenblas0-pthread
   python3 python3-numpy python3-scipy python3-matplotlib
+  # The Python package (python/, CMake option LIESLAM_PYTHON) and its tests.
+  pybind11-dev python3-pytest
   clang-14 libclang-rt-14-dev
 )
 as_root=()

@@ -74,6 +74,16 @@ foreach(folder ${folders})
   endif()
 endforeach()
 
+# The Python package's pytest suite (tests/python), against the build tree.
+if(LIESLAM_PYTHON)
+  add_test(NAME PythonPackage
+    COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/python
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(PythonPackage PROPERTIES TIMEOUT 300 LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LIESLAM_BINARY=$<TARGET_FILE:lieslam_cli>;LIESLAM_DATA=${lieslam_data_folder}")
+endif()
+
 # cmake --install, then find_package(lieslam) from a downstream project.
 add_test(NAME InstallAndFindPackage
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${PROJECT_BINARY_DIR})

@@ -15,6 +15,21 @@ const char* GncSurrogateName(GncSurrogate surrogate) {
                                                            : "gnc_gm";
 }
 
+std::optional<GncOptions> GncOptionsFromNames(const std::string& robust,
+                                              const std::string& known) {
+  if (robust != "gnc_tls" && robust != "gnc_gm") return std::nullopt;
+  GncOptions gnc;
+  gnc.surrogate = robust == "gnc_tls" ? GncSurrogate::kTruncatedLeastSquares
+                                      : GncSurrogate::kGemanMcClure;
+  if (known == "odometry") {
+    gnc.known = KnownInliers::kOdometry;
+  } else if (known != "none") {
+    gnc.known = KnownInliers::kList;
+    gnc.known_edges_path = known;
+  }
+  return gnc;
+}
+
 double GncWeight(GncSurrogate surrogate, double chi2, double c2, double mu) {
   if (surrogate == GncSurrogate::kGemanMcClure) {
     const double ratio = mu * c2 / (chi2 + mu * c2);

@@ -96,8 +96,11 @@ TEST(PgoMarginals, OneRowPerVertexWithTheGaugeExactAndSmallerVerticesPadded) {
       for (int c = r; c < row.dimension; ++c) {
         const double value = csv.At(row, r, c);
         EXPECT_TRUE(std::isfinite(value));
-        if (row.held) EXPECT_EQ(value, 0.0);
-        if (!row.held && r == c) EXPECT_GT(value, 0.0);
+        if (row.held) {
+          EXPECT_EQ(value, 0.0);
+        } else if (r == c) {
+          EXPECT_GT(value, 0.0);
+        }
       }
     }
     if (row.tag == "VERTEX_XY") {

@@ -18,6 +18,7 @@
 #ifndef LIESLAM_PGO_GNC_H_
 #define LIESLAM_PGO_GNC_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,12 @@ struct GncOptions {
   // changed by more than this.
   double weight_tolerance = 1e-4;
 };
+
+// The GNC options that `pgo --robust=NAME --known_inliers=KNOWN` ask for:
+// none unless NAME is gnc_tls or gnc_gm; KNOWN is none, odometry or the path
+// of an edge list (read by OptimizeG2o).
+std::optional<GncOptions> GncOptionsFromNames(const std::string& robust,
+                                              const std::string& known);
 
 // The weight of an edge with squared residual chi2 and threshold c2 at the
 // control parameter mu.
