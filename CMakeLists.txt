@@ -179,8 +179,9 @@ if(LIESLAM_PRECOMPILED_HEADERS)
   endforeach()
 endif()
 
-# The Python package: the extension module _lieslam and python/lieslam/,
-# importable from the build tree with PYTHONPATH=build/python.
+# The Python package: the extension module _lieslam and python/lieslam/
+# (with its type stubs), importable from the build tree with
+# PYTHONPATH=build/python.
 if(LIESLAM_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)
   file(GLOB LIESLAM_PYTHON_SOURCES CONFIGURE_DEPENDS python/*.cc)
@@ -189,8 +190,10 @@ if(LIESLAM_PYTHON)
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/lieslam)
   target_include_directories(lieslam_python PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(lieslam_python PRIVATE lieslam_core)
-  configure_file(python/lieslam/__init__.py
-    ${PROJECT_BINARY_DIR}/python/lieslam/__init__.py COPYONLY)
+  foreach(file __init__.py _lieslam.pyi py.typed)
+    configure_file(python/lieslam/${file}
+      ${PROJECT_BINARY_DIR}/python/lieslam/${file} COPYONLY)
+  endforeach()
   # Debian's layout: lib/python3.X/dist-packages under the prefix, which
   # /usr/bin/python3 searches for the prefix /usr/local (the default).
   execute_process(COMMAND ${PYTHON_EXECUTABLE} -c
@@ -200,8 +203,8 @@ if(LIESLAM_PYTHON)
     "where cmake --install puts the Python package, relative to the prefix")
   install(TARGETS lieslam_python
     LIBRARY DESTINATION ${LIESLAM_PYTHON_INSTALL_DIR}/lieslam)
-  install(FILES python/lieslam/__init__.py
-    DESTINATION ${LIESLAM_PYTHON_INSTALL_DIR}/lieslam)
+  install(FILES python/lieslam/__init__.py python/lieslam/_lieslam.pyi
+    python/lieslam/py.typed DESTINATION ${LIESLAM_PYTHON_INSTALL_DIR}/lieslam)
 endif()
 
 if(LIESLAM_BUILD_TESTS)

@@ -2,7 +2,7 @@
 // optimize_g2o takes the options of `lieslam pgo` as keyword arguments and
 // returns the summary, the optimized vertices as numpy arrays (g2o's order
 // of each vertex type) and the per-edge outcomes. The solve runs without the
-// GIL.
+// GIL and stops at Ctrl-C with KeyboardInterrupt.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -82,9 +82,18 @@ PoseGraphResult OptimizeG2oFile(const std::string& path,
   }
   options.solve.max_iterations = max_iterations;
   options.solve.threads = threads;
+  // Ctrl-C: the solve polls the interpreter's signal handlers after every
+  // iteration; SIGINT's sets KeyboardInterrupt, which is raised on return.
+  options.solve.should_stop = [] {
+    py::gil_scoped_acquire acquire;
+    return PyErr_CheckSignals() != 0;
+  };
   PoseGraphResult result;
-  py::gil_scoped_release release;
-  result.summary = OptimizeG2o(path, options, &result.graph);
+  {
+    py::gil_scoped_release release;
+    result.summary = OptimizeG2o(path, options, &result.graph);
+  }
+  if (PyErr_Occurred() != nullptr) throw py::error_already_set();
   return result;
 }
 

@@ -13,7 +13,7 @@ packages=(
   libopenblas0-pthread
   python3 python3-numpy python3-scipy python3-matplotlib
   # The Python package (python/, CMake option LIESLAM_PYTHON) and its tests.
-  pybind11-dev python3-pytest
+  pybind11-dev python3-pytest mypy
   clang-14 libclang-rt-14-dev
 )
 as_root=()

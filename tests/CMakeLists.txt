@@ -82,6 +82,19 @@ if(LIESLAM_PYTHON)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(PythonPackage PROPERTIES TIMEOUT 300 LABELS python
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;LIESLAM_BINARY=$<TARGET_FILE:lieslam_cli>;LIESLAM_DATA=${lieslam_data_folder}")
+  # The stubs type-check the example scripts (Debian's mypy), and the
+  # example runs on a bundled graph.
+  add_test(NAME PythonExampleTypes
+    COMMAND ${PYTHON_EXECUTABLE} -m mypy --strict --cache-dir=/dev/null
+            ${PROJECT_SOURCE_DIR}/scripts/examples/optimize_pose_graph.py
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME PythonExampleRuns
+    COMMAND ${PYTHON_EXECUTABLE} scripts/examples/optimize_pose_graph.py
+            data/g2o/sphere2500-cut.g2o ${CMAKE_CURRENT_BINARY_DIR}/example_graph.png
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(PythonExampleTypes PythonExampleRuns PROPERTIES
+    TIMEOUT 120 LABELS python
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MYPYPATH=${PROJECT_BINARY_DIR}/python")
 endif()
 
 # cmake --install, then find_package(lieslam) from a downstream project.

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <stdexcept>
 
@@ -52,6 +53,20 @@ class ProgressPrinter final : public ceres::IterationCallback {
     std::fflush(stdout);
     return ceres::SOLVER_CONTINUE;
   }
+};
+
+// Ends the solve, keeping its estimate, once `should_stop` returns true.
+class StopCallback final : public ceres::IterationCallback {
+ public:
+  explicit StopCallback(const std::function<bool()>& should_stop)
+      : should_stop_(should_stop) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
+    return should_stop_() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                          : ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<bool()>& should_stop_;
 };
 
 // rho(s) = w s: the edge's squared residual scaled by its GNC weight, which
@@ -125,12 +140,16 @@ std::shared_ptr<ceres::ParameterBlockOrdering> MetisBlockOrdering(
   return ordering;
 }
 
-// Solves `problem`, with one progress line per iteration when asked; throws
-// std::runtime_error naming `path` when the solver fails.
+// Solves `problem`, with one progress line per iteration when asked, until
+// `should_stop` (if set) says so; throws std::runtime_error naming `path`
+// when the solver fails.
 SolveReport SolveProblem(ceres::Solver::Options solver_options, bool progress,
+                         const std::function<bool()>& should_stop,
                          ceres::Problem* problem, const std::string& path) {
   ProgressPrinter printer;
   if (progress) solver_options.callbacks.push_back(&printer);
+  StopCallback stop(should_stop);
+  if (should_stop) solver_options.callbacks.push_back(&stop);
   ceres::Solver::Summary ceres_summary;
   ceres::Solve(solver_options, problem, &ceres_summary);
   if (!ceres_summary.IsSolutionUsable() ||
@@ -511,9 +530,10 @@ PoseGraphSummary PoseGraph::Optimize() {
   } else if (options_.gnc) {
     OptimizeGnc(&summary);
   } else {
-    summary.solve = SolveProblem(SolverOptions(options_.solve.max_iterations, *m.problem),
-                                 options_.progress, m.problem.get(),
-                                 graph_.path);
+    summary.solve = SolveProblem(
+        SolverOptions(options_.solve.max_iterations, *m.problem),
+        options_.progress, options_.solve.should_stop, m.problem.get(),
+        graph_.path);
   }
   if (!std::isfinite(summary.solve.final_cost)) {
     throw std::runtime_error(graph_.path + ": the cost is not finite");
@@ -621,8 +641,9 @@ void PoseGraph::OptimizeGnc(PoseGraphSummary* summary) {
       solver_options.preconditioner_type = ceres::JACOBI;
       solver_options.max_linear_solver_iterations = gnc.inner_cg_iterations;
     }
-    const SolveReport solved = SolveProblem(solver_options, options_.progress,
-                                            problem.get(), graph_.path);
+    const SolveReport solved =
+        SolveProblem(solver_options, options_.progress,
+                     options_.solve.should_stop, problem.get(), graph_.path);
     report.inner_iterations += solved.iterations;
     chi2 = EdgeChi2();
     return solved;
@@ -632,7 +653,8 @@ void PoseGraph::OptimizeGnc(PoseGraphSummary* summary) {
   if (max_ratio > 1) {
     double mu = GncInitialMu(gnc.surrogate, max_ratio);
     update_weights(mu);
-    while (report.outer_iterations < gnc.max_outer_iterations) {
+    while (report.outer_iterations < gnc.max_outer_iterations &&
+           !(options_.solve.should_stop && options_.solve.should_stop())) {
       solve(gnc.inner_iterations, true);
       ++report.outer_iterations;
       report.final_mu = mu;

@@ -1,8 +1,12 @@
 """optimize_g2o from Python equals `lieslam pgo` to the last digit (the same
 written file), GNC's options reach the solve, and bad input raises
-lieslam.InputError with the command line's message."""
+lieslam.InputError with the command line's message; Ctrl-C raises
+KeyboardInterrupt."""
 import os
+import signal
 import subprocess
+import sys
+import time
 
 import pytest
 
@@ -46,3 +50,44 @@ def test_bad_input_raises_with_the_message(tmp_path):
         lieslam.optimize_g2o(BUNDLED, perturbation="up")
     with pytest.raises(ValueError, match="known_inliers needs"):
         lieslam.optimize_g2o(BUNDLED, known_inliers="odometry")
+
+
+INTERRUPTED_SOLVE = """
+import sys
+import numpy as np
+import lieslam
+rng = np.random.default_rng(1)
+n = 3000
+lines = [f"VERTEX_SE2 {i} {0.1 * i} 0 0" for i in range(n)]
+lines += [f"EDGE_SE2 {i} {i + 1} 1 0 0.01 100 0 0 100 0 400"
+          for i in range(n - 1)]
+for _ in range(3000):
+    a, b = rng.integers(0, n, 2)
+    if abs(a - b) > 1:
+        x, y, t = rng.normal(size=3)
+        lines.append(f"EDGE_SE2 {a} {b} {5 * x} {5 * y} {t} "
+                     "100 0 0 100 0 400")
+open(sys.argv[1], "w").write("\\n".join(lines) + "\\n")
+print("solving", flush=True)
+lieslam.optimize_g2o(sys.argv[1], init="file", max_iterations=100000)
+print("finished", flush=True)
+"""
+
+
+def test_ctrl_c_interrupts_a_solve_with_keyboard_interrupt(tmp_path):
+    # 3000 poses with 3000 random loop closures: an iteration takes about
+    # 0.2 s and the solve minutes, so SIGINT arrives mid-solve.
+    script = tmp_path / "solve.py"
+    script.write_text(INTERRUPTED_SOLVE)
+    process = subprocess.Popen(
+        [sys.executable, str(script), str(tmp_path / "big.g2o")],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert process.stdout.readline().strip() == "solving"
+    time.sleep(2)
+    process.send_signal(signal.SIGINT)
+    out, err = process.communicate(timeout=60)
+    assert "finished" not in out
+    assert "KeyboardInterrupt" in err
+    # Python re-raises SIGINT at exit after an uncaught KeyboardInterrupt, so
+    # the status is SIGINT's; an abort in the solver would be SIGABRT's.
+    assert process.returncode == -signal.SIGINT

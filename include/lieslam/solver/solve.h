@@ -7,6 +7,7 @@
 
 #include <ceres/solver.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ struct SolveOptions {
   // Keep a per-iteration record where the problem has one (the IMU batch
   // SLAM's errors against the truth after every iteration).
   bool record_iterations = false;
+  // Polled after every solver iteration where the problem supports it (pose
+  // graphs): true ends the solve there, with the estimate so far (Ceres's
+  // USER_SUCCESS). The Python package polls the interpreter's signals.
+  std::function<bool()> should_stop;
 };
 
 // What a solve did, from Ceres's summary.
