@@ -101,6 +101,8 @@ struct PoseGraph::Impl {
   std::vector<double> weights;
   std::vector<std::unique_ptr<WeightLoss>> weight_losses;
   std::vector<bool> known;  // GNC's known inliers
+  // Per edge: its inlier bound c^2 at options.inlier_probability.
+  std::vector<double> thresholds;
   std::unique_ptr<ceres::Problem> problem;
   std::vector<bool> constant;
 
@@ -410,6 +412,19 @@ PoseGraph::PoseGraph(G2oGraph graph, const PoseGraphOptions& options)
       m.weight_losses.push_back(std::make_unique<WeightLoss>(&w));
     }
   }
+  // One quantile per residual dimension: the bisection is not cheap.
+  std::map<int, double> threshold_of_dimension;
+  for (const auto& cost : m.costs) {
+    const int dimension = cost->num_residuals();
+    auto it = threshold_of_dimension.find(dimension);
+    if (it == threshold_of_dimension.end()) {
+      it = threshold_of_dimension
+               .emplace(dimension, ChiSquaredQuantile(
+                                       dimension, options_.inlier_probability))
+               .first;
+    }
+    m.thresholds.push_back(it->second);
+  }
   m.problem = WeightedProblem();
 }
 
@@ -560,7 +575,7 @@ PoseGraphSummary PoseGraph::Optimize() {
     }
   }
   graph_.has_vertex_lines = true;
-  if (!summary.gnc) summary.edges = EdgeOutcomes();
+  if (!summary.gnc) summary.edges = EdgeOutcomes(EdgeChi2());
   return summary;
 }
 
@@ -576,16 +591,15 @@ std::vector<double> PoseGraph::EdgeChi2() const {
   return chi2;
 }
 
-std::vector<EdgeOutcome> PoseGraph::EdgeOutcomes() const {
+std::vector<EdgeOutcome> PoseGraph::EdgeOutcomes(
+    const std::vector<double>& chi2) const {
   Impl& m = *impl_;
-  const std::vector<double> chi2 = EdgeChi2();
   std::vector<EdgeOutcome> outcomes(chi2.size());
   for (size_t e = 0; e < chi2.size(); ++e) {
     EdgeOutcome& o = outcomes[e];
     o.index = static_cast<int>(e);
     o.chi2 = chi2[e];
-    o.threshold = ChiSquaredQuantile(m.costs[e]->num_residuals(),
-                                     options_.inlier_probability);
+    o.threshold = m.thresholds[e];
     o.inlier = o.chi2 <= o.threshold;
     if (m.loss) {
       double rho[3];
@@ -601,12 +615,8 @@ void PoseGraph::OptimizeGnc(PoseGraphSummary* summary) {
   const GncOptions& gnc = *options_.gnc;
   const auto start = std::chrono::steady_clock::now();
   const size_t num_edges = graph_.edges.size();
-  std::vector<double> threshold(num_edges);
+  const std::vector<double>& threshold = m.thresholds;
   const std::vector<bool>& known = m.known;
-  for (size_t e = 0; e < num_edges; ++e) {
-    threshold[e] = ChiSquaredQuantile(m.costs[e]->num_residuals(),
-                                      options_.inlier_probability);
-  }
 
   GncReport report;
   report.surrogate = gnc.surrogate;
@@ -709,7 +719,8 @@ void PoseGraph::OptimizeGnc(PoseGraphSummary* summary) {
       redundancy > 0 ? inlier_chi2 / static_cast<double>(redundancy) : 0;
   report.time = SecondsSince(start);
   summary->gnc = report;
-  summary->edges = EdgeOutcomes();
+  // chi2 is at the inliers' solution (the solve above evaluated it).
+  summary->edges = EdgeOutcomes(chi2);
   for (size_t e = 0; e < num_edges; ++e) {
     summary->edges[e].weight = gnc_weights[e];
     summary->edges[e].inlier = m.weights[e] > 0;

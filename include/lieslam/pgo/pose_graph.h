@@ -193,7 +193,8 @@ class PoseGraph {
   std::unique_ptr<ceres::Problem> WeightedProblem() const;
   // GNC from the current estimate, then the solve over its inliers.
   void OptimizeGnc(PoseGraphSummary* summary);
-  std::vector<EdgeOutcome> EdgeOutcomes() const;
+  // The edges' outcomes for their squared residuals `chi2` (EdgeChi2).
+  std::vector<EdgeOutcome> EdgeOutcomes(const std::vector<double>& chi2) const;
   G2oGraph graph_;
   PoseGraphOptions options_;
   std::unique_ptr<Impl> impl_;
