@@ -158,12 +158,17 @@ target_link_libraries(lieslam_cli PRIVATE lieslam_studies lieslam_bench gflags)
 # program first makes the Debian BLAS alternative serve them, OpenBLAS once
 # scripts/install_deps.sh has installed it
 # (docs/notebook/2026-12-13-factorization-blas.md, "BLAS").
+# The Python extension module needs the same: the marginals look dgemm_ up
+# in the caller's scope, which for a module is its own dependencies.
 find_library(LIESLAM_BLAS_LIBRARY NAMES libblas.so.3 blas)
-if(LIESLAM_BLAS_LIBRARY)
-  target_link_libraries(lieslam_cli PRIVATE
-    "-Wl,--push-state,--no-as-needed" ${LIESLAM_BLAS_LIBRARY}
-    "-Wl,--pop-state")
-endif()
+function(lieslam_link_blas_first target)
+  if(LIESLAM_BLAS_LIBRARY)
+    target_link_libraries(${target} PRIVATE
+      "-Wl,--push-state,--no-as-needed" ${LIESLAM_BLAS_LIBRARY}
+      "-Wl,--pop-state")
+  endif()
+endfunction()
+lieslam_link_blas_first(lieslam_cli)
 
 # Precompiled headers: Eigen and ceres/ceres.h take about 3 s to parse in
 # every translation unit, a third of the command-line tool's compile time
@@ -189,7 +194,8 @@ if(LIESLAM_PYTHON)
   set_target_properties(lieslam_python PROPERTIES OUTPUT_NAME _lieslam
     LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/lieslam)
   target_include_directories(lieslam_python PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(lieslam_python PRIVATE lieslam_core)
+  target_link_libraries(lieslam_python PRIVATE lieslam_core lieslam_studies)
+  lieslam_link_blas_first(lieslam_python)
   foreach(file __init__.py _lieslam.pyi py.typed)
     configure_file(python/lieslam/${file}
       ${PROJECT_BINARY_DIR}/python/lieslam/${file} COPYONLY)

@@ -1,14 +1,66 @@
 // The parts of the Python module `lieslam` (python/module.cc), each bound in
-// its own file.
+// its own file, and what they share: option names checked against their
+// choices, and solves run without the GIL that stop at Ctrl-C.
 #ifndef LIESLAM_PYTHON_BINDINGS_H_
 #define LIESLAM_PYTHON_BINDINGS_H_
 
 #include <pybind11/pybind11.h>
 
+#include <functional>
+#include <initializer_list>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
 namespace lieslam::python {
 
 void BindGroups(pybind11::module_& m);
 void BindPoseGraph(pybind11::module_& m);
+void BindSlam(pybind11::module_& m);
+void BindMonteCarlo(pybind11::module_& m);
+
+// The choice named `value` of the option `argument`; std::invalid_argument
+// (ValueError) listing the names otherwise.
+template <class Enum>
+Enum Choose(const std::string& argument, const std::string& value,
+            std::initializer_list<std::pair<const char*, Enum>> choices) {
+  std::string names;
+  for (const auto& [name, choice] : choices) {
+    if (value == name) return choice;
+    names += (names.empty() ? "" : " | ") + std::string(name);
+  }
+  throw std::invalid_argument(argument + " must be " + names + ", got '" +
+                              value + "'");
+}
+
+// For SolveOptions::should_stop: polls the interpreter's signal handlers
+// (with the GIL) after every solver iteration. SIGINT's handler sets
+// KeyboardInterrupt; from then on every poll answers true, so the solves that
+// follow in the same call (incremental windows, GNC's rounds, other starts)
+// stop at their first iteration too.
+inline std::function<bool()> InterruptPoller() {
+  auto interrupted = std::make_shared<bool>(false);
+  return [interrupted] {
+    if (!*interrupted) {
+      pybind11::gil_scoped_acquire acquire;
+      *interrupted = PyErr_CheckSignals() != 0;
+    }
+    return *interrupted;
+  };
+}
+
+// Runs `solve` without the GIL; raises the pending KeyboardInterrupt (set by
+// InterruptPoller) instead of returning a half-finished result.
+template <class Solve>
+auto WithoutGil(Solve&& solve) {
+  auto result = [&] {
+    pybind11::gil_scoped_release release;
+    return solve();
+  }();
+  if (PyErr_Occurred() != nullptr) throw pybind11::error_already_set();
+  return result;
+}
 
 }  // namespace lieslam::python
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "lieslam/lie/extended_pose_bias.h"
 #include "lieslam/lie/se2.h"
@@ -32,6 +33,25 @@ template <int C>
 using Rows = Eigen::Matrix<double, Eigen::Dynamic, C,
                            C == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
 
+// The N x C output of a batch call: a new array, or `out` after checking it
+// is a writable C-contiguous float64 array of that shape (a wrong one would
+// otherwise be copied and the result lost, or overrun).
+py::array_t<double> OutputRows(const py::object& out, Eigen::Index rows,
+                               int columns) {
+  if (out.is_none()) return py::array_t<double>({rows, Eigen::Index{columns}});
+  if (!py::isinstance<py::array_t<double>>(out)) {
+    throw py::type_error("out must be a float64 numpy array");
+  }
+  auto array = out.cast<py::array_t<double>>();
+  if (array.ndim() != 2 || array.shape(0) != rows || array.shape(1) != columns ||
+      !(array.flags() & py::array::c_style) || !array.writeable()) {
+    throw py::value_error("out must be a writable C-contiguous array of shape (" +
+                          std::to_string(rows) + ", " + std::to_string(columns) +
+                          ")");
+  }
+  return array;
+}
+
 template <class G>
 using StorageOf = Eigen::Matrix<double, G::kNumParameters, 1>;
 
@@ -47,9 +67,20 @@ StorageOf<G> Storage(const G& g) {
   return storage;
 }
 
+// Whether G acts on points (every group but the extended pose with biases).
+template <class G, class = void>
+struct HasAct : std::false_type {};
+template <class G>
+struct HasAct<G, std::void_t<decltype(&G::Act)>> : std::true_type {};
+
 template <class G>
 void BindGroup(py::module_& m, const char* name, const char* doc) {
   py::class_<G> group(m, name, doc);
+  if constexpr (HasAct<G>::value) {
+    group.def("act", &G::Act, py::arg("p"),
+              "The action on a point: C p + t (rotations: C p; SE_2(3): the "
+              "position r as t).");
+  }
   group.def(py::init<>(), "The identity.")
       .def_readonly_static("dof", &G::kDof, "Tangent dimension.")
       .def_readonly_static("num_parameters", &G::kNumParameters,
@@ -86,33 +117,41 @@ void BindGroup(py::module_& m, const char* name, const char* doc) {
       .def_static("jr_inv", &G::JrInv, py::arg("xi"))
       .def_static(
           "exp_many",
-          [](const Eigen::Ref<const Rows<G::kDof>>& xi) {
-            Rows<G::kNumParameters> out(xi.rows(), G::kNumParameters);
+          [](const Eigen::Ref<const Rows<G::kDof>>& xi, py::object out) {
+            py::array_t<double> storage =
+                OutputRows(out, xi.rows(), G::kNumParameters);
+            double* rows = storage.mutable_data();
             {
               py::gil_scoped_release release;
               for (Eigen::Index i = 0; i < xi.rows(); ++i) {
-                G::Exp(xi.row(i).transpose()).ToArray(out.row(i).data());
+                G::Exp(xi.row(i).transpose())
+                    .ToArray(rows + G::kNumParameters * i);
               }
             }
-            return out;
+            return storage;
           },
-          py::arg("xi"), "Exp of every row of an N x dof array: N x storage.")
+          py::arg("xi"), py::arg("out") = py::none(),
+          "Exp of every row of an N x dof array: N x storage, into `out` "
+          "when given (a C-contiguous float64 array of that shape).")
       .def_static(
           "log_many",
-          [](const Eigen::Ref<const Rows<G::kNumParameters>>& storage) {
-            Rows<G::kDof> out(storage.rows(), G::kDof);
+          [](const Eigen::Ref<const Rows<G::kNumParameters>>& storage,
+             py::object out) {
+            py::array_t<double> logs = OutputRows(out, storage.rows(), G::kDof);
+            double* rows = logs.mutable_data();
             {
               py::gil_scoped_release release;
               for (Eigen::Index i = 0; i < storage.rows(); ++i) {
-                out.row(i) =
+                Eigen::Map<Eigen::Matrix<double, G::kDof, 1>>(rows + G::kDof * i) =
                     typename G::template ViewType<ConstMap>(storage.row(i).data())
-                        .Log()
-                        .transpose();
+                        .Log();
               }
             }
-            return out;
+            return logs;
           },
-          py::arg("storage"), "Log of every row of an N x storage array.")
+          py::arg("storage"), py::arg("out") = py::none(),
+          "Log of every row of an N x storage array: N x dof, into `out` "
+          "when given.")
       .def("__repr__", [name](const G& g) {
         std::ostringstream text;
         text << name << "(" << Storage<G>(g).transpose() << ")";

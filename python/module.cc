@@ -1,5 +1,5 @@
-// The compiled part of the Python package `lieslam`: the groups and the
-// pose-graph solve. Reader errors become lieslam.InputError, a ValueError
+// The compiled part of the Python package `lieslam`: the groups, the
+// pose-graph solve, batch SLAM with its data sets, and the Monte Carlo runs. Reader errors become lieslam.InputError, a ValueError
 // with the command line's "FILE:LINE: what" message.
 #include <pybind11/pybind11.h>
 
@@ -14,4 +14,6 @@ PYBIND11_MODULE(_lieslam, m) {
   m.attr("__version__") = lieslam::VersionString();
   lieslam::python::BindGroups(m);
   lieslam::python::BindPoseGraph(m);
+  lieslam::python::BindSlam(m);
+  lieslam::python::BindMonteCarlo(m);
 }

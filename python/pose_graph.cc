@@ -27,18 +27,6 @@ struct PoseGraphResult {
   G2oGraph graph;
 };
 
-template <class Enum>
-Enum Choose(const std::string& argument, const std::string& value,
-            std::initializer_list<std::pair<const char*, Enum>> choices) {
-  std::string names;
-  for (const auto& [name, choice] : choices) {
-    if (value == name) return choice;
-    names += (names.empty() ? "" : " | ") + std::string(name);
-  }
-  throw std::invalid_argument(argument + " must be " + names + ", got '" +
-                              value + "'");
-}
-
 PoseGraphResult OptimizeG2oFile(const std::string& path,
                                 const std::string& perturbation,
                                 const std::string& error,
@@ -82,19 +70,12 @@ PoseGraphResult OptimizeG2oFile(const std::string& path,
   }
   options.solve.max_iterations = max_iterations;
   options.solve.threads = threads;
-  // Ctrl-C: the solve polls the interpreter's signal handlers after every
-  // iteration; SIGINT's sets KeyboardInterrupt, which is raised on return.
-  options.solve.should_stop = [] {
-    py::gil_scoped_acquire acquire;
-    return PyErr_CheckSignals() != 0;
-  };
-  PoseGraphResult result;
-  {
-    py::gil_scoped_release release;
+  options.solve.should_stop = InterruptPoller();
+  return WithoutGil([&] {
+    PoseGraphResult result;
     result.summary = OptimizeG2o(path, options, &result.graph);
-  }
-  if (PyErr_Occurred() != nullptr) throw py::error_already_set();
-  return result;
+    return result;
+  });
 }
 
 }  // namespace

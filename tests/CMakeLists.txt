@@ -87,12 +87,19 @@ if(LIESLAM_PYTHON)
   add_test(NAME PythonExampleTypes
     COMMAND ${PYTHON_EXECUTABLE} -m mypy --strict --cache-dir=/dev/null
             ${PROJECT_SOURCE_DIR}/scripts/examples/optimize_pose_graph.py
+            ${PROJECT_SOURCE_DIR}/scripts/examples/six_approaches.py
+            ${PROJECT_SOURCE_DIR}/scripts/bench_python.py
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   add_test(NAME PythonExampleRuns
     COMMAND ${PYTHON_EXECUTABLE} scripts/examples/optimize_pose_graph.py
             data/g2o/sphere2500-cut.g2o ${CMAKE_CURRENT_BINARY_DIR}/example_graph.png
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(PythonExampleTypes PythonExampleRuns PROPERTIES
+  add_test(NAME PythonSixApproachesExampleRuns
+    COMMAND ${PYTHON_EXECUTABLE} scripts/examples/six_approaches.py
+            ${CMAKE_CURRENT_BINARY_DIR}/example_six_approaches.png
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(PythonExampleTypes PythonExampleRuns
+    PythonSixApproachesExampleRuns PROPERTIES
     TIMEOUT 120 LABELS python
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MYPYPATH=${PROJECT_BINARY_DIR}/python")
 endif()

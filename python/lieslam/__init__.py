@@ -1,11 +1,59 @@
 """lieslam: state estimation on matrix Lie groups, on Ceres.
 
 The groups (SO2, SE2, SO3, SE3, SE23, ExtendedPoseBias) with numpy arrays in
-the project's storage and tangent order, and the g2o pose-graph solve
-(optimize_g2o) with the options of `lieslam pgo`.
+the project's storage and tangent order; the g2o pose-graph solve
+(optimize_g2o) with the options of `lieslam pgo`; batch SLAM (slam) on logs
+(read_log) and simulated data (simulate, simulate_gyro_velocity) with the
+options of `lieslam slam`; and the Monte Carlo noise sweeps (montecarlo) of
+`lieslam montecarlo`, read back as numpy record arrays.
 """
-from ._lieslam import (SE2, SE3, SE23, SO2, SO3, ExtendedPoseBias, InputError,
-                       PoseGraphResult, __version__, optimize_g2o)
+import os
+from typing import Any, NamedTuple, Optional
+
+import numpy as np
+
+from ._lieslam import (SE2, SE3, SE23, SO2, SO3, Accuracy, ExtendedPoseBias,
+                       GyroVelocityDataset, GyroVelocitySlamResult,
+                       ImuDataset, ImuSlamResult, InputError, MonteCarloRun,
+                       PoseGraphResult, Start, __version__, montecarlo_merge,
+                       optimize_g2o, read_log, run_montecarlo, simulate,
+                       simulate_gyro_velocity, slam)
+
+
+class MonteCarloResult(NamedTuple):
+    """A Monte Carlo run read back: one record per trial row (trials.csv:
+    sweep, level_index, level, trial, approach, jacobians, final_cost,
+    iterations, converged, the RMSEs, nees, time_s) and per summary row
+    (summary.csv; None until the run has finished)."""
+    out: str
+    run: MonteCarloRun
+    trials: "np.recarray[Any, Any]"
+    summary: Optional["np.recarray[Any, Any]"]
+
+
+def read_csv_records(path: str) -> "np.recarray[Any, Any]":
+    """A CSV file with a header line as a numpy record array (text columns as
+    str, empty numeric fields as nan)."""
+    records = np.genfromtxt(path, delimiter=",", names=True, dtype=None,
+                            encoding="utf-8", ndmin=1)
+    return np.rec.array(records, copy=False)
+
+
+def montecarlo(out: str, **options: Any) -> MonteCarloResult:
+    """Runs `lieslam montecarlo` into the folder `out` (run_montecarlo's
+    options) and reads its trials and summary as record arrays."""
+    run = run_montecarlo(out, **options)
+    summary_path = os.path.join(out, "summary.csv")
+    summary = read_csv_records(summary_path) if run.finished else None
+    return MonteCarloResult(out, run,
+                            read_csv_records(os.path.join(out, "trials.csv")),
+                            summary)
+
 
 __all__ = ["SO2", "SE2", "SO3", "SE3", "SE23", "ExtendedPoseBias",
-           "InputError", "PoseGraphResult", "optimize_g2o", "__version__"]
+           "InputError", "PoseGraphResult", "optimize_g2o", "ImuDataset",
+           "GyroVelocityDataset", "Accuracy", "Start", "ImuSlamResult",
+           "GyroVelocitySlamResult", "read_log", "simulate",
+           "simulate_gyro_velocity", "slam", "MonteCarloRun",
+           "MonteCarloResult", "run_montecarlo", "montecarlo",
+           "montecarlo_merge", "read_csv_records", "__version__"]

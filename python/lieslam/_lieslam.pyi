@@ -1,7 +1,6 @@
-# Type stubs of the extension module (python/groups.cc, python/pose_graph.cc)
-# for editors and mypy. Arrays are float64 numpy arrays: storage and tangent
+# Type stubs of the extension module (python/*.cc) for editors and mypy. Arrays are float64 numpy arrays: storage and tangent
 # vectors of the groups' sizes, N x size for the batch functions.
-from typing import List, Optional
+from typing import List, Optional, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -32,9 +31,10 @@ class _Group:
     @staticmethod
     def jr_inv(xi: npt.ArrayLike) -> Array: ...
     @staticmethod
-    def exp_many(xi: npt.ArrayLike) -> Array: ...
+    def exp_many(xi: npt.ArrayLike, out: Optional[Array] = ...) -> Array: ...
     @staticmethod
-    def log_many(storage: npt.ArrayLike) -> Array: ...
+    def log_many(storage: npt.ArrayLike,
+                 out: Optional[Array] = ...) -> Array: ...
 
 class SO2(_Group):
     def __init__(self) -> None: ...
@@ -44,6 +44,7 @@ class SO2(_Group):
     def exp(xi: npt.ArrayLike) -> SO2: ...
     def inverse(self) -> SO2: ...
     def __matmul__(self, other: SO2) -> SO2: ...
+    def act(self, p: npt.ArrayLike) -> Array: ...
 
 class SE2(_Group):
     def __init__(self) -> None: ...
@@ -53,6 +54,7 @@ class SE2(_Group):
     def exp(xi: npt.ArrayLike) -> SE2: ...
     def inverse(self) -> SE2: ...
     def __matmul__(self, other: SE2) -> SE2: ...
+    def act(self, p: npt.ArrayLike) -> Array: ...
 
 class SO3(_Group):
     def __init__(self) -> None: ...
@@ -62,6 +64,7 @@ class SO3(_Group):
     def exp(xi: npt.ArrayLike) -> SO3: ...
     def inverse(self) -> SO3: ...
     def __matmul__(self, other: SO3) -> SO3: ...
+    def act(self, p: npt.ArrayLike) -> Array: ...
 
 class SE3(_Group):
     def __init__(self) -> None: ...
@@ -71,6 +74,7 @@ class SE3(_Group):
     def exp(xi: npt.ArrayLike) -> SE3: ...
     def inverse(self) -> SE3: ...
     def __matmul__(self, other: SE3) -> SE3: ...
+    def act(self, p: npt.ArrayLike) -> Array: ...
 
 class SE23(_Group):
     def __init__(self) -> None: ...
@@ -80,6 +84,7 @@ class SE23(_Group):
     def exp(xi: npt.ArrayLike) -> SE23: ...
     def inverse(self) -> SE23: ...
     def __matmul__(self, other: SE23) -> SE23: ...
+    def act(self, p: npt.ArrayLike) -> Array: ...
 
 class ExtendedPoseBias(_Group):
     def __init__(self) -> None: ...
@@ -111,3 +116,134 @@ def optimize_g2o(path: str, *, perturbation: str = ..., error: str = ...,
                  max_iterations: int = ..., threads: int = ...,
                  known_inliers: str = ...,
                  inlier_probability: float = ...) -> PoseGraphResult: ...
+
+class ImuDataset:
+    num_states: int
+    num_landmarks: int
+    num_measurements: int
+    has_truth: bool
+    true_states: Array
+    true_landmarks: Array
+    def write(self, path: str) -> None: ...
+
+class GyroVelocityDataset:
+    num_poses: int
+    num_landmarks: int
+    num_measurements: int
+    has_truth: bool
+    times: List[float]
+    true_poses: Array
+    known_landmarks: Array
+    def write(self, path: str) -> None: ...
+
+class Accuracy:
+    attitude_rmse_deg: float
+    attitude_max_deg: float
+    position_rmse: float
+    position_max: float
+    velocity_rmse: float
+    gyro_bias_rmse: float
+    accel_bias_rmse: float
+    landmark_rmse: float
+    within_3_sigma: float
+
+class Start:
+    strategy: str
+    final_cost: float
+    iterations: int
+    termination: str
+    init_time: float
+    solve_time: float
+    windows: int
+
+class _SlamResult:
+    initial_cost: float
+    final_cost: float
+    iterations: int
+    converged: bool
+    termination: str
+    solve_time: float
+    start: str
+    starts: List[Start]
+    times: List[float]
+    landmarks: Array
+    states: Array
+
+class ImuSlamResult(_SlamResult):
+    accuracy: Optional[Accuracy]
+    state_errors: Optional[Array]
+    iteration_costs: List[float]
+    def write(self, path: str) -> None: ...
+
+class GyroVelocitySlamResult(_SlamResult):
+    sigmas: Array
+    accuracy: Optional[Accuracy]
+    dead_reckoning_accuracy: Optional[Accuracy]
+    truth_final_cost: Optional[float]
+    num_measurements: int
+    num_dropped_measurements: int
+    def write_tum(self, path: str) -> None: ...
+    def write_sigmas(self, path: str) -> None: ...
+
+def read_log(path: str) -> Union[ImuDataset, GyroVelocityDataset]: ...
+
+def simulate(*, duration: float = ..., imu_rate: float = ...,
+             measurement_rate: float = ..., num_landmarks: int = ...,
+             max_range: float = ..., noise_scale: float = ...,
+             sigma_gyro: float = ..., sigma_accel: float = ...,
+             sigma_gyro_bias: float = ..., sigma_accel_bias: float = ...,
+             sigma_landmark: float = ..., sigma_position: float = ...,
+             seed: int = ...) -> ImuDataset: ...
+
+def simulate_gyro_velocity(*, duration: float = ..., rate: float = ...,
+                           num_landmarks: int = ..., noise_scale: float = ...,
+                           seed: int = ...) -> GyroVelocityDataset: ...
+
+@overload
+def slam(data: ImuDataset, *,
+         approach: Optional[int] = ..., jacobians: Optional[str] = ...,
+         landmarks: Optional[str] = ..., measurement: Optional[str] = ...,
+         perturbation: Optional[str] = ..., error: Optional[str] = ...,
+         robust: Optional[str] = ..., robust_width: Optional[float] = ...,
+         window: Optional[Tuple[int, int]] = ..., marginals: bool = ...,
+         solver: str = ..., init: str = ..., max_iterations: int = ...,
+         threads: int = ..., window_length: str = ...,
+         window_lag: int = ...) -> ImuSlamResult: ...
+@overload
+def slam(data: GyroVelocityDataset, *,
+         approach: Optional[int] = ..., jacobians: Optional[str] = ...,
+         landmarks: Optional[str] = ..., measurement: Optional[str] = ...,
+         perturbation: Optional[str] = ..., error: Optional[str] = ...,
+         robust: Optional[str] = ..., robust_width: Optional[float] = ...,
+         window: Optional[Tuple[int, int]] = ..., marginals: bool = ...,
+         solver: str = ..., init: str = ..., max_iterations: int = ...,
+         threads: int = ..., window_length: str = ...,
+         window_lag: int = ...) -> GyroVelocitySlamResult: ...
+@overload
+def slam(data: str, *,
+         approach: Optional[int] = ..., jacobians: Optional[str] = ...,
+         landmarks: Optional[str] = ..., measurement: Optional[str] = ...,
+         perturbation: Optional[str] = ..., error: Optional[str] = ...,
+         robust: Optional[str] = ..., robust_width: Optional[float] = ...,
+         window: Optional[Tuple[int, int]] = ..., marginals: bool = ...,
+         solver: str = ..., init: str = ..., max_iterations: int = ...,
+         threads: int = ..., window_length: str = ...,
+         window_lag: int = ...) -> Union[ImuSlamResult, GyroVelocitySlamResult]: ...
+
+class MonteCarloRun:
+    finished: bool
+    trials_written: int
+    trials_planned: int
+
+def run_montecarlo(out: str, *, sweep: str = ..., levels: Optional[str] = ...,
+                   trials: int = ..., approaches: str = ...,
+                   jacobians: str = ..., solver: str = ...,
+                   max_iterations: int = ..., seed: int = ...,
+                   nees: bool = ..., solve_every_approach: bool = ...,
+                   duration: float = ..., imu_rate: float = ...,
+                   measurement_rate: float = ..., num_landmarks: int = ...,
+                   max_range: float = ..., threads: int = ...,
+                   shard: Tuple[int, int] = ..., resume: bool = ...,
+                   progress: bool = ...) -> MonteCarloRun: ...
+
+def montecarlo_merge(out: str, shards: List[str]) -> None: ...

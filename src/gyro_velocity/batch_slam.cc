@@ -220,9 +220,12 @@ Estimate SlamProblem::estimate() const {
 }
 
 SolveReport Solve(SlamProblem& problem, const SolveOptions& options) {
+  ceres::Solver::Options ceres_options =
+      BatchSlamSolverOptions(options, problem.problem().NumParameters());
+  StopCallback stop(options.should_stop);
+  if (options.should_stop) ceres_options.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
-  ceres::Solve(BatchSlamSolverOptions(options, problem.problem().NumParameters()),
-               &problem.problem(), &summary);
+  ceres::Solve(ceres_options, &problem.problem(), &summary);
   return ReportFromSummary(summary);
 }
 

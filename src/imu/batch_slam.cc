@@ -312,6 +312,8 @@ Solution Solve(SlamProblem& problem, const SolveOptions& options,
     ceres_options.callbacks.push_back(callback.get());
     ceres_options.update_state_every_iteration = true;
   }
+  StopCallback stop(options.should_stop);
+  if (options.should_stop) ceres_options.callbacks.push_back(&stop);
   ceres::Solver::Summary summary;
   ceres::Solve(ceres_options, &problem.problem(), &summary);
   solution.report = ReportFromSummary(summary);

@@ -55,20 +55,6 @@ class ProgressPrinter final : public ceres::IterationCallback {
   }
 };
 
-// Ends the solve, keeping its estimate, once `should_stop` returns true.
-class StopCallback final : public ceres::IterationCallback {
- public:
-  explicit StopCallback(const std::function<bool()>& should_stop)
-      : should_stop_(should_stop) {}
-  ceres::CallbackReturnType operator()(const ceres::IterationSummary&) override {
-    return should_stop_() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
-                          : ceres::SOLVER_CONTINUE;
-  }
-
- private:
-  const std::function<bool()>& should_stop_;
-};
-
 // rho(s) = w s: the edge's squared residual scaled by its GNC weight, which
 // the solve reads through the pointer (Ceres then scales the residual and
 // its Jacobian by sqrt(w)).

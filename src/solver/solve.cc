@@ -96,6 +96,12 @@ ceres::Solver::Options BatchSlamSolverOptions(const SolveOptions& solve,
   return options;
 }
 
+ceres::CallbackReturnType StopCallback::operator()(
+    const ceres::IterationSummary& /*summary*/) {
+  return should_stop_() ? ceres::SOLVER_TERMINATE_SUCCESSFULLY
+                        : ceres::SOLVER_CONTINUE;
+}
+
 std::string ConvergenceStatus(bool converged, const std::string& termination) {
   return std::string("converged: ") + (converged ? "yes" : "no") + " (" +
          termination + ")";

@@ -5,6 +5,7 @@
 #ifndef LIESLAM_SOLVER_SOLVE_H_
 #define LIESLAM_SOLVER_SOLVE_H_
 
+#include <ceres/iteration_callback.h>
 #include <ceres/solver.h>
 
 #include <functional>
@@ -35,9 +36,9 @@ struct SolveOptions {
   // Keep a per-iteration record where the problem has one (the IMU batch
   // SLAM's errors against the truth after every iteration).
   bool record_iterations = false;
-  // Polled after every solver iteration where the problem supports it (pose
-  // graphs): true ends the solve there, with the estimate so far (Ceres's
-  // USER_SUCCESS). The Python package polls the interpreter's signals.
+  // Polled after every solver iteration (StopCallback): true ends the solve
+  // there, with the estimate so far (Ceres's USER_SUCCESS). The Python
+  // package polls the interpreter's signals.
   std::function<bool()> should_stop;
 };
 
@@ -66,6 +67,20 @@ struct SolveReport {
   // Of each of those, the time in Ceres's trust-region step solver (s): the
   // linear solve (J^T J, factorization, triangular solves).
   std::vector<double> iteration_step_solver_times;
+};
+
+// Ends a solve, keeping its estimate, once `should_stop` returns true. Add
+// it to the Ceres options' callbacks when SolveOptions::should_stop is set;
+// it must outlive the solve.
+class StopCallback final : public ceres::IterationCallback {
+ public:
+  explicit StopCallback(const std::function<bool()>& should_stop)
+      : should_stop_(should_stop) {}
+  ceres::CallbackReturnType operator()(
+      const ceres::IterationSummary& summary) override;
+
+ private:
+  const std::function<bool()>& should_stop_;
 };
 
 // The report of a finished ceres::Solve; wall_time is Ceres's total time.
