@@ -71,6 +71,9 @@ include(GNUInstallDirs)
 
 find_package(Ceres 2.1 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Spectra (Debian's libspectra-dev, header-only): Lanczos eigensolvers for
+# the pose-graph certificate (src/pgo/certification.cc).
+find_path(LIESLAM_SPECTRA_INCLUDE_DIR Spectra/SymEigsSolver.h REQUIRED)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
 
@@ -115,7 +118,7 @@ include(cmake/lieslamCholmod.cmake)
 # models, solver, pgo, imu, gyro_velocity, io: the back end.
 file(GLOB_RECURSE LIESLAM_CORE_SOURCES CONFIGURE_DEPENDS src/*.cc)
 add_library(lieslam_core STATIC ${LIESLAM_CORE_SOURCES})
-target_include_directories(lieslam_core PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(lieslam_core PRIVATE ${PROJECT_SOURCE_DIR} ${LIESLAM_SPECTRA_INCLUDE_DIR})
 target_link_libraries(lieslam_core PUBLIC lieslam_factors glog::glog
   PRIVATE lieslam::cholmod ${CMAKE_DL_LIBS})
 if(LIESLAM_SANITIZE)

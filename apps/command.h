@@ -29,6 +29,12 @@ constexpr int kExitUsage = 2;
 // The solver stopped before converging (iteration or time limit); the last
 // estimate was written where an output was asked for, marked as such.
 constexpr int kExitNotConverged = 3;
+// `certify`: the file's vertices are not the certified global optimum
+// (relative gap above kOptimalRelativeGap).
+constexpr int kExitNotCertified = 4;
+// `certify`, `pgo --certify`: the Riemannian staircase reached its rank or
+// time limit without a certificate (the rounded estimate is still written).
+constexpr int kExitCertificationLimit = 5;
 // Stopped by SIGINT after writing what was complete (128 + SIGINT).
 constexpr int kExitInterrupted = 130;
 

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/certificate_flags.h"
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "lieslam/io/input_error.h"
@@ -52,6 +53,11 @@ DEFINE_int32(gnc_inner_iterations, lieslam::GncOptions().inner_iterations,
 DEFINE_int32(gnc_cg_iterations, lieslam::GncOptions().inner_cg_iterations,
              "conjugate-gradient iterations of each step of GNC's weighted "
              "solves (0: sparse Cholesky)");
+DEFINE_bool(certify, false,
+            "certify, round, refine: SE-Sync's staircase from the chordal "
+            "start, its rounded poses refined under this objective and "
+            "compared with the solve from pgo's own start (exit 5 at the "
+            "staircase's rank or time limit)");
 DEFINE_bool(keep_rejected, false,
             "--output keeps the edges GNC rejected, as comments (default: "
             "left out)");
@@ -127,8 +133,16 @@ int RunPgoCommand(int argc, char** argv) {
   }
   TrajectoryFormat format = TrajectoryFormat::kTum;
   PoseGraphOptions options;
+  CertifyOptions certify;
   try {
     options = OptionsFromFlags(&format);
+    if (FLAGS_certify) {
+      certify = CertifyOptionsFromFlags();
+      if (options.gnc || options.robust != RobustLoss::kNone) {
+        throw std::invalid_argument(
+            "--certify is for the plain least-squares objective (no --robust)");
+      }
+    }
   } catch (const std::invalid_argument& error) {
     std::fprintf(stderr, "lieslam pgo: %s\n", error.what());
     return kExitUsage;
@@ -153,7 +167,33 @@ int RunPgoCommand(int argc, char** argv) {
     }
     std::fflush(stdout);
     G2oGraph optimized;
-    const PoseGraphSummary summary = OptimizeG2o(argv[1], options, &optimized);
+    PoseGraphSummary summary;
+    int certificate_status = kExitSuccess;
+    if (FLAGS_certify) {
+      std::vector<std::string> warnings;
+      const G2oGraph graph = ReadG2o(argv[1], options.read, &warnings);
+      const CertifiedPoseGraph certified =
+          OptimizeG2oCertified(graph, options, certify, &optimized);
+      summary = certified.refined;
+      const CertificationResult& c = certified.certificate.staircase;
+      std::printf("certified: %s\n",
+                  c.certified && c.relative_gap <= kOptimalRelativeGap ? "yes"
+                                                                       : "no");
+      PrintCertificate(IsotropicGraphFromG2o(graph, certify.rotations),
+                       certified.certificate);
+      std::printf("refinement under pgo's objective from the rounded poses "
+                  "(%.3f s); pgo from its own start (%s): final cost %.17g, "
+                  "%s\n",
+                  certified.refinement_seconds,
+                  InitStrategyName(certified.from_pgo_start.initialization),
+                  certified.from_pgo_start.solve.final_cost,
+                  certified.same_optimum
+                      ? "the same optimum"
+                      : "a worse optimum than the certified start's");
+      certificate_status = CertificateExitStatus(c);
+    } else {
+      summary = OptimizeG2o(argv[1], options, &optimized);
+    }
     for (const std::string& line : SummaryLines(summary)) {
       std::printf("%s\n", line.c_str());
     }
@@ -189,6 +229,7 @@ int RunPgoCommand(int argc, char** argv) {
                          "'converged: no'");
       return kExitNotConverged;
     }
+    if (certificate_status != kExitSuccess) return certificate_status;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "%s\n", error.what());
     return kExitFailure;

@@ -8,6 +8,8 @@ packages=(
   cmake g++ make
   libceres-dev libeigen3-dev libsuitesparse-dev libgoogle-glog-dev
   libgflags-dev libgtest-dev libgmock-dev libbenchmark-dev
+  # Spectra (header-only Lanczos): the certificate's minimum eigenvalue.
+  libspectra-dev
   # OpenBLAS becomes liblapack.so.3 / libblas.so.3 (CHOLMOD's dense kernels):
   # docs/notebook/2026-12-13-factorization-blas.md "BLAS" for the figure.
   libopenblas0-pthread

@@ -171,9 +171,10 @@ class LineParser {
     return values;
   }
 
-  // Renormalizes the quaternion x y z w at values[offset..offset+3].
-  void NormalizeQuaternion(Eigen::Ref<Eigen::VectorXd> values,
-                           int offset) const {
+  // Renormalizes the quaternion x y z w at values[offset..offset+3];
+  // returns its norm as read.
+  double NormalizeQuaternion(Eigen::Ref<Eigen::VectorXd> values,
+                             int offset) const {
     auto q = values.segment<4>(offset);
     const double norm = q.norm();
     if (!(std::abs(norm - 1.0) <= kQuaternionNormTolerance)) {
@@ -187,6 +188,7 @@ class LineParser {
     // within a few ulps of 1; dividing by it would change the last bits and
     // break exact round trips, so only norms beyond rounding are divided.
     if (std::abs(norm - 1.0) > kRoundingNorm) q /= norm;
+    return norm;
   }
 
   void ExpectFields(const std::vector<std::string>& fields,
@@ -322,7 +324,7 @@ G2oGraph ReadG2o(std::istream& file, const std::string& path,
       edge.measurement = parser.Doubles(fields, next, layout.measurement_size);
       next += layout.measurement_size;
       if (layout.measurement_size == 7) {
-        parser.NormalizeQuaternion(edge.measurement, 3);
+        edge.quaternion_norm = parser.NormalizeQuaternion(edge.measurement, 3);
       }
       const int num_information =
           layout.information_dim * (layout.information_dim + 1) / 2;

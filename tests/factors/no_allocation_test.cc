@@ -8,6 +8,8 @@
 #include <random>
 #include <vector>
 
+#include "lieslam/factors/lifted_rotation_factor.h"
+#include "lieslam/factors/lifted_translation_factor.h"
 #include "lieslam/factors/se3_gyro_velocity_factor.h"
 #include "lieslam/factors/stereo_camera_factor.h"
 #include "lieslam/imu/batch_slam.h"
@@ -148,6 +150,28 @@ TEST(FactorNoAllocation, ImuSlamFactorsEvaluate) {
       EXPECT_TRUE(ok);
     }
   }
+}
+
+TEST(FactorNoAllocation, LiftedFactorsEvaluate) {
+  constexpr int kRank = 5, kDim = 3;
+  const LiftedRotationFactor rotation(Eigen::Matrix3d::Identity(), kDim, 2.0, kRank);
+  const LiftedTranslationFactor translation(Eigen::Vector3d(1, 2, 3), kDim, 0.5,
+                                            kRank);
+  double yi[kRank * kDim] = {1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0};
+  double yj[kRank * kDim] = {0, 1, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0};
+  double ti[kRank] = {1, 2, 3, 4, 5}, tj[kRank] = {0, 1, 0, 1, 0};
+  double residual[kRank * kDim];
+  double j0[kRank * kDim * kRank * kDim], j1[kRank * kDim * kRank * kDim];
+  double j2[kRank * kRank * kDim];
+  const double* rotation_blocks[] = {yi, yj};
+  double* rotation_jacobians[] = {j0, j1};
+  const double* translation_blocks[] = {ti, tj, yi};
+  double* translation_jacobians[] = {j0, j1, j2};
+  const long before = AllocationCount();
+  EXPECT_TRUE(rotation.Evaluate(rotation_blocks, residual, rotation_jacobians));
+  EXPECT_TRUE(translation.Evaluate(translation_blocks, residual,
+                                   translation_jacobians));
+  EXPECT_EQ(AllocationCount() - before, 0);
 }
 
 }  // namespace

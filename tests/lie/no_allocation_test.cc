@@ -6,6 +6,7 @@
 #include <random>
 
 #include "lieslam/lie/manifold.h"
+#include "lieslam/lie/stiefel_manifold.h"
 #include "testing/allocation_counter.h"
 #include "testing/groups.h"
 #include "testing/random_states.h"
@@ -46,6 +47,25 @@ TYPED_TEST(NoAllocationTest, GroupOperationsDoNotAllocate) {
   EXPECT_EQ(after - before, 0);
   // Keep the results observable so that nothing is optimized away.
   EXPECT_TRUE(std::isfinite(sum.sum() + product.sum() + ambient_jacobian[0]));
+}
+
+TEST(NoAllocationTest, StiefelManifoldDoesNotAllocate) {
+  // The staircase's largest rank and d = 3: the largest work matrices.
+  const StiefelManifold manifold(kMaxStiefelRank, 3);
+  double x[kMaxStiefelRank * 3] = {};
+  for (int c = 0; c < 3; ++c) x[c + kMaxStiefelRank * c] = 1.0;
+  double delta[kMaxStiefelRank * 3] = {};
+  for (int k = 0; k < manifold.TangentSize(); ++k) delta[k] = 0.01 * (k % 5);
+  double y[kMaxStiefelRank * 3], back[kMaxStiefelRank * 3];
+  static double jacobian[kMaxStiefelRank * 3 * kMaxStiefelRank * 3];
+  const long before = testing::AllocationCount();
+  const bool plus = manifold.Plus(x, delta, y);
+  const bool minus = manifold.Minus(y, x, back);
+  manifold.PlusJacobian(y, jacobian);
+  manifold.MinusJacobian(y, jacobian);
+  const long after = testing::AllocationCount();
+  EXPECT_EQ(after - before, 0);
+  EXPECT_TRUE(plus && minus && std::isfinite(back[0] + jacobian[0]));
 }
 
 }  // namespace

@@ -55,6 +55,9 @@ struct G2oEdge {
   // As written in the file (SE2: dx dy dth; SE3: x y z qx qy qz qw with a
   // unit quaternion; points: x y [z]).
   Eigen::VectorXd measurement;
+  // The norm of the file's quaternion before renormalization (SE3 edges; 1
+  // otherwise): SE-Sync builds its rotations from the raw quaternion.
+  double quaternion_norm = 1.0;
   // Full symmetric information in g2o's order of the error.
   Eigen::MatrixXd information;
   int line = 0;

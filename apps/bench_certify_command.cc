@@ -1,0 +1,45 @@
+// lieslam bench-certify --g2o=A,B: the pgo --certify pipeline per file with
+// the median time of each stage over --repeats runs
+// (bench/certify_benchmark.h), as a Markdown table.
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "bench/certify_benchmark.h"
+
+DECLARE_string(g2o);
+
+namespace lieslam::app {
+namespace {
+
+int RunBenchCertifyCommand(int argc, char** /*argv*/) {
+  if (argc != 1 || FLAGS_g2o.empty()) {
+    std::fprintf(stderr, "usage: lieslam bench-certify --g2o=A,B [--repeats=R]\n");
+    return kExitUsage;
+  }
+  try {
+    std::printf("%s\n", CertifyBenchmarkHeader().c_str());
+    for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
+      std::printf("%s\n",
+                  CertifyBenchmarkLine(RunCertifyBenchmark(path, FLAGS_repeats))
+                      .c_str());
+      std::fflush(stdout);
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s\n", error.what());
+    return kExitFailure;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+}  // namespace lieslam::app
+
+LIESLAM_REGISTER_COMMAND(kBenchCertify, "bench-certify",
+                         "the pgo --certify pipeline per g2o file: median time "
+                         "of each stage (--g2o=A,B, --repeats)",
+                         lieslam::app::RunBenchCertifyCommand);

@@ -1,0 +1,285 @@
+// SE-Sync's certificate (lieslam/pgo/certification.h): the isotropic weights
+// and objective, lambda_min against a dense eigensolver, the staircase's
+// escape from a rank-d local minimum, rounding, refusals of graphs it does not
+// cover, and on the benchmark graphs (skip without the data) certification at
+// rank 5 with SE-Sync's optimal values.
+#include "lieslam/pgo/certification.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "lieslam/io/input_error.h"
+#include "testing/data_folder.h"
+
+namespace lieslam {
+namespace {
+
+Eigen::Matrix3d Planar(double angle) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  r.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(angle).matrix();
+  return r;
+}
+
+// A 2D ring of n poses on a circle of radius 5 with exact odometry, kappa 1
+// and tau `tau`: the global minimum is F = 0.
+IsotropicGraph Ring(int n, double tau) {
+  IsotropicGraph graph;
+  graph.dim = 2;
+  graph.path = "ring";
+  std::vector<Eigen::Vector3d> p(n);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n;
+    p[i] = Eigen::Vector3d(5 * std::cos(a), 5 * std::sin(a), 0);
+    graph.vertex_of_pose.push_back(i);
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    IsotropicEdge e;
+    e.i = i;
+    e.j = j;
+    e.rotation = Planar(2 * M_PI / n);
+    e.translation = Planar(2 * M_PI * i / n).transpose() * (p[j] - p[i]);
+    e.kappa = 1.0;
+    e.tau = tau;
+    graph.edges.push_back(e);
+  }
+  graph.file_poses.rotations.resize(n);
+  graph.file_poses.translations = p;
+  for (int i = 0; i < n; ++i) graph.file_poses.rotations[i] = Planar(2 * M_PI * i / n);
+  return graph;
+}
+
+// The ring's poses with `extra` additional turns of the rotations around it:
+// a twisted state, a local minimum of rotation synchronization over SO(2)
+// when cos(2 pi extra / n) > 0.
+IsotropicPoses Twisted(const IsotropicGraph& ring, int extra) {
+  IsotropicPoses poses = ring.file_poses;
+  const int n = static_cast<int>(poses.rotations.size());
+  for (int i = 0; i < n; ++i) {
+    poses.rotations[i] = Planar(2 * M_PI * (1 + extra) * i / n);
+  }
+  return poses;
+}
+
+double DenseMinimumEigenvalue(const IsotropicGraph& graph,
+                              const Eigen::MatrixXd& x) {
+  double trace = 0.0;
+  const Eigen::MatrixXd s = DenseCertificateMatrix(graph, x, &trace);
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(s).eigenvalues()(0);
+}
+
+TEST(Certification, ExactRingCertifiesAtZeroCost) {
+  const IsotropicGraph ring = Ring(12, 0.5);
+  EXPECT_NEAR(IsotropicObjective(ring, ring.file_poses), 0.0, 1e-20);
+  const CertificationResult result = Certify(ring, ring.file_poses, {});
+  EXPECT_TRUE(result.certified);
+  EXPECT_EQ(result.rank, 5);
+  EXPECT_EQ(result.rank_increases, 0);
+  // A zero-residual optimum: F and the bound are zero up to rounding of
+  // order-one numbers squared.
+  EXPECT_LT(result.f_rounded, 1e-18);
+  EXPECT_LT(std::abs(result.f_sdp), 1e-12);
+}
+
+TEST(Certification, StaircaseEscapesARankDLocalMinimumAndCertifies) {
+  // Two extra turns on a 12-ring: stable over SO(2) (cos 60 deg > 0), so the
+  // rank-2 solve from there stops at F > 0 with lambda_min(S) < 0; at rank 3
+  // the twist unwinds through the new dimension to the global minimum F = 0.
+  const IsotropicGraph ring = Ring(12, 0.01);
+  CertifyOptions options;
+  options.initial_rank = 2;
+  const CertificationResult result = Certify(ring, Twisted(ring, 2), options);
+  ASSERT_GE(result.lambda_min_per_rank.size(), 2u);
+  EXPECT_LT(result.lambda_min_per_rank[0], -options.eta);
+  EXPECT_TRUE(result.certified);
+  EXPECT_GE(result.rank_increases, 1);
+  EXPECT_LT(result.f_rounded, 1e-12);
+  // With its rank limit at 2 the staircase stops uncertified.
+  options.max_rank = 2;
+  const CertificationResult limited = Certify(ring, Twisted(ring, 2), options);
+  EXPECT_FALSE(limited.certified);
+  EXPECT_TRUE(limited.hit_limit);
+  EXPECT_GT(limited.f_rounded, 1.0);  // the twist's cost, 12 (2 - 2 cos 60)
+}
+
+TEST(Certification, LambdaMinMatchesADenseEigensolver) {
+  // A noisy 3D graph: a 4 x 3 grid of poses with odometry and loop closures,
+  // measurements perturbed by 0.1 rad and 0.1 m.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  IsotropicGraph graph;
+  graph.dim = 3;
+  graph.path = "grid";
+  const int n = 12;
+  std::vector<Eigen::Matrix3d> r(n);
+  std::vector<Eigen::Vector3d> t(n);
+  for (int i = 0; i < n; ++i) {
+    r[i] = Eigen::AngleAxisd(0.3 * i, Eigen::Vector3d(0.2, 0.5, 1).normalized())
+               .toRotationMatrix();
+    t[i] = Eigen::Vector3d(i % 4, i / 4, 0.1 * i);
+    graph.vertex_of_pose.push_back(i);
+  }
+  auto add = [&](int i, int j) {
+    IsotropicEdge e;
+    e.i = i;
+    e.j = j;
+    const Eigen::Vector3d w(noise(rng), noise(rng), noise(rng));
+    e.rotation = r[i].transpose() * r[j] *
+                 Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    e.translation = r[i].transpose() * (t[j] - t[i]) +
+                    Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    e.kappa = 2.0;
+    e.tau = 5.0;
+    graph.edges.push_back(e);
+  };
+  for (int i = 0; i + 1 < n; ++i) add(i, i + 1);
+  for (int i = 0; i + 4 < n; ++i) add(i, i + 4);
+  graph.file_poses.rotations = r;
+  graph.file_poses.translations = t;
+  const CertificationResult result = Certify(graph, graph.file_poses, {});
+  ASSERT_TRUE(result.certified);
+  // At the certified solution: S has the solution's r rows and the
+  // translation gauge in its null space, so lambda_min is at rounding level
+  // (|S| ~ 10: 1e-9 leaves margin for the Lanczos tolerance of 1e-10).
+  bool certified = false;
+  EXPECT_NEAR(MinimumEigenvalue(graph, result.lifted, 1e-5, &certified),
+              DenseMinimumEigenvalue(graph, result.lifted), 1e-9);
+  EXPECT_TRUE(certified);
+  EXPECT_NEAR(result.lambda_min, DenseMinimumEigenvalue(graph, result.lifted),
+              1e-9);
+  // At a point that is not critical, S is indefinite: the plain Lanczos
+  // path, against the dense value (relative 1e-8: Lanczos converges to 1e-10
+  // of the eigenvalue's scale).
+  Eigen::MatrixXd x = result.lifted;
+  for (int k = 0; k < x.size(); ++k) x.data()[k] += noise(rng);
+  const double dense = DenseMinimumEigenvalue(graph, x);
+  ASSERT_LT(dense, -1e-3);
+  EXPECT_NEAR(MinimumEigenvalue(graph, x, 1e-5, &certified), dense,
+              1e-8 * std::abs(dense));
+  EXPECT_FALSE(certified);
+  // The bound is below the rounded cost, which is the best of the file's
+  // vertices and the rounded poses (relative gap at rounding level).
+  EXPECT_LE(result.f_sdp, result.f_rounded * (1 + 1e-9));
+  EXPECT_LE(result.f_rounded, IsotropicObjective(graph, graph.file_poses));
+  EXPECT_LT(result.relative_gap, 1e-9);
+}
+
+G2oGraph ReadText(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> warnings;
+  return ReadG2o(in, "graph.g2o", G2oReadOptions(), &warnings);
+}
+
+void ExpectInputError(const std::string& text, const std::string& message) {
+  try {
+    IsotropicGraphFromG2o(ReadText(text));
+    ADD_FAILURE() << "no error for " << text;
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find(message), std::string::npos)
+        << error.what();
+  }
+}
+
+TEST(Certification, RefusesGraphsOutsideTheRelaxation) {
+  const std::string info2 = " 10 0 0 10 0 100";
+  ExpectInputError("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 2 0 0\n"
+                   "EDGE_SE2 0 1 1 0 0" + info2 + "\n",
+                   "graph.g2o:3: pose 2 is not connected to pose 0");
+  ExpectInputError("VERTEX_SE2 0 0 0 0\nVERTEX_XY 1 1 0\n"
+                   "EDGE_SE2_XY 0 1 1 0 1 0 1\n",
+                   "graph.g2o:2: VERTEX_XY: the certificate covers pose-pose");
+  ExpectInputError("VERTEX_SE2 0 0 0 0\nVERTEX_SE3:QUAT 1 0 0 0 0 0 0 1\n",
+                   "graph.g2o:2: a 3D pose in a 2D graph");
+  ExpectInputError("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
+                   "EDGE_SE2 0 1 1 0 0 10 0 0 10 0 0\n",
+                   "graph.g2o:3: information matrix is not symmetric positive "
+                   "definite");
+}
+
+TEST(Certification, IsotropicWeightsAreSeSyncs) {
+  // 2D: kappa = I_33, tau = 2 / tr(I_t^-1); 3D: kappa = 3 / (2 tr(I_R^-1)),
+  // tau = 3 / tr(I_t^-1), over g2o's blocks.
+  const IsotropicGraph planar = IsotropicGraphFromG2o(ReadText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
+      "EDGE_SE2 0 1 1 0 0.1 4 0 0 1 0 50\n"));
+  EXPECT_DOUBLE_EQ(planar.edges[0].kappa, 50.0);
+  EXPECT_DOUBLE_EQ(planar.edges[0].tau, 2.0 / (0.25 + 1.0));
+  EXPECT_EQ(planar.anisotropic_edges, 0);  // condition number 4
+  const IsotropicGraph spatial = IsotropicGraphFromG2o(ReadText(
+      "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\nVERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+      "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 "
+      "1 0 0 0 0 0 2 0 0 0 0 4 0 0 0 100 0 0 200 0 400\n"));
+  EXPECT_DOUBLE_EQ(spatial.edges[0].tau, 3.0 / (1 + 0.5 + 0.25));
+  EXPECT_DOUBLE_EQ(spatial.edges[0].kappa, 3.0 / (2 * (0.01 + 0.005 + 0.0025)));
+}
+
+struct Reference {
+  const char* file;
+  // SE-Sync's printed F and its direct F (docs/THEORY.md section 8).
+  double printed;
+  double direct;
+};
+
+class BenchmarkCertification : public ::testing::TestWithParam<Reference> {};
+
+TEST_P(BenchmarkCertification, CertifiesAtRankFiveWithSeSyncsValue) {
+  const Reference reference = GetParam();
+  const std::string relative = std::string("g2o/") + reference.file + ".g2o";
+  if (!testing::HasDataFile(relative)) {
+    GTEST_SKIP() << testing::DataFile(relative) << " is absent";
+  }
+  std::vector<std::string> warnings;
+  const G2oGraph g2o =
+      ReadG2o(testing::DataFile(relative), G2oReadOptions(), &warnings);
+  // SE-Sync's own measured rotations, to compare with its numbers.
+  const IsotropicGraph graph =
+      IsotropicGraphFromG2o(g2o, MeasuredRotation::kRawQuaternion);
+  const VertexCertificate certificate = CertifyVertices(graph, g2o, {});
+  const CertificationResult& result = certificate.staircase;
+  EXPECT_TRUE(result.certified);
+  EXPECT_EQ(result.rank, 5);
+  EXPECT_LT(std::abs(result.relative_gap), 1e-9);
+  // The certified bound is below SE-Sync's direct value: nothing attains
+  // less than the global minimum.
+  EXPECT_LE(result.f_sdp, reference.direct * (1 + 1e-12));
+  // SE-Sync stops its rank-5 solve at a gradient tolerance; its values lie
+  // above the certified optimum by 4e-9 to 1e-8 relative on these graphs,
+  // except parking-garage (weakest constraints), 1.0e-6 (measured
+  // 1.015e-6 in both forms). 2e-6 bounds that with a margin; the
+  // comparison above shows on which side.
+  const double tolerance =
+      std::string(reference.file) == "parking-garage" ? 2e-6 : 1e-6;
+  EXPECT_NEAR(SeSyncPrintedObjective(graph, result.rounded), reference.printed,
+              tolerance * reference.printed);
+  if (std::isfinite(reference.direct)) {
+    EXPECT_NEAR(result.f_rounded, reference.direct, tolerance * reference.direct);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SeSyncValues, BenchmarkCertification,
+    ::testing::Values(
+        Reference{"sphere2500", 1687.005678356551, 1687.0058277527221},
+        Reference{"parking-garage", 1.2624854166292798, 1.2625255126741555},
+        Reference{"smallGrid3D", 1025.3980207479692, 1025.3980521559952},
+        Reference{"intel", 52.348227593278679, 52.348227593744078},
+        Reference{"MIT", 61.154116091934966, 61.154116091797036},
+        Reference{"manhattan", 6431.3913895298829,
+                  std::numeric_limits<double>::infinity()}),
+    [](const ::testing::TestParamInfo<Reference>& info) {
+      std::string name = info.param.file;
+      for (char& c : name) {
+        if (c == '-') c = '_';
+      }
+      return name;
+    });
+
+}  // namespace
+}  // namespace lieslam
