@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "lieslam/pgo/certification.h"
 #include "lieslam/pgo/gnc.h"
 #include "lieslam/pgo/pose_graph.h"
 #include "python/bindings.h"
@@ -25,6 +26,9 @@ namespace {
 struct PoseGraphResult {
   PoseGraphSummary summary;
   G2oGraph graph;
+  // With certify=True.
+  std::optional<VertexCertificate> certificate;
+  bool same_optimum = false;
 };
 
 PoseGraphResult OptimizeG2oFile(const std::string& path,
@@ -35,7 +39,7 @@ PoseGraphResult OptimizeG2oFile(const std::string& path,
                                 const std::optional<std::string>& init,
                                 int max_iterations, int threads,
                                 const std::string& known_inliers,
-                                double inlier_probability) {
+                                double inlier_probability, bool certify) {
   PoseGraphOptions options;
   options.perturbation =
       Choose<Perturbation>("perturbation", perturbation,
@@ -71,9 +75,23 @@ PoseGraphResult OptimizeG2oFile(const std::string& path,
   options.solve.max_iterations = max_iterations;
   options.solve.threads = threads;
   options.solve.should_stop = InterruptPoller();
+  if (certify && (options.gnc || options.robust != RobustLoss::kNone)) {
+    throw std::invalid_argument("certify is for the plain least-squares "
+                                "objective (robust='none')");
+  }
   return WithoutGil([&] {
     PoseGraphResult result;
-    result.summary = OptimizeG2o(path, options, &result.graph);
+    if (!certify) {
+      result.summary = OptimizeG2o(path, options, &result.graph);
+      return result;
+    }
+    std::vector<std::string> warnings;
+    const G2oGraph graph = ReadG2o(path, options.read, &warnings);
+    CertifiedPoseGraph certified =
+        OptimizeG2oCertified(graph, options, CertifyOptions(), &result.graph);
+    result.summary = certified.refined;
+    result.certificate = certified.certificate;
+    result.same_optimum = certified.same_optimum;
     return result;
   });
 }
@@ -81,6 +99,38 @@ PoseGraphResult OptimizeG2oFile(const std::string& path,
 }  // namespace
 
 void BindPoseGraph(py::module_& m) {
+  py::class_<VertexCertificate>(
+      m, "Certificate",
+      "SE-Sync's certificate of a pose graph (lieslam/pgo/certification.h): "
+      "F and the bound under the isotropic objective (no 1/2).")
+      .def_property_readonly(
+          "certified",
+          [](const VertexCertificate& c) { return c.staircase.certified; },
+          "lambda_min(S) >= -eta: F_SDP is the relaxation's optimum.")
+      .def_property_readonly(
+          "lambda_min",
+          [](const VertexCertificate& c) { return c.staircase.lambda_min; })
+      .def_property_readonly(
+          "f", [](const VertexCertificate& c) { return c.staircase.f_rounded; },
+          "F of the rounded poses.")
+      .def_property_readonly(
+          "f_sdp", [](const VertexCertificate& c) { return c.staircase.f_sdp; },
+          "The lower bound tr(Lambda).")
+      .def_property_readonly(
+          "relative_gap",
+          [](const VertexCertificate& c) { return c.staircase.relative_gap; })
+      .def_property_readonly(
+          "rank", [](const VertexCertificate& c) { return c.staircase.rank; })
+      .def_readonly("f_vertices", &VertexCertificate::f_vertices,
+                    "F of the file's own vertices.")
+      .def_readonly("vertices_optimal", &VertexCertificate::vertices_optimal)
+      .def("__repr__", [](const VertexCertificate& c) {
+        return std::string("Certificate(certified=") +
+               (c.staircase.certified ? "True" : "False") +
+               ", f=" + std::to_string(c.staircase.f_rounded) +
+               ", f_sdp=" + std::to_string(c.staircase.f_sdp) +
+               ", rank=" + std::to_string(c.staircase.rank) + ")";
+      });
   py::class_<PoseGraphResult>(m, "PoseGraphResult",
                               "The outcome of optimize_g2o.")
       .def_property_readonly(
@@ -149,6 +199,11 @@ void BindPoseGraph(py::module_& m) {
             return inlier;
           },
           "Each edge's inlier flag (GNC: kept).")
+      .def_readonly("certificate", &PoseGraphResult::certificate,
+                    "With certify=True: the certificate; None otherwise.")
+      .def_readonly("same_optimum", &PoseGraphResult::same_optimum,
+                    "With certify=True: whether the solve from pgo's own "
+                    "start reaches the certified, refined optimum.")
       .def(
           "write_g2o",
           [](const PoseGraphResult& r, const std::string& path) {
@@ -172,9 +227,11 @@ void BindPoseGraph(py::module_& m) {
         py::arg("robust_width") = 1.0, py::arg("init") = py::none(),
         py::arg("max_iterations") = 100, py::arg("threads") = 1,
         py::arg("known_inliers") = "none", py::arg("inlier_probability") = 0.99,
+        py::arg("certify") = false,
         "Reads a g2o file and optimizes it with the options of `lieslam pgo` "
         "(robust: none | huber | cauchy | gnc_tls | gnc_gm; init: file | "
-        "spanning_tree | chordal | compare). Raises lieslam.InputError for a "
+        "spanning_tree | chordal | compare; certify: as `pgo --certify`, the "
+        "refined solve with its certificate). Raises lieslam.InputError for a "
         "bad file, ValueError for a bad option.");
 }
 

@@ -12,7 +12,8 @@ from typing import Any, NamedTuple, Optional
 
 import numpy as np
 
-from ._lieslam import (SE2, SE3, SE23, SO2, SO3, Accuracy, ExtendedPoseBias,
+from ._lieslam import (SE2, SE3, SE23, SO2, SO3, Accuracy, Certificate,
+                       ExtendedPoseBias,
                        GyroVelocityDataset, GyroVelocitySlamResult,
                        ImuDataset, ImuSlamResult, InputError, MonteCarloRun,
                        PoseGraphResult, Start, __version__, montecarlo_merge,
@@ -51,7 +52,7 @@ def montecarlo(out: str, **options: Any) -> MonteCarloResult:
 
 
 __all__ = ["SO2", "SE2", "SO3", "SE3", "SE23", "ExtendedPoseBias",
-           "InputError", "PoseGraphResult", "optimize_g2o", "ImuDataset",
+           "InputError", "PoseGraphResult", "Certificate", "optimize_g2o", "ImuDataset",
            "GyroVelocityDataset", "Accuracy", "Start", "ImuSlamResult",
            "GyroVelocitySlamResult", "read_log", "simulate",
            "simulate_gyro_velocity", "slam", "MonteCarloRun",

@@ -95,6 +95,16 @@ class ExtendedPoseBias(_Group):
     def inverse(self) -> ExtendedPoseBias: ...
     def __matmul__(self, other: ExtendedPoseBias) -> ExtendedPoseBias: ...
 
+class Certificate:
+    certified: bool
+    lambda_min: float
+    f: float
+    f_sdp: float
+    relative_gap: float
+    rank: int
+    f_vertices: float
+    vertices_optimal: bool
+
 class PoseGraphResult:
     initial_cost: float
     final_cost: float
@@ -108,6 +118,8 @@ class PoseGraphResult:
     estimates: List[Array]
     edge_chi2: List[float]
     edge_inlier: List[bool]
+    certificate: Optional[Certificate]
+    same_optimum: bool
     def write_g2o(self, path: str) -> None: ...
 
 def optimize_g2o(path: str, *, perturbation: str = ..., error: str = ...,
@@ -115,7 +127,8 @@ def optimize_g2o(path: str, *, perturbation: str = ..., error: str = ...,
                  robust_width: float = ..., init: Optional[str] = ...,
                  max_iterations: int = ..., threads: int = ...,
                  known_inliers: str = ...,
-                 inlier_probability: float = ...) -> PoseGraphResult: ...
+                 inlier_probability: float = ...,
+                 certify: bool = ...) -> PoseGraphResult: ...
 
 class ImuDataset:
     num_states: int

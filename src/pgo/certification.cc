@@ -25,9 +25,11 @@
 #include "lieslam/io/input_error.h"
 #include "lieslam/lie/stiefel_manifold.h"
 #include "lieslam/pgo/chordal_initialization.h"
+#include "lieslam/solver/blas.h"
 #include "lieslam/solver/multi_start.h"
 #include "lieslam/solver/timing.h"
 #include "src/pgo/disjoint_sets.h"
+#include "src/pgo/metis_ordering.h"
 
 namespace lieslam {
 namespace {
@@ -154,8 +156,24 @@ void SolveAtRank(const IsotropicGraph& graph, int threads, LiftedPoses* x,
         new LiftedTranslationFactor(e.translation, d, e.tau, r), nullptr,
         x->translation(e.i), x->translation(e.j), x->rotation(e.i));
   }
+  ceres::Solver::Options options = SolverOptions(threads, 1000);
+  // The poses in METIS nested-dissection order, each t_i before its Y_i, as
+  // the pose-graph solve orders its vertices (src/pgo/metis_ordering.h).
+  std::vector<std::pair<int, int>> couplings;
+  for (const IsotropicEdge& e : graph.edges) couplings.emplace_back(e.i, e.j);
+  const std::vector<int> order = MetisOrdering(x->num_poses(), couplings);
+  if (!order.empty()) {
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    int group = 0;
+    for (int pose : order) {
+      ordering->AddElementToGroup(x->translation(pose), group++);
+      ordering->AddElementToGroup(x->rotation(pose), group++);
+    }
+    options.linear_solver_ordering = ordering;
+  }
+  SetBlasThreads(threads);
   ceres::Solver::Summary summary;
-  ceres::Solve(SolverOptions(threads, 1000), &problem, &summary);
+  ceres::Solve(options, &problem, &summary);
   if (!summary.IsSolutionUsable()) {
     throw std::runtime_error(graph.path + ": certify: the rank-" +
                              std::to_string(r) + " solve failed: " +

@@ -91,3 +91,16 @@ def test_ctrl_c_interrupts_a_solve_with_keyboard_interrupt(tmp_path):
     # Python re-raises SIGINT at exit after an uncaught KeyboardInterrupt, so
     # the status is SIGINT's; an abort in the solver would be SIGABRT's.
     assert process.returncode == -signal.SIGINT
+
+
+def test_certify_from_python_equals_the_command_line(tmp_path):
+    result = lieslam.optimize_g2o(BUNDLED, certify=True)
+    assert result.certificate is not None
+    assert result.certificate.certified and result.same_optimum
+    out = subprocess.run([os.environ["LIESLAM_BINARY"], "pgo", BUNDLED,
+                          "--certify"], check=True, capture_output=True,
+                         text=True).stdout
+    assert f"F: {result.certificate.f:.16g} (rounded poses)" in out
+    assert f"F_SDP: {result.certificate.f_sdp:.16g}" in out
+    with pytest.raises(ValueError, match="certify is for the plain"):
+        lieslam.optimize_g2o(BUNDLED, certify=True, robust="huber")
