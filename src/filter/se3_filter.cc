@@ -1,0 +1,232 @@
+#include "lieslam/filter/se3_filter.h"
+
+#include <Eigen/Cholesky>
+#include <stdexcept>
+
+#include "lieslam/lie/rotation_math.h"
+
+namespace lieslam::filter {
+namespace {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using rotation::ExpQuaternion;
+using rotation::LogQuaternion;
+using rotation::Skew;
+
+SE3d Pose(const Eigen::Quaterniond& q, const Vector3d& r) {
+  return SE3d::FromUnitQuaternionAndVectors(q.normalized(), r);
+}
+
+// D = diag(1, C): the MEKF error [phi; r - r_hat] from the left error
+// Log(T_hat^-1 T) = [phi; C_hat^T (r - r_hat)] to first order.
+Matrix6 MekfFrame(const Matrix3d& c) {
+  Matrix6 d = Matrix6::Identity();
+  d.bottomRightCorner<3, 3>() = c;
+  return d;
+}
+
+void RequireKind(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+}  // namespace
+
+const char* FilterKindName(FilterKind kind) {
+  switch (kind) {
+    case FilterKind::kLeftInvariant:
+      return "liekf";
+    case FilterKind::kRightInvariant:
+      return "riekf";
+    case FilterKind::kMultiplicative:
+      return "mekf";
+  }
+  return "";
+}
+
+Vector6 ErrorOf(FilterKind kind, const SE3d& estimate, const SE3d& truth) {
+  switch (kind) {
+    case FilterKind::kLeftInvariant:
+      return SE3d(truth.Inverse() * estimate).Log();
+    case FilterKind::kRightInvariant:
+      return SE3d(estimate * truth.Inverse()).Log();
+    case FilterKind::kMultiplicative: {
+      Vector6 e;
+      e.head<3>() =
+          LogQuaternion(Eigen::Quaterniond(estimate.quaternion().conjugate() *
+                                           truth.quaternion()));
+      e.tail<3>() = truth.vector(0) - estimate.vector(0);
+      return e;
+    }
+  }
+  return Vector6::Zero();
+}
+
+SE3d EstimateWithError(FilterKind kind, const SE3d& truth, const Vector6& error) {
+  switch (kind) {
+    case FilterKind::kLeftInvariant:
+      return truth * SE3d::Exp(error);
+    case FilterKind::kRightInvariant:
+      return SE3d::Exp(error) * truth;
+    case FilterKind::kMultiplicative:
+      return Pose(truth.quaternion() *
+                      ExpQuaternion(Vector3d(-error.head<3>())),
+                  truth.vector(0) - error.tail<3>());
+  }
+  return truth;
+}
+
+SE3d TruthWithError(FilterKind kind, const SE3d& estimate, const Vector6& error) {
+  switch (kind) {
+    case FilterKind::kLeftInvariant:
+      return estimate * SE3d::Exp(-error);
+    case FilterKind::kRightInvariant:
+      return SE3d::Exp(-error) * estimate;
+    case FilterKind::kMultiplicative:
+      return Pose(estimate.quaternion() * ExpQuaternion(Vector3d(error.head<3>())),
+                  estimate.vector(0) + error.tail<3>());
+  }
+  return estimate;
+}
+
+SE3d Corrected(FilterKind kind, const SE3d& predicted, const Vector6& d) {
+  switch (kind) {
+    case FilterKind::kLeftInvariant:
+      return predicted * SE3d::Exp(-d);
+    case FilterKind::kRightInvariant:
+      return SE3d::Exp(-d) * predicted;
+    case FilterKind::kMultiplicative:
+      return Pose(predicted.quaternion() * ExpQuaternion(Vector3d(d.head<3>())),
+                  predicted.vector(0) + d.tail<3>());
+  }
+  return predicted;
+}
+
+ProcessJacobians ProcessJacobiansOf(FilterKind kind, const SE3d& estimate,
+                                    const Vector6& u, double dt) {
+  const Vector6 step = dt * u;
+  ProcessJacobians j;
+  switch (kind) {
+    case FilterKind::kLeftInvariant:
+      j.F = SE3d::Exp(-step).Adjoint();
+      j.L = -dt * SE3d::Jr(step);
+      break;
+    case FilterKind::kRightInvariant:
+      j.F = Matrix6::Identity();
+      j.L = -dt * estimate.Adjoint() * SE3d::Jl(step);
+      break;
+    case FilterKind::kMultiplicative: {
+      const Matrix3d c = estimate.rotation();
+      const Matrix3d c_next =
+          c * ExpQuaternion(Vector3d(step.head<3>())).toRotationMatrix();
+      j.F = MekfFrame(c_next) * SE3d::Exp(-step).Adjoint() *
+            MekfFrame(c).transpose();
+      j.L = dt * MekfFrame(c_next) * SE3d::Jr(step);
+      break;
+    }
+  }
+  return j;
+}
+
+Vector3d PositionInnovation(FilterKind kind, const SE3d& predicted,
+                            const Vector3d& y) {
+  RequireKind(kind != FilterKind::kRightInvariant,
+              "position measurements: the RIEKF is not defined for them");
+  const Vector3d difference = y - predicted.vector(0);
+  return kind == FilterKind::kLeftInvariant
+             ? Vector3d(predicted.rotation().transpose() * difference)
+             : difference;
+}
+
+MeasurementJacobians PositionJacobians(FilterKind kind, const SE3d& predicted) {
+  RequireKind(kind != FilterKind::kRightInvariant,
+              "position measurements: the RIEKF is not defined for them");
+  MeasurementJacobians j;
+  j.H.setZero();
+  if (kind == FilterKind::kLeftInvariant) {
+    j.H.rightCols<3>() = -Matrix3d::Identity();
+    j.M = predicted.rotation().transpose();
+  } else {
+    j.H.rightCols<3>() = Matrix3d::Identity();
+    j.M = Matrix3d::Identity();
+  }
+  return j;
+}
+
+Vector3d LandmarkInnovation(FilterKind kind, const SE3d& predicted,
+                            const Vector3d& landmark, const Vector3d& y) {
+  RequireKind(kind != FilterKind::kLeftInvariant,
+              "landmark measurements: the LIEKF is not defined for them");
+  const Matrix3d c = predicted.rotation();
+  const Vector3d expected = c.transpose() * (landmark - predicted.vector(0));
+  return kind == FilterKind::kRightInvariant ? Vector3d(c * (y - expected))
+                                             : Vector3d(y - expected);
+}
+
+MeasurementJacobians LandmarkJacobians(FilterKind kind, const SE3d& predicted,
+                                       const Vector3d& landmark) {
+  RequireKind(kind != FilterKind::kLeftInvariant,
+              "landmark measurements: the LIEKF is not defined for them");
+  const Matrix3d c = predicted.rotation();
+  MeasurementJacobians j;
+  if (kind == FilterKind::kRightInvariant) {
+    j.H.leftCols<3>() = -Skew(landmark);
+    j.H.rightCols<3>() = Matrix3d::Identity();
+    j.M = c;
+  } else {
+    j.H.leftCols<3>() = Skew(Vector3d(c.transpose() * (landmark - predicted.vector(0))));
+    j.H.rightCols<3>() = -c.transpose();
+    j.M = Matrix3d::Identity();
+  }
+  return j;
+}
+
+Se3Filter::Se3Filter(FilterKind kind, const SE3d& initial,
+                     const Matrix6& covariance)
+    : kind_(kind), estimate_(initial), covariance_(covariance) {}
+
+void Se3Filter::Predict(const Vector6& u, double dt,
+                        const Vector6& input_variances) {
+  const ProcessJacobians j = ProcessJacobiansOf(kind_, estimate_, u, dt);
+  covariance_ = j.F * covariance_ * j.F.transpose() +
+                j.L * input_variances.asDiagonal() * j.L.transpose();
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+  estimate_ = estimate_ * SE3d::Exp(dt * u);
+}
+
+void Se3Filter::UpdatePosition(const Vector3d& y, const Matrix3d& r) {
+  const MeasurementJacobians j = PositionJacobians(kind_, estimate_);
+  const Matrix3d weight = (j.M * r * j.M.transpose()).inverse();
+  Update(j.H.transpose() * weight * j.H,
+         j.H.transpose() * weight * PositionInnovation(kind_, estimate_, y));
+}
+
+void Se3Filter::UpdateLandmarks(const Vector3d* landmarks,
+                                const Vector3d* measurements, int count,
+                                const Matrix3d& r) {
+  Matrix6 information = Matrix6::Zero();
+  Vector6 weighted = Vector6::Zero();
+  for (int i = 0; i < count; ++i) {
+    const MeasurementJacobians j = LandmarkJacobians(kind_, estimate_, landmarks[i]);
+    const Matrix3d weight = (j.M * r * j.M.transpose()).inverse();
+    information += j.H.transpose() * weight * j.H;
+    weighted += j.H.transpose() * weight *
+                LandmarkInnovation(kind_, estimate_, landmarks[i], measurements[i]);
+  }
+  Update(information, weighted);
+}
+
+void Se3Filter::Update(const Matrix6& information, const Vector6& weighted) {
+  // P+ = (P^-1 + Omega)^-1; K H = P+ Omega; K M R M^T K^T = P+ Omega P+;
+  // d = K z = P+ sum H_i^T R_i^-1 z_i.
+  const Matrix6 prior_information = covariance_.llt().solve(Matrix6::Identity());
+  const Matrix6 posterior =
+      (prior_information + information).llt().solve(Matrix6::Identity());
+  const Matrix6 i_minus_kh = Matrix6::Identity() - posterior * information;
+  covariance_ = i_minus_kh * covariance_ * i_minus_kh.transpose() +
+                posterior * information * posterior;
+  covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+  estimate_ = Corrected(kind_, estimate_, posterior * weighted);
+}
+
+}  // namespace lieslam::filter

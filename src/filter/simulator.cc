@@ -1,0 +1,148 @@
+#include "lieslam/filter/simulator.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <stdexcept>
+
+#include "lieslam/lie/rotation_math.h"
+#include "lieslam/models/simulation_length.h"
+#include "src/models/random_streams.h"
+
+namespace lieslam::filter {
+namespace {
+
+using rotation::LogQuaternion;
+
+constexpr double kRoll = 0.1;          // rad
+constexpr double kYawRate = 0.2;       // rad/s
+constexpr double kPitchAmplitude = 0.25;  // rad
+constexpr double kPitchPeriod = 15.7;  // s
+constexpr double kLandmarkRadius = 8.0;   // m
+constexpr double kLandmarkHeight = 1.5;   // m
+
+// The true input at time t: body angular velocity of the Euler angles
+// (psi = kYawRate t, theta = kPitchAmplitude sin(2 pi t / kPitchPeriod),
+// roll constant) and the body velocity [1 0 0]:
+//   omega_b = Rx^T (Ry^T [0 0 psi_dot] + [0 theta_dot 0]).
+Vector6 TrueInput(double t) {
+  const double w = 2 * M_PI / kPitchPeriod;
+  const double theta = kPitchAmplitude * std::sin(w * t);
+  const double theta_dot = kPitchAmplitude * w * std::cos(w * t);
+  const Eigen::Matrix3d rx =
+      Eigen::AngleAxisd(kRoll, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d ry =
+      Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  Vector6 u;
+  u.head<3>() = rx.transpose() * (ry.transpose() * Eigen::Vector3d(0, 0, kYawRate) +
+                                  Eigen::Vector3d(0, theta_dot, 0));
+  u.tail<3>() = Eigen::Vector3d(1, 0, 0);
+  return u;
+}
+
+}  // namespace
+
+Scenario Simulate(const ScenarioOptions& o) {
+  const double stride = o.input_rate / o.correction_rate;
+  if (!(o.duration > 0) || !(o.input_rate > 0) || !(o.correction_rate > 0) ||
+      std::abs(stride - std::round(stride)) > 1e-9 || o.num_landmarks < 0 ||
+      !(o.sigma_gyro >= 0) || !(o.sigma_velocity >= 0) ||
+      !(o.sigma_measurement > 0)) {
+    throw std::invalid_argument(
+        "filter scenario: need positive duration and rates, a correction rate "
+        "dividing the input rate, non-negative input noise and a positive "
+        "measurement noise");
+  }
+  const int steps = SimulatedSteps(o.duration, o.input_rate, "filter scenario");
+  Scenario s;
+  s.dt = 1.0 / o.input_rate;
+  s.correction_stride = static_cast<int>(std::round(stride));
+  s.input_variances << Eigen::Vector3d::Constant(o.sigma_gyro * o.sigma_gyro),
+      Eigen::Vector3d::Constant(o.sigma_velocity * o.sigma_velocity);
+  s.measurement_variance = o.sigma_measurement * o.sigma_measurement;
+  // The circle's centre: the yaw turns left about z, starting along x.
+  const Eigen::Vector3d centre(0, 1 / kYawRate, 0);
+  for (int i = 0; i < o.num_landmarks; ++i) {
+    const double a = 2 * M_PI * i / o.num_landmarks;
+    s.landmarks.push_back(centre + Eigen::Vector3d(kLandmarkRadius * std::cos(a),
+                                                   kLandmarkRadius * std::sin(a),
+                                                   i % 2 == 0 ? kLandmarkHeight
+                                                              : -kLandmarkHeight));
+  }
+  std::mt19937_64 input_noise = Stream(o.seed, 0);
+  std::mt19937_64 measurement_noise = Stream(o.seed, 1);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  s.truth.push_back(SE3d::Exp(
+      (Vector6() << kRoll, 0, 0, 0, 0, 0).finished()));
+  for (int k = 0; k < steps; ++k) {
+    const Vector6 u = TrueInput(k * s.dt);
+    s.truth.push_back(s.truth.back() * SE3d::Exp(s.dt * u));
+    Vector6 w;
+    w.head<3>() = o.sigma_gyro * Normal3(input_noise, normal);
+    w.tail<3>() = o.sigma_velocity * Normal3(input_noise, normal);
+    s.inputs.push_back(u - w);
+    if ((k + 1) % s.correction_stride == 0) {
+      const SE3d& x = s.truth.back();
+      s.positions.push_back(x.vector(0) +
+                            o.sigma_measurement * Normal3(measurement_noise, normal));
+      std::vector<Eigen::Vector3d> seen;
+      for (const Eigen::Vector3d& p : s.landmarks) {
+        seen.push_back(x.rotation().transpose() * (p - x.vector(0)) +
+                       o.sigma_measurement * Normal3(measurement_noise, normal));
+      }
+      s.landmark_measurements.push_back(seen);
+    }
+  }
+  return s;
+}
+
+FilterRun RunFilter(const Scenario& s, const FilterRunOptions& o) {
+  if (o.measurement == Measurement::kPosition &&
+      o.kind == FilterKind::kRightInvariant) {
+    throw std::invalid_argument("the RIEKF takes landmark measurements");
+  }
+  if (o.measurement == Measurement::kLandmarks &&
+      o.kind == FilterKind::kLeftInvariant) {
+    throw std::invalid_argument("the LIEKF takes position measurements");
+  }
+  Se3Filter filter(o.kind,
+                   EstimateWithError(o.initial_error_kind, s.truth[0], o.initial_error),
+                   o.initial_covariance);
+  const Eigen::Matrix3d r = s.measurement_variance * Eigen::Matrix3d::Identity();
+  FilterRun run;
+  double attitude_sum = 0.0, position_sum = 0.0;
+  for (size_t k = 0; k < s.truth.size(); ++k) {
+    if (k > 0) {
+      filter.Predict(s.inputs[k - 1], s.dt, s.input_variances);
+      if (k % s.correction_stride == 0) {
+        const size_t c = k / s.correction_stride - 1;
+        if (o.measurement == Measurement::kPosition) {
+          filter.UpdatePosition(s.positions[c], r);
+        } else {
+          filter.UpdateLandmarks(s.landmarks.data(),
+                                 s.landmark_measurements[c].data(),
+                                 static_cast<int>(s.landmarks.size()), r);
+        }
+      }
+    }
+    const SE3d& x = filter.estimate();
+    const SE3d& truth = s.truth[k];
+    const double attitude =
+        LogQuaternion(Eigen::Quaterniond(x.quaternion().conjugate() *
+                                         truth.quaternion()))
+            .norm();
+    const double position = (truth.vector(0) - x.vector(0)).norm();
+    const Vector6 e = ErrorOf(o.kind, x, truth);
+    run.estimates.push_back(x);
+    run.attitude_errors.push_back(attitude);
+    run.position_errors.push_back(position);
+    run.nees.push_back(e.dot(filter.covariance().llt().solve(e)));
+    attitude_sum += attitude * attitude;
+    position_sum += position * position;
+  }
+  run.attitude_rmse = std::sqrt(attitude_sum / s.truth.size());
+  run.position_rmse = std::sqrt(position_sum / s.truth.size());
+  return run;
+}
+
+}  // namespace lieslam::filter

@@ -1,0 +1,36 @@
+// A filter step (predict, position update, landmark update) of every filter
+// allocates nothing on the heap: this binary counts calls to the global
+// operator new while they run (testing/allocation_counter.h).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lieslam/filter/se3_filter.h"
+#include "testing/allocation_counter.h"
+
+namespace lieslam::filter {
+namespace {
+
+TEST(FilterNoAllocation, PredictAndUpdate) {
+  const Eigen::Vector3d landmarks[3] = {{3, 0, 0}, {0, 4, 1}, {-2, -1, 3}};
+  const Eigen::Vector3d measured[3] = {{3, 0.1, 0}, {0.1, 4, 1}, {-2, -1, 2.9}};
+  const Vector6 u = (Vector6() << 0.1, 0.2, -0.1, 1, 0, 0).finished();
+  const Vector6 variances = Vector6::Constant(0.05 * 0.05);
+  for (FilterKind kind : {FilterKind::kLeftInvariant, FilterKind::kRightInvariant,
+                          FilterKind::kMultiplicative}) {
+    Se3Filter filter(kind, SE3d::Identity(), 0.1 * Matrix6::Identity());
+    const long before = testing::AllocationCount();
+    filter.Predict(u, 0.01, variances);
+    if (kind != FilterKind::kRightInvariant) {
+      filter.UpdatePosition(Eigen::Vector3d(0.01, 0, 0), 0.01 * Eigen::Matrix3d::Identity());
+    }
+    if (kind != FilterKind::kLeftInvariant) {
+      filter.UpdateLandmarks(landmarks, measured, 3, 0.01 * Eigen::Matrix3d::Identity());
+    }
+    EXPECT_EQ(testing::AllocationCount() - before, 0) << FilterKindName(kind);
+    EXPECT_TRUE(std::isfinite(filter.covariance().trace()));
+  }
+}
+
+}  // namespace
+}  // namespace lieslam::filter
