@@ -1,0 +1,93 @@
+// lieslam filter-study: the Monte Carlo studies of thesis Section 4.1.5 on
+// the SE(3) filters (studies/filter_study.h): --sweep unset gives Table 4.1
+// (sigma 0.05); --sweep=gyro|velocity|measurement|all with --levels the noise
+// sweeps of Table 4.2; --sweep=attitude the initial attitude errors of
+// Figure 4.12 (0 deg and --levels in degrees, default 7.5:7.5:172.5). Prints
+// the summary table; --out=DIR also writes trials.csv and summary.md.
+#include <gflags/gflags.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "lieslam/io/atomic_file.h"
+#include "lieslam/solver/timing.h"
+#include "studies/filter_study.h"
+#include "studies/monte_carlo.h"
+
+DECLARE_string(sweep);
+DECLARE_string(levels);
+DECLARE_int32(trials);
+
+namespace lieslam::app {
+namespace {
+
+int RunFilterStudyCommand(int argc, char** /*argv*/) {
+  filter::StudyOptions options;
+  try {
+    if (argc != 1) throw std::invalid_argument("unexpected positional argument");
+    options.sweep = FlagGiven("sweep") ? FLAGS_sweep : "none";
+    if (options.sweep == "attitude") {
+      // Degrees on the command line, as Figure 4.12's axis; ParseLevelRange
+      // refuses a zero start, so 0 deg is always the first level.
+      options.levels = {0.0};
+      for (double degrees : imu::LevelValues(imu::ParseLevelRange(
+               FLAGS_levels.empty() ? "7.5:7.5:172.5" : FLAGS_levels))) {
+        options.levels.push_back(degrees * M_PI / 180.0);
+      }
+    } else if (options.sweep != "none") {
+      options.levels = imu::LevelValues(imu::ParseLevelRange(
+          FLAGS_levels.empty() ? "0.05:0.05:1" : FLAGS_levels));
+    } else if (!FLAGS_levels.empty()) {
+      throw std::invalid_argument("--levels needs --sweep");
+    }
+    // The thesis runs 50 trials per level; the shared flag's default is the
+    // IMU sweeps' 25.
+    options.trials = FlagGiven("trials") ? FLAGS_trials : 50;
+    options.threads = FLAGS_threads;
+    options.seed = FLAGS_seed;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter-study: %s\n", error.what());
+    return kExitUsage;
+  }
+  try {
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<filter::TrialResult> results = filter::RunFilterStudy(options);
+    const double seconds = SecondsSince(start);
+    const std::string table = filter::StudySummaryTable(options, results);
+    std::printf("%s", table.c_str());
+    const size_t runs = results.size();
+    std::printf("filter-study: %zu filter runs (%d levels x %d trials x %zu "
+                "filters) in %.2f s, %.0f runs/s\n",
+                runs, static_cast<int>(options.levels.size()), options.trials,
+                options.filters.size(), seconds, runs / seconds);
+    if (!FLAGS_out.empty()) {
+      std::filesystem::create_directories(FLAGS_out);
+      AtomicFile csv(FLAGS_out + "/trials.csv");
+      csv.stream() << filter::StudyCsv(results);
+      csv.Commit();
+      AtomicFile summary(FLAGS_out + "/summary.md");
+      summary.stream() << table;
+      summary.Commit();
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter-study: %s\n", error.what());
+    return kExitFailure;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+}  // namespace lieslam::app
+
+LIESLAM_REGISTER_COMMAND(kFilterStudy, "filter-study",
+                         "Monte Carlo studies of the SE(3) filters (thesis "
+                         "Section 4.1.5): Table 4.1, or --sweep=gyro|velocity|"
+                         "measurement|all over --levels (Table 4.2)",
+                         lieslam::app::RunFilterStudyCommand);

@@ -1,0 +1,221 @@
+#include "studies/filter_study.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+#include <thread>
+
+#include "lieslam/solver/chi_squared.h"
+
+namespace lieslam::filter {
+namespace {
+
+// The sigma of each sensor at a sweep's level (Table 4.2).
+ScenarioOptions ScenarioAt(const std::string& sweep, double level) {
+  ScenarioOptions options;
+  if (sweep == "gyro" || sweep == "all") options.sigma_gyro = level;
+  if (sweep == "velocity" || sweep == "all") options.sigma_velocity = level;
+  if (sweep == "measurement" || sweep == "all") options.sigma_measurement = level;
+  return options;
+}
+
+// The value below which a share q of `values` lies (nearest rank).
+double Quantile(std::vector<double> values, double q) {
+  std::sort(values.begin(), values.end());
+  const size_t index = static_cast<size_t>(
+      std::min<double>(values.size() - 1, std::floor(q * values.size())));
+  return values[index];
+}
+
+}  // namespace
+
+std::vector<StudyFilter> Table41Filters() {
+  return {{"MEKF-L", FilterKind::kMultiplicative, Measurement::kPosition,
+           FilterKind::kMultiplicative},
+          {"LIEKF", FilterKind::kLeftInvariant, Measurement::kPosition,
+           FilterKind::kLeftInvariant},
+          {"LIEKF (MEKF init.)", FilterKind::kLeftInvariant,
+           Measurement::kPosition, FilterKind::kMultiplicative},
+          {"MEKF-R", FilterKind::kMultiplicative, Measurement::kLandmarks,
+           FilterKind::kMultiplicative},
+          {"RIEKF", FilterKind::kRightInvariant, Measurement::kLandmarks,
+           FilterKind::kRightInvariant},
+          {"RIEKF (MEKF init.)", FilterKind::kRightInvariant,
+           Measurement::kLandmarks, FilterKind::kMultiplicative}};
+}
+
+Matrix6 Table41InitialCovariance() {
+  Matrix6 p0 = Matrix6::Zero();
+  p0.diagonal().head<3>().setConstant(M_PI / 4 * M_PI / 4);
+  p0.diagonal().tail<3>().setConstant(0.1 * 0.1);
+  return p0;
+}
+
+std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
+  if (options.sweep != "none" && options.sweep != "gyro" &&
+      options.sweep != "velocity" && options.sweep != "measurement" &&
+      options.sweep != "all" && options.sweep != "attitude") {
+    throw std::invalid_argument(
+        "filter study: sweep must be none | gyro | velocity | measurement | "
+        "all | attitude, got '" + options.sweep + "'");
+  }
+  const bool attitude_sweep = options.sweep == "attitude";
+  if (options.trials < 1 || options.threads < 1 || options.levels.empty()) {
+    throw std::invalid_argument("filter study: need trials, threads and levels");
+  }
+  for (double level : options.levels) {
+    if (!(level >= 0) ||
+        ((options.sweep == "measurement" || options.sweep == "all") && !(level > 0))) {
+      throw std::invalid_argument(
+          "filter study: levels must be >= 0, and > 0 where they set the "
+          "measurement noise (R must be invertible)");
+    }
+  }
+  const Matrix6 table_p0 = Table41InitialCovariance();
+  const Eigen::LLT<Matrix6> sqrt_p0(table_p0);
+  const double nees_low = ChiSquaredQuantile(6, 0.005);
+  const double nees_high = ChiSquaredQuantile(6, 0.995);
+  const int filters = static_cast<int>(options.filters.size());
+  const int jobs = static_cast<int>(options.levels.size()) * options.trials;
+  std::vector<TrialResult> results(static_cast<size_t>(jobs) * filters);
+  std::atomic<int> next{0};
+  const auto work = [&] {
+    for (int job = next++; job < jobs; job = next++) {
+      const int level_index = job / options.trials, trial = job % options.trials;
+      const double level = options.levels[level_index];
+      std::seed_seq seq{static_cast<std::uint32_t>(options.seed),
+                        static_cast<std::uint32_t>(options.seed >> 32),
+                        static_cast<std::uint32_t>(level_index),
+                        static_cast<std::uint32_t>(trial)};
+      std::mt19937_64 rng(seq);
+      ScenarioOptions scenario = ScenarioAt(options.sweep, level);
+      scenario.seed = rng();
+      const Scenario s = Simulate(scenario);
+      std::normal_distribution<double> normal;
+      Vector6 draw;
+      for (int k = 0; k < 6; ++k) draw(k) = normal(rng);
+      Matrix6 p0 = table_p0;
+      Vector6 initial_error = sqrt_p0.matrixL() * draw;
+      if (attitude_sweep) {
+        p0.diagonal().head<3>().setConstant(std::max(level * level, 1e-4));
+        p0.diagonal().tail<3>().setConstant(1e-4);
+        initial_error << 0, 0, level, 0, 0, 0;
+      }
+      for (int f = 0; f < filters; ++f) {
+        const StudyFilter& filter = options.filters[f];
+        FilterRunOptions run;
+        run.kind = filter.kind;
+        run.measurement = filter.measurement;
+        run.initial_covariance = p0;
+        run.initial_error_kind = filter.initial_error_kind;
+        run.initial_error = initial_error;
+        const FilterRun r = RunFilter(s, run);
+        int inside = 0, checked = 0;
+        for (size_t k = s.correction_stride; k < r.nees.size();
+             k += s.correction_stride, ++checked) {
+          if (r.nees[k] >= nees_low && r.nees[k] <= nees_high) ++inside;
+        }
+        TrialResult& out = results[static_cast<size_t>(job) * filters + f];
+        out.level_index = level_index;
+        out.level = level;
+        out.trial = trial;
+        out.filter = filter.name;
+        out.attitude_rmse = r.attitude_rmse;
+        out.position_rmse = r.position_rmse;
+        out.nees_inside = checked > 0 ? static_cast<double>(inside) / checked : 0.0;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < options.threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return results;
+}
+
+std::string StudySummaryTable(const StudyOptions& options,
+                              const std::vector<TrialResult>& results) {
+  const int filters = static_cast<int>(options.filters.size());
+  std::string table =
+      "| level | filter | mean attitude RMSE (rad) | mean position RMSE (m) | "
+      "MEKF - filter, attitude: mean [10%, 90%] | position: mean [10%, 90%] | "
+      "beats its MEKF (attitude, position) | NEES inside 99% band |\n"
+      "|---|---|---|---|---|---|---|---|\n";
+  char line[512];
+  for (size_t l = 0; l < options.levels.size(); ++l) {
+    for (int f = 0; f < filters; ++f) {
+      const StudyFilter& filter = options.filters[f];
+      int mekf = -1;
+      for (int g = 0; g < filters; ++g) {
+        if (options.filters[g].kind == FilterKind::kMultiplicative &&
+            options.filters[g].measurement == filter.measurement) {
+          mekf = g;
+          break;
+        }
+      }
+      std::vector<double> attitude, position, attitude_difference,
+          position_difference;
+      double nees = 0.0;
+      for (int t = 0; t < options.trials; ++t) {
+        const size_t base = (l * options.trials + t) * filters;
+        const TrialResult& r = results[base + f];
+        attitude.push_back(r.attitude_rmse);
+        position.push_back(r.position_rmse);
+        nees += r.nees_inside / options.trials;
+        if (mekf >= 0) {
+          attitude_difference.push_back(results[base + mekf].attitude_rmse -
+                                        r.attitude_rmse);
+          position_difference.push_back(results[base + mekf].position_rmse -
+                                        r.position_rmse);
+        }
+      }
+      const auto mean = [](const std::vector<double>& v) {
+        double sum = 0.0;
+        for (double x : v) sum += x;
+        return sum / v.size();
+      };
+      const auto share_positive = [](const std::vector<double>& v) {
+        return 100.0 * std::count_if(v.begin(), v.end(), [](double x) { return x > 0; }) /
+               v.size();
+      };
+      if (mekf >= 0 && mekf != f) {
+        std::snprintf(line, sizeof(line),
+                      "| %.3g | %s | %.4f | %.4f | %.4f [%.4f, %.4f] | %.4f [%.4f, "
+                      "%.4f] | %.0f%%, %.0f%% | %.0f%% |\n",
+                      options.levels[l], filter.name, mean(attitude), mean(position),
+                      mean(attitude_difference), Quantile(attitude_difference, 0.1),
+                      Quantile(attitude_difference, 0.9), mean(position_difference),
+                      Quantile(position_difference, 0.1),
+                      Quantile(position_difference, 0.9),
+                      share_positive(attitude_difference),
+                      share_positive(position_difference), 100 * nees);
+      } else {
+        std::snprintf(line, sizeof(line),
+                      "| %.3g | %s | %.4f | %.4f | | | | %.0f%% |\n",
+                      options.levels[l], filter.name, mean(attitude), mean(position),
+                      100 * nees);
+      }
+      table += line;
+    }
+  }
+  return table;
+}
+
+std::string StudyCsv(const std::vector<TrialResult>& results) {
+  std::string csv =
+      "level_index,level,trial,filter,attitude_rmse,position_rmse,nees_inside\n";
+  char line[256];
+  for (const TrialResult& r : results) {
+    std::snprintf(line, sizeof(line), "%d,%.17g,%d,%s,%.17g,%.17g,%.17g\n",
+                  r.level_index, r.level, r.trial, r.filter.c_str(),
+                  r.attitude_rmse, r.position_rmse, r.nees_inside);
+    csv += line;
+  }
+  return csv;
+}
+
+}  // namespace lieslam::filter

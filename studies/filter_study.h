@@ -1,0 +1,79 @@
+// The Monte Carlo studies of thesis Section 4.1.5 on the SE(3) filters
+// (lieslam/filter/simulator.h): Table 4.1 (each invariant filter against its
+// MEKF, initialized both ways) and the noise sweeps of Table 4.2 (Figures
+// 4.4 to 4.11). Each trial draws its own scenario noise and initial error
+// from a seed derived from (seed, level, trial), so a trial's figures do not
+// depend on the thread count or on which other trials run.
+#ifndef LIESLAM_STUDIES_FILTER_STUDY_H_
+#define LIESLAM_STUDIES_FILTER_STUDY_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "lieslam/filter/simulator.h"
+
+namespace lieslam::filter {
+
+// One filter configuration of the studies.
+struct StudyFilter {
+  const char* name;  // "MEKF-L", "LIEKF", ...
+  FilterKind kind;
+  Measurement measurement;
+  FilterKind initial_error_kind;
+};
+
+// Table 4.1's six rows: MEKF-L, LIEKF (own and MEKF initialization),
+// MEKF-R, RIEKF (both).
+std::vector<StudyFilter> Table41Filters();
+
+// The initial covariance of Table 4.1 and the sweeps: attitude (pi/4)^2,
+// position 0.1^2 (docs/THEORY.md section 10 on the printed order).
+Matrix6 Table41InitialCovariance();
+
+struct TrialResult {
+  int level_index = 0;
+  double level = 0.0;
+  int trial = 0;
+  std::string filter;
+  double attitude_rmse = 0.0;  // rad
+  double position_rmse = 0.0;  // m
+  // Share of correction times whose NEES lies inside the two-sided 99%
+  // chi-squared band of 6 degrees of freedom.
+  double nees_inside = 0.0;
+};
+
+// sweep: "none" (Table 4.1: sigma 0.05 everywhere), "gyro", "velocity",
+// "measurement" or "all" (Table 4.2; `levels` are the swept sigma), or
+// "attitude" (Section 4.1.5.4, Figure 4.12: `levels` are the initial attitude
+// error delta phi_3 about z in rad, applied exactly in each filter's error
+// with zero position error, P0 = diag(max(delta phi_3^2, 1e-4) 1, 1e-4 1);
+// the floor keeps P0 invertible at delta phi_3 = 0, where the thesis's is
+// singular).
+struct StudyOptions {
+  std::string sweep = "none";
+  std::vector<double> levels = {0.05};
+  int trials = 50;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  std::vector<StudyFilter> filters = Table41Filters();
+};
+
+// Every (level, trial, filter), in that order. Throws std::invalid_argument
+// for an unknown sweep or a non-positive measurement noise.
+std::vector<TrialResult> RunFilterStudy(const StudyOptions& options);
+
+// Per (level, filter): mean RMSEs, and against the MEKF of the same
+// measurement the mean difference MEKF - filter with its 10% and 90%
+// quantiles over the trials and the share of trials where the filter beat
+// the MEKF; as a Markdown table.
+std::string StudySummaryTable(const StudyOptions& options,
+                              const std::vector<TrialResult>& results);
+
+// trials.csv: level_index, level, trial, filter, attitude_rmse,
+// position_rmse, nees_inside.
+std::string StudyCsv(const std::vector<TrialResult>& results);
+
+}  // namespace lieslam::filter
+
+#endif  // LIESLAM_STUDIES_FILTER_STUDY_H_
