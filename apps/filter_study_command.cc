@@ -24,6 +24,9 @@
 DECLARE_string(sweep);
 DECLARE_string(levels);
 DECLARE_int32(trials);
+DEFINE_bool(bias, false,
+            "filter-study: the gyro-bias filters of Section 4.3 (RIEKF on G1, "
+            "MEKF with bias) instead of Table 4.1's");
 
 namespace lieslam::app {
 namespace {
@@ -52,6 +55,7 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
     options.trials = FlagGiven("trials") ? FLAGS_trials : 50;
     options.threads = FLAGS_threads;
     options.seed = FLAGS_seed;
+    options.bias = FLAGS_bias;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "filter-study: %s\n", error.what());
     return kExitUsage;
@@ -63,10 +67,10 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
     const std::string table = filter::StudySummaryTable(options, results);
     std::printf("%s", table.c_str());
     const size_t runs = results.size();
-    std::printf("filter-study: %zu filter runs (%d levels x %d trials x %zu "
-                "filters) in %.2f s, %.0f runs/s\n",
+    std::printf("filter-study: %zu filter runs (%d levels x %d trials) in "
+                "%.2f s, %.0f runs/s\n",
                 runs, static_cast<int>(options.levels.size()), options.trials,
-                options.filters.size(), seconds, runs / seconds);
+                seconds, runs / seconds);
     if (!FLAGS_out.empty()) {
       std::filesystem::create_directories(FLAGS_out);
       AtomicFile csv(FLAGS_out + "/trials.csv");

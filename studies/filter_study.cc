@@ -48,6 +48,21 @@ std::vector<StudyFilter> Table41Filters() {
            Measurement::kLandmarks, FilterKind::kMultiplicative}};
 }
 
+std::vector<StudyFilter> BiasFilters() {
+  return {{"MEKF (bias)", FilterKind::kMultiplicative, Measurement::kLandmarks,
+           FilterKind::kMultiplicative},
+          {"RIEKF (bias)", FilterKind::kRightInvariant, Measurement::kLandmarks,
+           FilterKind::kRightInvariant}};
+}
+
+Eigen::Matrix<double, 9, 9> BiasInitialCovariance() {
+  Eigen::Matrix<double, 9, 9> p0 = Eigen::Matrix<double, 9, 9>::Zero();
+  p0.diagonal().head<3>().setConstant(M_PI / 4 * M_PI / 4);
+  p0.diagonal().segment<3>(3).setConstant(0.1 * 0.1);
+  p0.diagonal().tail<3>().setConstant(0.01 * 0.01);
+  return p0;
+}
+
 Matrix6 Table41InitialCovariance() {
   Matrix6 p0 = Matrix6::Zero();
   p0.diagonal().head<3>().setConstant(M_PI / 4 * M_PI / 4);
@@ -64,6 +79,13 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
         "all | attitude, got '" + options.sweep + "'");
   }
   const bool attitude_sweep = options.sweep == "attitude";
+  if (attitude_sweep && options.bias) {
+    throw std::invalid_argument("filter study: the attitude sweep has no bias variant");
+  }
+  const std::vector<StudyFilter> study_filters =
+      options.bias ? BiasFilters() : options.filters;
+  const Eigen::Matrix<double, 9, 9> bias_p0 = BiasInitialCovariance();
+  const Eigen::LLT<Eigen::Matrix<double, 9, 9>> sqrt_bias_p0(bias_p0);
   if (options.trials < 1 || options.threads < 1 || options.levels.empty()) {
     throw std::invalid_argument("filter study: need trials, threads and levels");
   }
@@ -77,9 +99,10 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
   }
   const Matrix6 table_p0 = Table41InitialCovariance();
   const Eigen::LLT<Matrix6> sqrt_p0(table_p0);
-  const double nees_low = ChiSquaredQuantile(6, 0.005);
-  const double nees_high = ChiSquaredQuantile(6, 0.995);
-  const int filters = static_cast<int>(options.filters.size());
+  const int dof = options.bias ? 9 : 6;
+  const double nees_low = ChiSquaredQuantile(dof, 0.005);
+  const double nees_high = ChiSquaredQuantile(dof, 0.995);
+  const int filters = static_cast<int>(study_filters.size());
   const int jobs = static_cast<int>(options.levels.size()) * options.trials;
   std::vector<TrialResult> results(static_cast<size_t>(jobs) * filters);
   std::atomic<int> next{0};
@@ -94,10 +117,12 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
       std::mt19937_64 rng(seq);
       ScenarioOptions scenario = ScenarioAt(options.sweep, level);
       scenario.seed = rng();
+      if (options.bias) scenario.sigma_gyro_bias = 0.005;
       const Scenario s = Simulate(scenario);
       std::normal_distribution<double> normal;
-      Vector6 draw;
-      for (int k = 0; k < 6; ++k) draw(k) = normal(rng);
+      Eigen::Matrix<double, 9, 1> draw9;
+      for (int k = 0; k < 9; ++k) draw9(k) = normal(rng);
+      const Vector6 draw = draw9.head<6>();
       Matrix6 p0 = table_p0;
       Vector6 initial_error = sqrt_p0.matrixL() * draw;
       if (attitude_sweep) {
@@ -106,14 +131,24 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
         initial_error << 0, 0, level, 0, 0, 0;
       }
       for (int f = 0; f < filters; ++f) {
-        const StudyFilter& filter = options.filters[f];
-        FilterRunOptions run;
-        run.kind = filter.kind;
-        run.measurement = filter.measurement;
-        run.initial_covariance = p0;
-        run.initial_error_kind = filter.initial_error_kind;
-        run.initial_error = initial_error;
-        const FilterRun r = RunFilter(s, run);
+        const StudyFilter& filter = study_filters[f];
+        FilterRun r;
+        if (options.bias) {
+          BiasFilterRunOptions run;
+          run.kind = filter.kind;
+          run.initial_covariance = bias_p0;
+          run.initial_error_kind = filter.initial_error_kind;
+          run.initial_error = sqrt_bias_p0.matrixL() * draw9;
+          r = RunBiasFilter(s, run);
+        } else {
+          FilterRunOptions run;
+          run.kind = filter.kind;
+          run.measurement = filter.measurement;
+          run.initial_covariance = p0;
+          run.initial_error_kind = filter.initial_error_kind;
+          run.initial_error = initial_error;
+          r = RunFilter(s, run);
+        }
         int inside = 0, checked = 0;
         for (size_t k = s.correction_stride; k < r.nees.size();
              k += s.correction_stride, ++checked) {
@@ -139,7 +174,9 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
 
 std::string StudySummaryTable(const StudyOptions& options,
                               const std::vector<TrialResult>& results) {
-  const int filters = static_cast<int>(options.filters.size());
+  const std::vector<StudyFilter> study_filters =
+      options.bias ? BiasFilters() : options.filters;
+  const int filters = static_cast<int>(study_filters.size());
   std::string table =
       "| level | filter | mean attitude RMSE (rad) | mean position RMSE (m) | "
       "MEKF - filter, attitude: mean [10%, 90%] | position: mean [10%, 90%] | "
@@ -148,11 +185,11 @@ std::string StudySummaryTable(const StudyOptions& options,
   char line[512];
   for (size_t l = 0; l < options.levels.size(); ++l) {
     for (int f = 0; f < filters; ++f) {
-      const StudyFilter& filter = options.filters[f];
+      const StudyFilter& filter = study_filters[f];
       int mekf = -1;
       for (int g = 0; g < filters; ++g) {
-        if (options.filters[g].kind == FilterKind::kMultiplicative &&
-            options.filters[g].measurement == filter.measurement) {
+        if (study_filters[g].kind == FilterKind::kMultiplicative &&
+            study_filters[g].measurement == filter.measurement) {
           mekf = g;
           break;
         }

@@ -50,8 +50,17 @@ struct TrialResult {
 // with zero position error, P0 = diag(max(delta phi_3^2, 1e-4) 1, 1e-4 1);
 // the floor keeps P0 invertible at delta phi_3 = 0, where the thesis's is
 // singular).
+// The bias study of Section 4.3 (Figures 4.16 to 4.19): the RIEKF on G1 and
+// the MEKF with bias on the landmarks, bias walk 0.005, P0 = diag((pi/4)^2 1,
+// 0.1^2 1, 0.01^2 1) (attitude, position, bias; the thesis prints the first
+// two in the other order, as for Table 4.1).
+std::vector<StudyFilter> BiasFilters();
+Eigen::Matrix<double, 9, 9> BiasInitialCovariance();
+
 struct StudyOptions {
   std::string sweep = "none";
+  // Run the bias filters (BiasFilters(); `filters` is then ignored).
+  bool bias = false;
   std::vector<double> levels = {0.05};
   int trials = 50;
   std::uint64_t seed = 1;

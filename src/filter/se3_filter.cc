@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "lieslam/lie/rotation_math.h"
+#include "src/filter/information_update.h"
 
 namespace lieslam::filter {
 namespace {
@@ -217,16 +218,8 @@ void Se3Filter::UpdateLandmarks(const Vector3d* landmarks,
 }
 
 void Se3Filter::Update(const Matrix6& information, const Vector6& weighted) {
-  // P+ = (P^-1 + Omega)^-1; K H = P+ Omega; K M R M^T K^T = P+ Omega P+;
-  // d = K z = P+ sum H_i^T R_i^-1 z_i.
-  const Matrix6 prior_information = covariance_.llt().solve(Matrix6::Identity());
-  const Matrix6 posterior =
-      (prior_information + information).llt().solve(Matrix6::Identity());
-  const Matrix6 i_minus_kh = Matrix6::Identity() - posterior * information;
-  covariance_ = i_minus_kh * covariance_ * i_minus_kh.transpose() +
-                posterior * information * posterior;
-  covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
-  estimate_ = Corrected(kind_, estimate_, posterior * weighted);
+  estimate_ = Corrected(kind_, estimate_,
+                        InformationUpdate<6>(information, weighted, &covariance_));
 }
 
 }  // namespace lieslam::filter

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lieslam/filter/se3_bias_filter.h"
 #include "lieslam/lie/rotation_math.h"
 #include "lieslam/models/simulation_length.h"
 #include "src/models/random_streams.h"
@@ -47,7 +48,7 @@ Scenario Simulate(const ScenarioOptions& o) {
   if (!(o.duration > 0) || !(o.input_rate > 0) || !(o.correction_rate > 0) ||
       std::abs(stride - std::round(stride)) > 1e-9 || o.num_landmarks < 0 ||
       !(o.sigma_gyro >= 0) || !(o.sigma_velocity >= 0) ||
-      !(o.sigma_measurement > 0)) {
+      !(o.sigma_measurement > 0) || !(o.sigma_gyro_bias >= 0)) {
     throw std::invalid_argument(
         "filter scenario: need positive duration and rates, a correction rate "
         "dividing the input rate, non-negative input noise and a positive "
@@ -60,6 +61,7 @@ Scenario Simulate(const ScenarioOptions& o) {
   s.input_variances << Eigen::Vector3d::Constant(o.sigma_gyro * o.sigma_gyro),
       Eigen::Vector3d::Constant(o.sigma_velocity * o.sigma_velocity);
   s.measurement_variance = o.sigma_measurement * o.sigma_measurement;
+  s.bias_variance = o.sigma_gyro_bias * o.sigma_gyro_bias;
   // The circle's centre: the yaw turns left about z, starting along x.
   const Eigen::Vector3d centre(0, 1 / kYawRate, 0);
   for (int i = 0; i < o.num_landmarks; ++i) {
@@ -71,16 +73,25 @@ Scenario Simulate(const ScenarioOptions& o) {
   }
   std::mt19937_64 input_noise = Stream(o.seed, 0);
   std::mt19937_64 measurement_noise = Stream(o.seed, 1);
+  std::mt19937_64 bias_noise = Stream(o.seed, 2);
   std::normal_distribution<double> normal(0.0, 1.0);
   s.truth.push_back(SE3d::Exp(
       (Vector6() << kRoll, 0, 0, 0, 0, 0).finished()));
+  s.gyro_biases.push_back(Eigen::Vector3d::Zero());
   for (int k = 0; k < steps; ++k) {
     const Vector6 u = TrueInput(k * s.dt);
     s.truth.push_back(s.truth.back() * SE3d::Exp(s.dt * u));
     Vector6 w;
     w.head<3>() = o.sigma_gyro * Normal3(input_noise, normal);
     w.tail<3>() = o.sigma_velocity * Normal3(input_noise, normal);
-    s.inputs.push_back(u - w);
+    Vector6 measured = u - w;
+    measured.head<3>() -= s.gyro_biases.back();
+    s.inputs.push_back(measured);
+    const Eigen::Vector3d walk =
+        o.sigma_gyro_bias > 0 ? Eigen::Vector3d(s.dt * o.sigma_gyro_bias *
+                                                Normal3(bias_noise, normal))
+                              : Eigen::Vector3d::Zero();
+    s.gyro_biases.push_back(s.gyro_biases.back() + walk);
     if ((k + 1) % s.correction_stride == 0) {
       const SE3d& x = s.truth.back();
       s.positions.push_back(x.vector(0) +
@@ -134,6 +145,47 @@ FilterRun RunFilter(const Scenario& s, const FilterRunOptions& o) {
     const double position = (truth.vector(0) - x.vector(0)).norm();
     const Vector6 e = ErrorOf(o.kind, x, truth);
     run.estimates.push_back(x);
+    run.attitude_errors.push_back(attitude);
+    run.position_errors.push_back(position);
+    run.nees.push_back(e.dot(filter.covariance().llt().solve(e)));
+    attitude_sum += attitude * attitude;
+    position_sum += position * position;
+  }
+  run.attitude_rmse = std::sqrt(attitude_sum / s.truth.size());
+  run.position_rmse = std::sqrt(position_sum / s.truth.size());
+  return run;
+}
+
+FilterRun RunBiasFilter(const Scenario& s, const BiasFilterRunOptions& o) {
+  const BiasedPose truth_0{s.truth[0], s.gyro_biases[0]};
+  Se3BiasFilter filter(o.kind,
+                       BiasEstimateWithError(o.initial_error_kind, truth_0,
+                                             o.initial_error),
+                       o.initial_covariance);
+  const Eigen::Matrix3d r = s.measurement_variance * Eigen::Matrix3d::Identity();
+  Vector9 variances;
+  variances << s.input_variances, Eigen::Vector3d::Constant(s.bias_variance);
+  FilterRun run;
+  double attitude_sum = 0.0, position_sum = 0.0;
+  for (size_t k = 0; k < s.truth.size(); ++k) {
+    if (k > 0) {
+      filter.Predict(s.inputs[k - 1], s.dt, variances);
+      if (k % s.correction_stride == 0) {
+        const size_t c = k / s.correction_stride - 1;
+        filter.UpdateLandmarks(s.landmarks.data(), s.landmark_measurements[c].data(),
+                               static_cast<int>(s.landmarks.size()), r);
+      }
+    }
+    const BiasedPose& x = filter.estimate();
+    const BiasedPose truth{s.truth[k], s.gyro_biases[k]};
+    const double attitude =
+        LogQuaternion(Eigen::Quaterniond(x.pose.quaternion().conjugate() *
+                                         truth.pose.quaternion()))
+            .norm();
+    const double position = (truth.pose.vector(0) - x.pose.vector(0)).norm();
+    const Vector9 e = BiasErrorOf(o.kind, x, truth);
+    run.gyro_bias_errors.push_back((truth.gyro_bias - x.gyro_bias).norm());
+    run.estimates.push_back(x.pose);
     run.attitude_errors.push_back(attitude);
     run.position_errors.push_back(position);
     run.nees.push_back(e.dot(filter.covariance().llt().solve(e)));

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "lieslam/filter/se3_bias_filter.h"
 #include "lieslam/filter/se3_filter.h"
 #include "testing/allocation_counter.h"
 
@@ -27,6 +28,22 @@ TEST(FilterNoAllocation, PredictAndUpdate) {
     if (kind != FilterKind::kLeftInvariant) {
       filter.UpdateLandmarks(landmarks, measured, 3, 0.01 * Eigen::Matrix3d::Identity());
     }
+    EXPECT_EQ(testing::AllocationCount() - before, 0) << FilterKindName(kind);
+    EXPECT_TRUE(std::isfinite(filter.covariance().trace()));
+  }
+}
+
+TEST(FilterNoAllocation, BiasFiltersPredictAndUpdate) {
+  const Eigen::Vector3d landmarks[3] = {{3, 0, 0}, {0, 4, 1}, {-2, -1, 3}};
+  const Eigen::Vector3d measured[3] = {{3, 0.1, 0}, {0.1, 4, 1}, {-2, -1, 2.9}};
+  const Vector6 u = (Vector6() << 0.1, 0.2, -0.1, 1, 0, 0).finished();
+  const Vector9 variances = Vector9::Constant(0.05 * 0.05);
+  for (FilterKind kind : {FilterKind::kRightInvariant, FilterKind::kMultiplicative}) {
+    Se3BiasFilter filter(kind, BiasedPose{SE3d::Identity(), Eigen::Vector3d::Zero()},
+                         0.1 * Matrix9::Identity());
+    const long before = testing::AllocationCount();
+    filter.Predict(u, 0.01, variances);
+    filter.UpdateLandmarks(landmarks, measured, 3, 0.01 * Eigen::Matrix3d::Identity());
     EXPECT_EQ(testing::AllocationCount() - before, 0) << FilterKindName(kind);
     EXPECT_TRUE(std::isfinite(filter.covariance().trace()));
   }

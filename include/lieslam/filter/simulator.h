@@ -32,6 +32,10 @@ struct ScenarioOptions {
   double sigma_gyro = 0.05;         // rad/s per sample
   double sigma_velocity = 0.05;     // m/s per sample
   double sigma_measurement = 0.05;  // m
+  // Gyro-bias random walk (Section 4.3): beta_k = beta_{k-1} + dt w3,
+  // w3 ~ N(0, s_bias^2 1) per sample, beta_0 = 0; the gyro then measures
+  // omega - beta - w1. 0: no bias (the Section 4.1 scenario).
+  double sigma_gyro_bias = 0.0;  // rad/s^2 per sample
   std::uint64_t seed = 1;
 };
 
@@ -46,7 +50,10 @@ struct Scenario {
   std::vector<Eigen::Vector3d> positions;               // per correction
   std::vector<std::vector<Eigen::Vector3d>> landmark_measurements;
   std::vector<Eigen::Vector3d> landmarks;
+  // The true gyro bias at every state (zero without a bias walk).
+  std::vector<Eigen::Vector3d> gyro_biases;
   Vector6 input_variances = Vector6::Ones();
+  double bias_variance = 0.0;  // of w3, per sample
   double measurement_variance = 1.0;
 };
 
@@ -72,11 +79,27 @@ struct FilterRun {
   std::vector<double> attitude_errors;
   std::vector<double> position_errors;
   std::vector<double> nees;
+  // Bias runs only: |beta - beta_hat| (rad/s) per state.
+  std::vector<double> gyro_bias_errors;
   double attitude_rmse = 0.0;
   double position_rmse = 0.0;
 };
 
 FilterRun RunFilter(const Scenario& scenario, const FilterRunOptions& options);
+
+// The bias filters (lieslam/filter/se3_bias_filter.h) on the landmarks:
+// kind kRightInvariant (the RIEKF on G1) or kMultiplicative; the initial
+// estimate from a 9-error in initial_error_kind's definition against
+// (truth_0, beta_0). NEES over the 9 errors.
+struct BiasFilterRunOptions {
+  FilterKind kind = FilterKind::kRightInvariant;
+  Eigen::Matrix<double, 9, 9> initial_covariance =
+      Eigen::Matrix<double, 9, 9>::Identity();
+  FilterKind initial_error_kind = FilterKind::kRightInvariant;
+  Eigen::Matrix<double, 9, 1> initial_error = Eigen::Matrix<double, 9, 1>::Zero();
+};
+FilterRun RunBiasFilter(const Scenario& scenario,
+                        const BiasFilterRunOptions& options);
 
 }  // namespace lieslam::filter
 
