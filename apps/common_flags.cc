@@ -162,4 +162,19 @@ std::vector<std::string> CommaSeparated(const std::string& text) {
   return items;
 }
 
+void ParseShardFlag(const std::string& text, int* index, int* count) {
+  const size_t slash = text.find('/');
+  try {
+    size_t used_index = 0, used_count = 0;
+    if (slash == std::string::npos) throw std::invalid_argument("");
+    *index = std::stoi(text.substr(0, slash), &used_index);
+    *count = std::stoi(text.substr(slash + 1), &used_count);
+    if (used_index != slash || used_count != text.size() - slash - 1) {
+      throw std::invalid_argument("");
+    }
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--shard must be I/N, got '" + text + "'");
+  }
+}
+
 }  // namespace lieslam::app

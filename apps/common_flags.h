@@ -76,6 +76,10 @@ IncrementalOptions IncrementalOptionsFromFlags();
 // The non-empty items of a comma-separated list.
 std::vector<std::string> CommaSeparated(const std::string& text);
 
+// --shard=I/N of the study commands; throws std::invalid_argument for
+// anything else (the range 0 <= I < N is the runner's to check).
+void ParseShardFlag(const std::string& text, int* index, int* count);
+
 }  // namespace lieslam::app
 
 #endif  // LIESLAM_APPS_COMMON_FLAGS_H_

@@ -3,25 +3,36 @@
 // (sigma 0.05); --sweep=gyro|velocity|measurement|all with --levels the noise
 // sweeps of Table 4.2; --sweep=attitude the initial attitude errors of
 // Figure 4.12 (0 deg and --levels in degrees, default 7.5:7.5:172.5). Prints
-// the summary table; --out=DIR also writes trials.csv and summary.md.
+// the summary table. With --out=DIR the run goes into the folder (run.txt,
+// trials.csv grown by whole jobs, summary.md), with --shard=I/N, --resume, a
+// progress line on stderr and SIGINT stopping it between jobs (rows on disk
+// stay whole; --resume finishes); filter-study-merge joins the shards.
 #include <gflags/gflags.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <vector>
+
 #include "apps/command.h"
 #include "apps/common_flags.h"
-#include "lieslam/io/atomic_file.h"
 #include "lieslam/solver/timing.h"
 #include "studies/filter_study.h"
 #include "studies/monte_carlo.h"
 
 DECLARE_string(sweep);
+DECLARE_string(shard);
+DECLARE_bool(resume);
 DECLARE_string(levels);
 DECLARE_int32(trials);
 DEFINE_bool(bias, false,
@@ -30,6 +41,15 @@ DEFINE_bool(bias, false,
 
 namespace lieslam::app {
 namespace {
+
+// Set by the first SIGINT (then the default action returns: a second one
+// stops at once); the run starts no further job.
+std::atomic<bool> stop_requested{false};
+
+extern "C" void RequestStudyStop(int signal_number) {
+  stop_requested.store(true);
+  std::signal(signal_number, SIG_DFL);
+}
 
 int RunFilterStudyCommand(int argc, char** /*argv*/) {
   filter::StudyOptions options;
@@ -60,6 +80,42 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
     std::fprintf(stderr, "filter-study: %s\n", error.what());
     return kExitUsage;
   }
+  if (!FLAGS_out.empty()) {
+    try {
+      filter::StudyRunOptions run;
+      run.out_dir = FLAGS_out;
+      ParseShardFlag(FLAGS_shard, &run.shard_index, &run.shard_count);
+      run.resume = FLAGS_resume;
+      run.progress = stderr;
+      run.stop = &stop_requested;
+      std::signal(SIGINT, RequestStudyStop);
+      const filter::StudyRunStatus status = filter::RunFilterStudyInFolder(options, run);
+      std::signal(SIGINT, SIG_DFL);
+      if (!status.finished) {
+        std::fprintf(stderr, "filter-study: interrupted: %zu of %zu jobs in %s; rerun "
+                             "with --resume to finish\n",
+                     status.jobs_done, status.jobs_planned, FLAGS_out.c_str());
+        return kExitInterrupted;
+      }
+      if (run.shard_count == 1) {
+        std::ifstream summary(FLAGS_out + "/summary.md");
+        std::printf("%s", std::string(std::istreambuf_iterator<char>(summary),
+                                      std::istreambuf_iterator<char>())
+                              .c_str());
+      }
+      return kExitSuccess;
+    } catch (const std::invalid_argument& error) {
+      std::fprintf(stderr, "filter-study: %s\n", error.what());
+      return kExitUsage;
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "filter-study: %s\n", error.what());
+      return kExitFailure;
+    }
+  }
+  if (FlagGiven("shard") || FLAGS_resume) {
+    std::fprintf(stderr, "filter-study: --shard and --resume need --out=DIR\n");
+    return kExitUsage;
+  }
   try {
     const auto start = std::chrono::steady_clock::now();
     const std::vector<filter::TrialResult> results = filter::RunFilterStudy(options);
@@ -71,20 +127,22 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
                 "%.2f s, %.0f runs/s\n",
                 runs, static_cast<int>(options.levels.size()), options.trials,
                 seconds, runs / seconds);
-    if (!FLAGS_out.empty()) {
-      std::filesystem::create_directories(FLAGS_out);
-      AtomicFile csv(FLAGS_out + "/trials.csv");
-      csv.stream() << filter::StudyCsv(results);
-      csv.Commit();
-      AtomicFile summary(FLAGS_out + "/summary.md");
-      summary.stream() << table;
-      summary.Commit();
-    }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "filter-study: %s\n", error.what());
     return kExitFailure;
   }
   return kExitSuccess;
+}
+
+int RunFilterStudyMergeCommand(int argc, char** argv) {
+  try {
+    if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
+    filter::MergeFilterStudy(std::vector<std::string>(argv + 1, argv + argc), FLAGS_out);
+    return kExitSuccess;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter-study-merge: %s\n", error.what());
+    return kExitFailure;
+  }
 }
 
 }  // namespace
@@ -95,3 +153,7 @@ LIESLAM_REGISTER_COMMAND(kFilterStudy, "filter-study",
                          "Section 4.1.5): Table 4.1, or --sweep=gyro|velocity|"
                          "measurement|all over --levels (Table 4.2)",
                          lieslam::app::RunFilterStudyCommand);
+LIESLAM_REGISTER_COMMAND(kFilterStudyMerge, "filter-study-merge",
+                         "merge the --out folders of filter-study --shard runs: "
+                         "lieslam filter-study-merge --out=DIR SHARD_DIR...",
+                         lieslam::app::RunFilterStudyMergeCommand);

@@ -46,21 +46,6 @@ extern "C" void RequestStop(int signal_number) {
   std::signal(signal_number, SIG_DFL);
 }
 
-void ParseShard(const std::string& text, int* index, int* count) {
-  const size_t slash = text.find('/');
-  try {
-    size_t used_index = 0, used_count = 0;
-    if (slash == std::string::npos) throw std::invalid_argument("");
-    *index = std::stoi(text.substr(0, slash), &used_index);
-    *count = std::stoi(text.substr(slash + 1), &used_count);
-    if (used_index != slash || used_count != text.size() - slash - 1) {
-      throw std::invalid_argument("");
-    }
-  } catch (const std::exception&) {
-    throw std::invalid_argument("--shard must be I/N, got '" + text + "'");
-  }
-}
-
 int RunMonteCarloCommand(int argc, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
@@ -101,7 +86,7 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
     imu::MonteCarloRunOptions options;
     options.out_dir = FLAGS_out;
     options.threads = FLAGS_threads;
-    ParseShard(FLAGS_shard, &options.shard_index, &options.shard_count);
+    ParseShardFlag(FLAGS_shard, &options.shard_index, &options.shard_count);
     options.resume = FLAGS_resume;
     if (!FLAGS_only.empty()) options.only = imu::ParseTrialKey(FLAGS_only);
     options.progress = stderr;

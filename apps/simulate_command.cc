@@ -4,6 +4,7 @@
 // and bench-slam.
 #include <gflags/gflags.h>
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "apps/imu_scenario.h"
+#include "lieslam/filter/filter_log.h"
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/gyro_velocity/simulator.h"
 #include "lieslam/imu/imu_log.h"
@@ -19,7 +21,12 @@ DEFINE_string(model, "imu",
               "simulate: imu (IMU + relative-position landmarks) | "
               "gyro_velocity (gyro + body velocity + stereo camera; uses "
               "--duration, --imu_rate as the input rate (default 16 Hz), "
-              "--num_landmarks, --noise_scale, --seed)");
+              "--num_landmarks, --noise_scale, --seed) | se3_landmarks (the "
+              "filters' scenario of thesis Section 4.1.5.1: position and "
+              "relative landmarks at 10 Hz, 100 Hz inputs; uses --duration "
+              "(default 31.4 s), --num_landmarks, --sigma_gyro, "
+              "--sigma_landmark for every measurement, --sigma_gyro_bias for "
+              "the bias walk (0 unless given), --seed)");
 DEFINE_double(duration, 10.0, "scenario length (s)");
 DEFINE_double(imu_rate, 100.0, "IMU rate (Hz)");
 DEFINE_double(measurement_rate, 10.0, "landmark measurement rate (Hz)");
@@ -62,8 +69,30 @@ int RunSimulateCommand(int /*argc*/, char** /*argv*/) {
                   data.measurements.size(), FLAGS_out.c_str());
       return 0;
     }
+    if (FLAGS_model == "se3_landmarks") {
+      filter::ScenarioOptions options;
+      if (FlagGiven("duration")) options.duration = FLAGS_duration;
+      options.num_landmarks = FLAGS_num_landmarks;
+      options.sigma_gyro = FLAGS_sigma_gyro;
+      options.sigma_measurement = FLAGS_sigma_landmark;
+      if (FlagGiven("sigma_gyro_bias")) options.sigma_gyro_bias = FLAGS_sigma_gyro_bias;
+      options.seed = FLAGS_seed;
+      const filter::Scenario scenario = filter::Simulate(options);
+      // The filters start from the prior: the true pose 0 with Table 4.1's
+      // sigmas (attitude pi/4, position 0.1).
+      Eigen::Matrix<double, 6, 1> prior_sigma;
+      prior_sigma << Eigen::Vector3d::Constant(M_PI / 4), Eigen::Vector3d::Constant(0.1);
+      const filter::FilterDataset data =
+          filter::DatasetFromScenario(scenario, prior_sigma);
+      filter::WriteFilterLog(data, FLAGS_out);
+      std::printf("simulate: se3_landmarks, %d poses, %d landmarks, %zu position "
+                  "and %zu relpos measurements -> %s\n",
+                  data.num_poses(), data.num_landmarks, data.positions.size(),
+                  data.relatives.size(), FLAGS_out.c_str());
+      return 0;
+    }
     if (FLAGS_model != "imu") {
-      throw std::invalid_argument("--model must be imu or gyro_velocity, got '" +
+      throw std::invalid_argument("--model must be imu, gyro_velocity or se3_landmarks, got '" +
                                   FLAGS_model + "'");
     }
     const imu::Dataset data = imu::Simulate(ScenarioFromFlags());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <random>
 #include <stdexcept>
+#include <mutex>
 #include <thread>
 
 #include "lieslam/solver/chi_squared.h"
@@ -70,7 +71,9 @@ Matrix6 Table41InitialCovariance() {
   return p0;
 }
 
-std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
+namespace {
+
+void CheckOptions(const StudyOptions& options) {
   if (options.sweep != "none" && options.sweep != "gyro" &&
       options.sweep != "velocity" && options.sweep != "measurement" &&
       options.sweep != "all" && options.sweep != "attitude") {
@@ -78,14 +81,9 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
         "filter study: sweep must be none | gyro | velocity | measurement | "
         "all | attitude, got '" + options.sweep + "'");
   }
-  const bool attitude_sweep = options.sweep == "attitude";
-  if (attitude_sweep && options.bias) {
+  if (options.sweep == "attitude" && options.bias) {
     throw std::invalid_argument("filter study: the attitude sweep has no bias variant");
   }
-  const std::vector<StudyFilter> study_filters =
-      options.bias ? BiasFilters() : options.filters;
-  const Eigen::Matrix<double, 9, 9> bias_p0 = BiasInitialCovariance();
-  const Eigen::LLT<Eigen::Matrix<double, 9, 9>> sqrt_bias_p0(bias_p0);
   if (options.trials < 1 || options.threads < 1 || options.levels.empty()) {
     throw std::invalid_argument("filter study: need trials, threads and levels");
   }
@@ -97,78 +95,121 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
           "measurement noise (R must be invertible)");
     }
   }
+}
+
+std::vector<StudyFilter> FiltersOf(const StudyOptions& options) {
+  return options.bias ? BiasFilters() : options.filters;
+}
+
+// The rows of one job (level, trial), one per filter.
+std::vector<TrialResult> RunJob(const StudyOptions& options, int job) {
+  const bool attitude_sweep = options.sweep == "attitude";
+  const std::vector<StudyFilter> study_filters = FiltersOf(options);
   const Matrix6 table_p0 = Table41InitialCovariance();
   const Eigen::LLT<Matrix6> sqrt_p0(table_p0);
+  const Eigen::Matrix<double, 9, 9> bias_p0 = BiasInitialCovariance();
+  const Eigen::LLT<Eigen::Matrix<double, 9, 9>> sqrt_bias_p0(bias_p0);
   const int dof = options.bias ? 9 : 6;
   const double nees_low = ChiSquaredQuantile(dof, 0.005);
   const double nees_high = ChiSquaredQuantile(dof, 0.995);
-  const int filters = static_cast<int>(study_filters.size());
-  const int jobs = static_cast<int>(options.levels.size()) * options.trials;
-  std::vector<TrialResult> results(static_cast<size_t>(jobs) * filters);
-  std::atomic<int> next{0};
+  const int level_index = job / options.trials, trial = job % options.trials;
+  const double level = options.levels[level_index];
+  std::seed_seq seq{static_cast<std::uint32_t>(options.seed),
+                    static_cast<std::uint32_t>(options.seed >> 32),
+                    static_cast<std::uint32_t>(level_index),
+                    static_cast<std::uint32_t>(trial)};
+  std::mt19937_64 rng(seq);
+  ScenarioOptions scenario = ScenarioAt(options.sweep, level);
+  scenario.seed = rng();
+  if (options.bias) scenario.sigma_gyro_bias = 0.005;
+  const Scenario s = Simulate(scenario);
+  std::normal_distribution<double> normal;
+  Eigen::Matrix<double, 9, 1> draw9;
+  for (int k = 0; k < 9; ++k) draw9(k) = normal(rng);
+  const Vector6 draw = draw9.head<6>();
+  Matrix6 p0 = table_p0;
+  Vector6 initial_error = sqrt_p0.matrixL() * draw;
+  if (attitude_sweep) {
+    p0.diagonal().head<3>().setConstant(std::max(level * level, 1e-4));
+    p0.diagonal().tail<3>().setConstant(1e-4);
+    initial_error << 0, 0, level, 0, 0, 0;
+  }
+  std::vector<TrialResult> rows;
+  for (const StudyFilter& filter : study_filters) {
+    FilterRun r;
+    if (options.bias) {
+      BiasFilterRunOptions run;
+      run.kind = filter.kind;
+      run.initial_covariance = bias_p0;
+      run.initial_error_kind = filter.initial_error_kind;
+      run.initial_error = sqrt_bias_p0.matrixL() * draw9;
+      r = RunBiasFilter(s, run);
+    } else {
+      FilterRunOptions run;
+      run.kind = filter.kind;
+      run.measurement = filter.measurement;
+      run.initial_covariance = p0;
+      run.initial_error_kind = filter.initial_error_kind;
+      run.initial_error = initial_error;
+      r = RunFilter(s, run);
+    }
+    int inside = 0, checked = 0;
+    for (size_t k = s.correction_stride; k < r.nees.size();
+         k += s.correction_stride, ++checked) {
+      if (r.nees[k] >= nees_low && r.nees[k] <= nees_high) ++inside;
+    }
+    TrialResult out;
+    out.level_index = level_index;
+    out.level = level;
+    out.trial = trial;
+    out.filter = filter.name;
+    out.attitude_rmse = r.attitude_rmse;
+    out.position_rmse = r.position_rmse;
+    out.nees_inside = checked > 0 ? static_cast<double>(inside) / checked : 0.0;
+    rows.push_back(out);
+  }
+  return rows;
+}
+
+}  // namespace
+
+size_t RunFilterStudyJobs(
+    const StudyOptions& options, const std::vector<int>& jobs,
+    const std::function<void(int, const std::vector<TrialResult>&)>& on_job,
+    const std::atomic<bool>* stop) {
+  CheckOptions(options);
+  std::atomic<size_t> next{0};
+  std::atomic<size_t> finished{0};
+  std::mutex report;
   const auto work = [&] {
-    for (int job = next++; job < jobs; job = next++) {
-      const int level_index = job / options.trials, trial = job % options.trials;
-      const double level = options.levels[level_index];
-      std::seed_seq seq{static_cast<std::uint32_t>(options.seed),
-                        static_cast<std::uint32_t>(options.seed >> 32),
-                        static_cast<std::uint32_t>(level_index),
-                        static_cast<std::uint32_t>(trial)};
-      std::mt19937_64 rng(seq);
-      ScenarioOptions scenario = ScenarioAt(options.sweep, level);
-      scenario.seed = rng();
-      if (options.bias) scenario.sigma_gyro_bias = 0.005;
-      const Scenario s = Simulate(scenario);
-      std::normal_distribution<double> normal;
-      Eigen::Matrix<double, 9, 1> draw9;
-      for (int k = 0; k < 9; ++k) draw9(k) = normal(rng);
-      const Vector6 draw = draw9.head<6>();
-      Matrix6 p0 = table_p0;
-      Vector6 initial_error = sqrt_p0.matrixL() * draw;
-      if (attitude_sweep) {
-        p0.diagonal().head<3>().setConstant(std::max(level * level, 1e-4));
-        p0.diagonal().tail<3>().setConstant(1e-4);
-        initial_error << 0, 0, level, 0, 0, 0;
-      }
-      for (int f = 0; f < filters; ++f) {
-        const StudyFilter& filter = study_filters[f];
-        FilterRun r;
-        if (options.bias) {
-          BiasFilterRunOptions run;
-          run.kind = filter.kind;
-          run.initial_covariance = bias_p0;
-          run.initial_error_kind = filter.initial_error_kind;
-          run.initial_error = sqrt_bias_p0.matrixL() * draw9;
-          r = RunBiasFilter(s, run);
-        } else {
-          FilterRunOptions run;
-          run.kind = filter.kind;
-          run.measurement = filter.measurement;
-          run.initial_covariance = p0;
-          run.initial_error_kind = filter.initial_error_kind;
-          run.initial_error = initial_error;
-          r = RunFilter(s, run);
-        }
-        int inside = 0, checked = 0;
-        for (size_t k = s.correction_stride; k < r.nees.size();
-             k += s.correction_stride, ++checked) {
-          if (r.nees[k] >= nees_low && r.nees[k] <= nees_high) ++inside;
-        }
-        TrialResult& out = results[static_cast<size_t>(job) * filters + f];
-        out.level_index = level_index;
-        out.level = level;
-        out.trial = trial;
-        out.filter = filter.name;
-        out.attitude_rmse = r.attitude_rmse;
-        out.position_rmse = r.position_rmse;
-        out.nees_inside = checked > 0 ? static_cast<double>(inside) / checked : 0.0;
-      }
+    for (size_t i = next++; i < jobs.size(); i = next++) {
+      if (stop != nullptr && stop->load()) return;
+      const std::vector<TrialResult> rows = RunJob(options, jobs[i]);
+      const std::lock_guard<std::mutex> lock(report);
+      on_job(jobs[i], rows);
+      ++finished;
     }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < options.threads; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
+  return finished;
+}
+
+std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
+  CheckOptions(options);
+  const int filters = static_cast<int>(FiltersOf(options).size());
+  const int count = static_cast<int>(options.levels.size()) * options.trials;
+  std::vector<int> jobs(count);
+  for (int j = 0; j < count; ++j) jobs[j] = j;
+  std::vector<TrialResult> results(static_cast<size_t>(count) * filters);
+  RunFilterStudyJobs(
+      options, jobs,
+      [&](int job, const std::vector<TrialResult>& rows) {
+        std::copy(rows.begin(), rows.end(), results.begin() + job * filters);
+      },
+      nullptr);
   return results;
 }
 

@@ -7,7 +7,10 @@
 #ifndef LIESLAM_STUDIES_FILTER_STUDY_H_
 #define LIESLAM_STUDIES_FILTER_STUDY_H_
 
+#include <atomic>
 #include <cstdint>
+#include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -71,6 +74,46 @@ struct StudyOptions {
 // Every (level, trial, filter), in that order. Throws std::invalid_argument
 // for an unknown sweep or a non-positive measurement noise.
 std::vector<TrialResult> RunFilterStudy(const StudyOptions& options);
+
+// A job is one (level, trial): job = level_index * trials + trial. Runs the
+// jobs of `jobs` on options.threads threads and calls on_job(job, rows)
+// (serialized) as each finishes; no further job starts once *stop is true.
+// Returns how many jobs finished.
+size_t RunFilterStudyJobs(
+    const StudyOptions& options, const std::vector<int>& jobs,
+    const std::function<void(int, const std::vector<TrialResult>&)>& on_job,
+    const std::atomic<bool>* stop);
+
+// A study run into a folder, as `lieslam montecarlo` runs its sweeps
+// (docs/MONTE_CARLO.md): run.txt (the options, which resume and merge check),
+// trials.csv grown one whole job at a time (AppendFile) and, when this run's
+// jobs are all done, rewritten in job order with summary.md (shard 0/1) or
+// left for filter-study-merge (a shard: jobs j with j % count == index).
+struct StudyRunOptions {
+  std::string out_dir;
+  int shard_index = 0;
+  int shard_count = 1;
+  // Keep the complete jobs already in out_dir/trials.csv.
+  bool resume = false;
+  // Progress lines (jobs done, rate, ETA) at most once a second.
+  std::FILE* progress = nullptr;
+  const std::atomic<bool>* stop = nullptr;
+};
+struct StudyRunStatus {
+  bool finished = false;
+  size_t jobs_done = 0;
+  size_t jobs_planned = 0;
+};
+// Throws std::runtime_error naming the file for a folder of another run or
+// an unreadable trials.csv.
+StudyRunStatus RunFilterStudyInFolder(const StudyOptions& options,
+                                      const StudyRunOptions& run);
+
+// Joins the folders of the shards of one run into out_dir: trials.csv and
+// summary.md identical to the unsharded run's. Throws std::runtime_error if
+// the shards come from different runs, overlap or miss jobs.
+void MergeFilterStudy(const std::vector<std::string>& shard_dirs,
+                      const std::string& out_dir);
 
 // Per (level, filter): mean RMSEs, and against the MEKF of the same
 // measurement the mean difference MEKF - filter with its 10% and 90%

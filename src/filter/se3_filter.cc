@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <stdexcept>
 
+#include "lieslam/lie/pose_axes.h"
 #include "lieslam/lie/rotation_math.h"
 #include "src/filter/information_update.h"
 
@@ -101,6 +102,18 @@ SE3d Corrected(FilterKind kind, const SE3d& predicted, const Vector6& d) {
                   predicted.vector(0) + d.tail<3>());
   }
   return predicted;
+}
+
+Matrix6 ErrorToPoseAxes(FilterKind kind, const SE3d& estimate) {
+  switch (kind) {
+    case FilterKind::kLeftInvariant:
+      return -TangentToPoseAxes(estimate, Perturbation::kRight);
+    case FilterKind::kRightInvariant:
+      return -TangentToPoseAxes(estimate, Perturbation::kLeft);
+    case FilterKind::kMultiplicative:
+      return Matrix6::Identity();
+  }
+  return Matrix6::Identity();
 }
 
 ProcessJacobians ProcessJacobiansOf(FilterKind kind, const SE3d& estimate,

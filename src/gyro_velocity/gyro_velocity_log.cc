@@ -4,21 +4,8 @@
 #include "src/io/log_records.h"
 
 namespace lieslam::gyro_velocity {
-namespace {
 
 using log_format::LineParser;
-
-// 7 values [qx qy qz qw x y z] from value i on.
-SE3d Pose(const LineParser& p, size_t i) {
-  return SE3d::FromUnitQuaternionAndVectors(p.UnitQuaternion(i), p.Vector(i + 4));
-}
-
-void WritePose(std::ostream& out, const SE3d& pose) {
-  log_format::WriteQuaternion(out, pose.quaternion());
-  log_format::WriteVector(out, pose.vector(0));
-}
-
-}  // namespace
 
 std::vector<double> Dataset::PoseTimes() const {
   std::vector<double> times{start_time};
@@ -28,9 +15,13 @@ std::vector<double> Dataset::PoseTimes() const {
 
 Dataset ReadGyroVelocityLog(std::istream& in, const std::string& name) {
   log_format::RecordReader reader(in, name);
-  if (log_format::ReadLogHeader(reader).model != LogModel::kGyroVelocity) {
+  const LogModel model = log_format::ReadLogHeader(reader).model;
+  if (model != LogModel::kGyroVelocity) {
     throw InputError(name, reader.line_number(),
-                     "an IMU log, not a gyro_velocity log");
+                     (model == LogModel::kImu
+                          ? std::string("an IMU")
+                          : std::string("a ") + LogModelName(model)) +
+                         " log, not a gyro_velocity log");
   }
   Dataset data;
   log_format::HeaderTracker header(
@@ -51,7 +42,7 @@ Dataset ReadGyroVelocityLog(std::istream& in, const std::string& name) {
         data.camera.baseline = p.Positive(5, "baseline");
       } else if (type == "camera_in_vehicle") {
         p.ExpectCount(7);
-        data.camera.camera_in_vehicle = Pose(p, 1);
+        data.camera.camera_in_vehicle = log_format::ReadPose(p, 1);
       } else if (type == "noise") {
         p.ExpectCount(10);
         for (int i = 0; i < 6; ++i) {
@@ -61,7 +52,7 @@ Dataset ReadGyroVelocityLog(std::istream& in, const std::string& name) {
           data.pixel_variances(i) = p.Positive(7 + i, "noise variances");
         }
       } else if (type == "prior") {
-        log_format::ReadPrior(p, 7, Pose, &data.prior);
+        log_format::ReadPrior(p, 7, log_format::ReadPose, &data.prior);
       } else {
         log_format::ReadSharedHeaderRecord(p, &data.num_landmarks,
                                            &data.start_time, &next_time);
@@ -95,7 +86,7 @@ Dataset ReadGyroVelocityLog(std::istream& in, const std::string& name) {
     } else {
       p.ExpectCount(8);
       log_format::CheckNextIndex(p, data.true_poses.size());
-      data.true_poses.push_back(Pose(p, 2));
+      data.true_poses.push_back(log_format::ReadPose(p, 2));
     }
   }
   const int line_number = reader.line_number();
@@ -128,12 +119,12 @@ void WriteGyroVelocityLog(const Dataset& data, std::ostream& out) {
   out << "camera";
   WriteDoubles(out, {c.fu, c.fv, c.cu, c.cv, c.baseline});
   out << "\ncamera_in_vehicle";
-  WritePose(out, c.camera_in_vehicle);
+  log_format::WritePose(out, c.camera_in_vehicle);
   out << "\nnoise";
   for (int i = 0; i < 6; ++i) WriteDoubles(out, {data.input_variances(i)});
   for (int i = 0; i < 4; ++i) WriteDoubles(out, {data.pixel_variances(i)});
   out << "\nprior";
-  WritePose(out, data.prior.mean);
+  log_format::WritePose(out, data.prior.mean);
   for (int i = 0; i < 6; ++i) WriteDoubles(out, {data.prior.sigma(i)});
   out << "\n";
   log_format::WriteSharedHeader(out, data.num_landmarks, data.start_time);
@@ -148,7 +139,7 @@ void WriteGyroVelocityLog(const Dataset& data, std::ostream& out) {
       [&](int k) {
         if (!data.has_truth()) return;
         out << "true_pose " << k;
-        WritePose(out, data.true_poses[k]);
+        log_format::WritePose(out, data.true_poses[k]);
         out << "\n";
       },
       [&](int k) {

@@ -25,9 +25,11 @@ void WriteState(std::ostream& out, const ExtendedPoseBiasd& x) {
 
 Dataset ReadImuLog(std::istream& in, const std::string& name) {
   log_format::RecordReader reader(in, name);
-  if (log_format::ReadLogHeader(reader).model != LogModel::kImu) {
+  const LogModel model = log_format::ReadLogHeader(reader).model;
+  if (model != LogModel::kImu) {
     throw InputError(name, reader.line_number(),
-                     "a gyro_velocity log, not an IMU log");
+                     std::string("a ") + LogModelName(model) +
+                         " log, not an IMU log");
   }
   Dataset data;
   log_format::HeaderTracker header(

@@ -13,7 +13,15 @@
 namespace lieslam {
 
 const char* LogModelName(LogModel model) {
-  return model == LogModel::kImu ? "imu" : "gyro_velocity";
+  switch (model) {
+    case LogModel::kImu:
+      return "imu";
+    case LogModel::kGyroVelocity:
+      return "gyro_velocity";
+    case LogModel::kSe3Landmarks:
+      return "se3_landmarks";
+  }
+  return "";
 }
 
 LogHeader ReadLogHeader(const std::string& path) {
@@ -107,15 +115,18 @@ LogHeader ReadLogHeader(RecordReader& reader) {
   header.version = version.Int(1);
   if (header.version < 1 || header.version > kLatestLogVersion) {
     version.Fail("unsupported log version " + PrintableField(version.token(1)) +
-                 " (this reader: 1, 2)");
+                 " (this reader: 1 to 3)");
   }
   if (header.version == 1) {
     header.model = LogModel::kImu;
     return header;
   }
-  constexpr const char* kModelMessage =
-      "the record after 'lieslam-log 2' must be 'model imu' or "
-      "'model gyro_velocity'";
+  const std::string kModelMessage =
+      "the record after 'lieslam-log " + std::to_string(header.version) +
+      "' must be " +
+      (header.version >= 3
+           ? "'model imu', 'model gyro_velocity' or 'model se3_landmarks'"
+           : "'model imu' or 'model gyro_velocity'");
   if (!reader.Next()) {
     throw InputError(reader.name(), reader.line_number(), kModelMessage);
   }
@@ -126,9 +137,13 @@ LogHeader ReadLogHeader(RecordReader& reader) {
     header.model = LogModel::kImu;
   } else if (model.token(1) == "gyro_velocity") {
     header.model = LogModel::kGyroVelocity;
+  } else if (model.token(1) == "se3_landmarks" && header.version >= 3) {
+    header.model = LogModel::kSe3Landmarks;
+  } else if (model.token(1) == "se3_landmarks") {
+    model.Fail("model se3_landmarks needs 'lieslam-log 3'");
   } else {
     model.Fail("unknown model '" + PrintableField(model.token(1)) +
-               "' (imu or gyro_velocity)");
+               "' (imu, gyro_velocity or se3_landmarks)");
   }
   return header;
 }
@@ -211,6 +226,15 @@ void WriteVector(std::ostream& out, const Eigen::Vector3d& v) {
 
 void WriteQuaternion(std::ostream& out, const Eigen::Quaterniond& q) {
   WriteDoubles(out, {q.x(), q.y(), q.z(), q.w()});
+}
+
+SE3d ReadPose(const LineParser& p, size_t i) {
+  return SE3d::FromUnitQuaternionAndVectors(p.UnitQuaternion(i), p.Vector(i + 4));
+}
+
+void WritePose(std::ostream& out, const SE3d& pose) {
+  WriteQuaternion(out, pose.quaternion());
+  WriteVector(out, pose.vector(0));
 }
 
 void WriteLogHeader(std::ostream& out, const LogHeader& header) {

@@ -21,6 +21,7 @@
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/input_error.h"
 #include "lieslam/io/log.h"
+#include "lieslam/lie/se3.h"
 #include "lieslam/models/prior.h"
 
 namespace lieslam::log_format {
@@ -208,6 +209,11 @@ void WriteStateSequence(int num_states, double start_time,
 void WriteDoubles(std::ostream& out, std::initializer_list<double> values);
 void WriteVector(std::ostream& out, const Eigen::Vector3d& v);
 void WriteQuaternion(std::ostream& out, const Eigen::Quaterniond& q);
+// An SE(3) pose as 7 values [qx qy qz qw x y z] (the gyro-velocity and
+// se3_landmarks models), read from value i on and written with leading
+// spaces.
+SE3d ReadPose(const LineParser& p, size_t i);
+void WritePose(std::ostream& out, const SE3d& pose);
 // The version line (and, for version 2, the model record).
 void WriteLogHeader(std::ostream& out, const LogHeader& header);
 

@@ -13,6 +13,7 @@
 
 #include "lieslam/filter/simulator.h"
 #include "lieslam/solver/chi_squared.h"
+#include "testing/central_difference.h"
 #include "testing/random_states.h"
 
 namespace lieslam::filter {
@@ -24,22 +25,8 @@ using testing::RandomElement;
 constexpr FilterKind kBiasKinds[] = {FilterKind::kRightInvariant,
                                      FilterKind::kMultiplicative};
 
-template <int M, int N>
-Eigen::Matrix<double, M, N> Numeric(
-    const std::function<Eigen::Matrix<double, M, 1>(const Eigen::Matrix<double, N, 1>&)>& f) {
-  constexpr double kStep = 1e-6;
-  Eigen::Matrix<double, M, N> j;
-  for (int k = 0; k < N; ++k) {
-    Eigen::Matrix<double, N, 1> d = Eigen::Matrix<double, N, 1>::Zero();
-    d(k) = kStep;
-    j.col(k) = (f(d) - f(-d)) / (2 * kStep);
-  }
-  return j;
-}
-
-// As the SE(3) filters' test: h = 1e-6 on order-one maps, 1e-8 leaves a
-// margin of 100 over truncation and rounding.
-constexpr double kTolerance = 1e-8;
+using testing::CentralDifference;
+constexpr double kTolerance = testing::kCentralDifferenceTolerance;
 
 TEST(Se3BiasFilter, ProcessAndMeasurementJacobiansMatchTheDiscreteModel) {
   std::mt19937 rng(11);
@@ -67,8 +54,8 @@ TEST(Se3BiasFilter, ProcessAndMeasurementJacobiansMatchTheDiscreteModel) {
         };
         SCOPED_TRACE(::testing::Message() << FilterKindName(kind) << ", dt " << dt
                                           << ", regime " << testing::AngleRegimeName(regime));
-        EXPECT_LT((j.F - Numeric<9, 9>(of_error)).cwiseAbs().maxCoeff(), kTolerance);
-        EXPECT_LT((j.L - Numeric<9, 9>(of_noise)).cwiseAbs().maxCoeff(), kTolerance);
+        EXPECT_LT((j.F - CentralDifference<9, 9>(of_error)).cwiseAbs().maxCoeff(), kTolerance);
+        EXPECT_LT((j.L - CentralDifference<9, 9>(of_noise)).cwiseAbs().maxCoeff(), kTolerance);
         const Eigen::Vector3d p(normal(rng), normal(rng), normal(rng));
         const auto innovation = [&](const Vector9& e) {
           const BiasedPose truth = BiasTruthWithError(kind, estimate, e);
@@ -76,7 +63,7 @@ TEST(Se3BiasFilter, ProcessAndMeasurementJacobiansMatchTheDiscreteModel) {
               kind, estimate.pose, p,
               truth.pose.rotation().transpose() * (p - truth.pose.vector(0)));
         };
-        EXPECT_LT((BiasLandmarkH(kind, estimate, p) - Numeric<3, 9>(innovation))
+        EXPECT_LT((BiasLandmarkH(kind, estimate, p) - CentralDifference<3, 9>(innovation))
                       .cwiseAbs()
                       .maxCoeff(),
                   kTolerance);

@@ -14,7 +14,9 @@
 #include <vector>
 
 #include "lieslam/filter/simulator.h"
+#include "lieslam/lie/pose_axes.h"
 #include "lieslam/solver/chi_squared.h"
+#include "testing/central_difference.h"
 #include "testing/random_states.h"
 
 namespace lieslam::filter {
@@ -27,25 +29,8 @@ constexpr FilterKind kKinds[] = {FilterKind::kLeftInvariant,
                                  FilterKind::kRightInvariant,
                                  FilterKind::kMultiplicative};
 
-// Central differences of f: R^n -> R^m at 0 with step h.
-template <int M, int N>
-Eigen::Matrix<double, M, N> Numeric(
-    const std::function<Eigen::Matrix<double, M, 1>(const Eigen::Matrix<double, N, 1>&)>& f) {
-  constexpr double kStep = 1e-6;
-  Eigen::Matrix<double, M, N> j;
-  for (int k = 0; k < N; ++k) {
-    Eigen::Matrix<double, N, 1> d = Eigen::Matrix<double, N, 1>::Zero();
-    d(k) = kStep;
-    j.col(k) = (f(d) - f(-d)) / (2 * kStep);
-  }
-  return j;
-}
-
-// Central differences with h = 1e-6 of maps of order-one numbers: truncation
-// h^2 |f'''| ~ 1e-12, rounding eps |f| / h ~ 1e-10; 1e-8 leaves a margin of
-// 100 and catches any wrong term (a missing J_r(dt u) at dt |u| = 0.5 is an
-// error of 0.1).
-constexpr double kTolerance = 1e-8;
+using testing::CentralDifference;
+constexpr double kTolerance = testing::kCentralDifferenceTolerance;
 
 std::vector<SE3d> Estimates(std::mt19937& rng) {
   std::vector<SE3d> estimates;
@@ -75,8 +60,8 @@ TEST(Se3Filter, ProcessJacobiansMatchTheDiscreteModel) {
         SCOPED_TRACE(::testing::Message() << FilterKindName(kind) << ", dt " << dt
                                           << ", angle "
                                           << estimate.Log().head<3>().norm());
-        EXPECT_LT((j.F - Numeric<6, 6>(of_error)).cwiseAbs().maxCoeff(), kTolerance);
-        EXPECT_LT((j.L - Numeric<6, 6>(of_noise)).cwiseAbs().maxCoeff(), kTolerance);
+        EXPECT_LT((j.F - CentralDifference<6, 6>(of_error)).cwiseAbs().maxCoeff(), kTolerance);
+        EXPECT_LT((j.L - CentralDifference<6, 6>(of_noise)).cwiseAbs().maxCoeff(), kTolerance);
       }
     }
   }
@@ -98,8 +83,8 @@ TEST(Se3Filter, MeasurementJacobiansMatchTheInnovations) {
         const auto of_noise = [&](const Eigen::Vector3d& v) {
           return PositionInnovation(kind, predicted, predicted.vector(0) + v);
         };
-        EXPECT_LT((j.H - Numeric<3, 6>(of_error)).cwiseAbs().maxCoeff(), kTolerance);
-        EXPECT_LT((j.M - Numeric<3, 3>(of_noise)).cwiseAbs().maxCoeff(), kTolerance);
+        EXPECT_LT((j.H - CentralDifference<3, 6>(of_error)).cwiseAbs().maxCoeff(), kTolerance);
+        EXPECT_LT((j.M - CentralDifference<3, 3>(of_noise)).cwiseAbs().maxCoeff(), kTolerance);
       }
       if (kind != FilterKind::kLeftInvariant) {
         const Eigen::Vector3d p(normal(rng), normal(rng), normal(rng));
@@ -115,8 +100,8 @@ TEST(Se3Filter, MeasurementJacobiansMatchTheInnovations) {
         const auto of_noise = [&](const Eigen::Vector3d& v) {
           return LandmarkInnovation(kind, predicted, p, measured(predicted, v));
         };
-        EXPECT_LT((j.H - Numeric<3, 6>(of_error)).cwiseAbs().maxCoeff(), kTolerance);
-        const Eigen::Matrix3d m = Numeric<3, 3>(of_noise);
+        EXPECT_LT((j.H - CentralDifference<3, 6>(of_error)).cwiseAbs().maxCoeff(), kTolerance);
+        const Eigen::Matrix3d m = CentralDifference<3, 3>(of_noise);
         EXPECT_LT((j.M - m).cwiseAbs().maxCoeff(), kTolerance);
         const double angle = predicted.Log().head<3>().norm();
         if (kind == FilterKind::kRightInvariant && angle > 0.1 &&
@@ -177,6 +162,22 @@ TEST(Se3Filter, ANoiselessUpdateRemovesTheErrorToSecondOrder) {
       Se3Filter filter(kind, EstimateWithError(kind, truth, e), Matrix6::Identity());
       filter.UpdatePosition(truth.vector(0), tiny);
       EXPECT_LT(ErrorOf(kind, filter.estimate(), truth).norm(), 10 * scale * scale)
+          << FilterKindName(kind);
+    }
+  }
+}
+
+TEST(Se3Filter, ErrorToPoseAxesMatchesThePoseAxesError) {
+  std::mt19937 rng(6);
+  for (FilterKind kind : kKinds) {
+    for (const SE3d& estimate : Estimates(rng)) {
+      const auto pose_axes = [&](const Vector6& e) {
+        return PoseAxesError(estimate, TruthWithError(kind, estimate, e));
+      };
+      EXPECT_LT((ErrorToPoseAxes(kind, estimate) - CentralDifference<6, 6>(pose_axes))
+                    .cwiseAbs()
+                    .maxCoeff(),
+                kTolerance)
           << FilterKindName(kind);
     }
   }

@@ -122,7 +122,7 @@ class GyroVelocityLogBadInput : public ::testing::Test {
 
 TEST_F(GyroVelocityLogBadInput, VersionAndModel) {
   EXPECT_EQ(ErrorAt("model", "model lidar"),
-            "bad:2: unknown model 'lidar' (imu or gyro_velocity)");
+            "bad:2: unknown model 'lidar' (imu, gyro_velocity or se3_landmarks)");
   EXPECT_EQ(ErrorAt("model", ""),
             "bad:2: the record after 'lieslam-log 2' must be 'model imu' or "
             "'model gyro_velocity'");

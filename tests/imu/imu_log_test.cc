@@ -92,8 +92,8 @@ class ImuLogBadInput : public ::testing::Test {
 
 TEST_F(ImuLogBadInput, MissingOrWrongVersion) {
   EXPECT_EQ(ErrorOf(""), "bad.log: empty file (no 'lieslam-log' version)");
-  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 3")),
-            "bad.log:1: unsupported log version 3 (this reader: 1, 2)");
+  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 4")),
+            "bad.log:1: unsupported log version 4 (this reader: 1 to 3)");
   EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "")),
             "bad.log:1: first record must be 'lieslam-log VERSION'");
   EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 2")),

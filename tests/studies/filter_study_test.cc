@@ -4,7 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
+
+#include "testing/command_line.h"
 
 namespace lieslam::filter {
 namespace {
@@ -26,6 +31,65 @@ TEST(FilterStudy, RefusesBadOptions) {
   options.sweep = "measurement";
   options.levels = {0.0};
   EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);
+}
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+StudyOptions SmallSweep() {
+  StudyOptions options;
+  options.trials = 3;
+  options.sweep = "velocity";
+  options.levels = {0.05, 0.3};
+  options.threads = 2;
+  return options;
+}
+
+TEST(FilterStudy, ShardsMergeIntoTheUnshardedRunAndAResumeFinishesIt) {
+  const std::string dir = testing::MakeTestDirectory();
+  const StudyOptions options = SmallSweep();
+  StudyRunOptions whole;
+  whole.out_dir = dir + "/whole";
+  ASSERT_TRUE(RunFilterStudyInFolder(options, whole).finished);
+  // The folder holds what the in-memory study gives.
+  EXPECT_EQ(Read(dir + "/whole/trials.csv"), StudyCsv(RunFilterStudy(options)));
+  std::vector<std::string> shards;
+  for (int i = 0; i < 2; ++i) {
+    StudyRunOptions shard;
+    shard.out_dir = dir + "/shard" + std::to_string(i);
+    shard.shard_index = i;
+    shard.shard_count = 2;
+    const StudyRunStatus status = RunFilterStudyInFolder(options, shard);
+    EXPECT_TRUE(status.finished);
+    EXPECT_EQ(status.jobs_planned, 3u);
+    shards.push_back(shard.out_dir);
+  }
+  MergeFilterStudy(shards, dir + "/merged");
+  EXPECT_EQ(Read(dir + "/merged/trials.csv"), Read(dir + "/whole/trials.csv"));
+  EXPECT_EQ(Read(dir + "/merged/summary.md"), Read(dir + "/whole/summary.md"));
+  // A run stopped after two whole jobs and part of a third line, resumed.
+  const std::string full = Read(dir + "/whole/trials.csv");
+  size_t cut = 0;
+  for (int line = 0; line < 1 + 2 * 6; ++line) cut = full.find('\n', cut) + 1;
+  std::filesystem::create_directories(dir + "/resumed");
+  std::filesystem::copy_file(dir + "/whole/run.txt", dir + "/resumed/run.txt");
+  std::ofstream(dir + "/resumed/trials.csv") << full.substr(0, cut + 10);
+  StudyRunOptions resume;
+  resume.out_dir = dir + "/resumed";
+  resume.resume = true;
+  const StudyRunStatus status = RunFilterStudyInFolder(options, resume);
+  EXPECT_TRUE(status.finished);
+  EXPECT_EQ(Read(dir + "/resumed/trials.csv"), full);
+  // Another run's folder is refused, as is starting over without --resume.
+  StudyOptions other = options;
+  other.seed = 2;
+  EXPECT_THROW(RunFilterStudyInFolder(other, resume), std::runtime_error);
+  EXPECT_THROW(RunFilterStudyInFolder(options, whole), std::runtime_error);
+  EXPECT_THROW(MergeFilterStudy({shards[0]}, dir + "/partial"), std::runtime_error);
 }
 
 }  // namespace

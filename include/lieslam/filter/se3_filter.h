@@ -63,6 +63,15 @@ SE3d TruthWithError(FilterKind kind, const SE3d& estimate, const Vector6& error)
 // The estimate after removing the correction d from its error.
 SE3d Corrected(FilterKind kind, const SE3d& predicted, const Vector6& correction);
 
+// The map from the filter's error e to the pose-axes error of the truth
+// from the estimate (lieslam/lie/pose_axes.h: attitude about the body axes,
+// position along the world axes), to first order: PoseAxesError(estimate,
+// TruthWithError(kind, estimate, e)) = G e. LIEKF: the truth is
+// estimate Exp(-e), G = -TangentToPoseAxes(estimate, right); RIEKF:
+// Exp(-e) estimate, G = -TangentToPoseAxes(estimate, left); MEKF: G = 1. The
+// sigmas every command writes are sqrt(diag(G P G^T)).
+Matrix6 ErrorToPoseAxes(FilterKind kind, const SE3d& estimate);
+
 struct ProcessJacobians {
   Matrix6 F;
   Matrix6 L;

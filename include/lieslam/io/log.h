@@ -1,6 +1,6 @@
 // What kind of problem a lieslam log holds (docs/LOG_FORMAT.md): its format
-// version and model. Version 1 logs are IMU logs; version 2 names the model in
-// its second record. The commands read this first to pick the model's reader.
+// version and model. Version 1 logs are IMU logs; from version 2 the second
+// record names the model (version 3 adds se3_landmarks, the filters' model). The commands read this first to pick the model's reader.
 #ifndef LIESLAM_IO_LOG_H_
 #define LIESLAM_IO_LOG_H_
 
@@ -8,7 +8,7 @@
 
 namespace lieslam {
 
-enum class LogModel { kImu, kGyroVelocity };
+enum class LogModel { kImu, kGyroVelocity, kSe3Landmarks };
 
 const char* LogModelName(LogModel model);
 
@@ -18,7 +18,7 @@ struct LogHeader {
 };
 
 // The newest version this reader understands.
-constexpr int kLatestLogVersion = 2;
+constexpr int kLatestLogVersion = 3;
 
 // Reads the header of the log at `path`; throws InputError
 // ("FILE:LINE: ...") when it is missing, malformed or of another version.

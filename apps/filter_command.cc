@@ -1,0 +1,69 @@
+// lieslam filter --data=LOG --filter=liekf|riekf|mekf-l|mekf-r [--bias]: one
+// pass of an SE(3) filter (lieslam/filter/filter_log.h) over a log of model
+// se3_landmarks (docs/LOG_FORMAT.md, version 3; `lieslam simulate
+// --model=se3_landmarks` writes them), from the log's prior. Prints the
+// accuracy and NEES against the ground truth when the log has it; --output
+// writes the estimate as TUM, --sigma_output the per-pose sigmas in the pose
+// axes (the files `slam` writes, so scripts/plot_trajectory.py draws both).
+#include <gflags/gflags.h>
+
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "apps/command.h"
+#include "apps/common_flags.h"
+#include "lieslam/filter/filter_log.h"
+#include "lieslam/io/sigma_csv.h"
+#include "lieslam/io/tum.h"
+
+DECLARE_string(sigma_output);
+DECLARE_bool(bias);
+DEFINE_string(filter, "riekf", "filter: liekf | riekf | mekf-l | mekf-r");
+
+namespace lieslam::app {
+namespace {
+
+int RunFilterCommand(int argc, char** /*argv*/) {
+  filter::LogFilter which;
+  try {
+    if (argc != 1) throw std::invalid_argument("unexpected positional argument");
+    if (FLAGS_data.empty()) throw std::invalid_argument("--data=LOG is required");
+    which = filter::ParseLogFilter(FLAGS_filter);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter: %s\n", error.what());
+    return kExitUsage;
+  }
+  try {
+    const filter::FilterDataset data = filter::ReadFilterLog(FLAGS_data);
+    const filter::LogFilterRun run = filter::RunFilterOnLog(data, which, FLAGS_bias);
+    std::printf("filter %s%s: %d poses, %d corrections\n", filter::LogFilterName(which),
+                FLAGS_bias ? " with gyro bias" : "", data.num_poses(), run.updates);
+    if (data.has_truth()) {
+      double mean_nees = 0.0;
+      for (double n : run.nees) mean_nees += n / run.nees.size();
+      std::printf("RMSE: attitude %.4g rad, position %.4g m; mean NEES %.3f (%d "
+                  "dof), %.1f%% of corrections inside the 99%% band\n",
+                  run.attitude_rmse, run.position_rmse, mean_nees,
+                  FLAGS_bias ? 9 : 6, 100 * run.nees_inside);
+    }
+    if (!FLAGS_output.empty()) WriteTum(FLAGS_output, run.times, run.estimates);
+    if (!FLAGS_sigma_output.empty()) {
+      WritePoseSigmas(FLAGS_sigma_output, run.times, run.sigmas);
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter: %s\n", error.what());
+    return kExitFailure;
+  }
+  return kExitSuccess;
+}
+
+}  // namespace
+}  // namespace lieslam::app
+
+LIESLAM_REGISTER_COMMAND(kFilter, "filter",
+                         "one pass of an SE(3) filter (liekf, riekf, mekf-l, "
+                         "mekf-r; --bias) over an se3_landmarks --data log",
+                         lieslam::app::RunFilterCommand);

@@ -1,0 +1,64 @@
+// lieslam simulate --model=se3_landmarks and lieslam filter end to end: the
+// four filters (and the bias filters) run over a simulated log, print their
+// accuracy and write the TUM and sigma files; bad input gets FILE:LINE, exit
+// 1 and no output; bad flags exit 2.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "testing/command_line.h"
+#include "testing/text_edit.h"
+
+namespace lieslam {
+namespace {
+
+using testing::FileExists;
+using testing::MakeTestDirectory;
+using testing::ReadText;
+using testing::RunLieslam;
+using testing::WriteText;
+
+TEST(FilterCommand, RunsEveryFilterOnASimulatedLog) {
+  const std::string dir = MakeTestDirectory();
+  const std::string log = dir + "/sim.log";
+  ASSERT_EQ(RunLieslam("simulate --model=se3_landmarks --duration=3 --sigma_gyro_bias=0.005 "
+                       "--out=" + log, dir).exit_status, 0);
+  for (const char* filter : {"liekf", "riekf", "mekf-l", "mekf-r"}) {
+    const testing::CommandResult result =
+        RunLieslam(std::string("filter --data=") + log + " --filter=" + filter +
+                       " --output=" + dir + "/est.tum --sigma_output=" + dir + "/sig.csv",
+                   dir);
+    EXPECT_EQ(result.exit_status, 0) << filter << result.err;
+    EXPECT_NE(result.out.find("RMSE: attitude"), std::string::npos) << result.out;
+    EXPECT_NE(ReadText(dir + "/est.tum").find("\n"), std::string::npos);
+    EXPECT_NE(ReadText(dir + "/sig.csv").find("attitude_x"), std::string::npos);
+  }
+  const testing::CommandResult bias =
+      RunLieslam("filter --data=" + log + " --filter=riekf --bias", dir);
+  EXPECT_EQ(bias.exit_status, 0) << bias.err;
+  EXPECT_NE(bias.out.find("(9 dof)"), std::string::npos) << bias.out;
+}
+
+TEST(FilterCommand, BadInputAndBadFlags) {
+  const std::string dir = MakeTestDirectory();
+  const std::string log = dir + "/sim.log";
+  ASSERT_EQ(RunLieslam("simulate --model=se3_landmarks --duration=1 --out=" + log, dir)
+                .exit_status, 0);
+  const std::string bad = dir + "/bad.log";
+  WriteText(bad, testing::ReplaceFirstLine(ReadText(log), "relpos", "relpos 10 99 1 2 3"));
+  testing::CommandResult result =
+      RunLieslam("filter --data=" + bad + " --output=" + dir + "/out.tum", dir);
+  EXPECT_EQ(result.exit_status, 1);
+  EXPECT_NE(result.err.find(bad + ":"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("landmark 99 out of range (landmarks 10)"), std::string::npos)
+      << result.err;
+  EXPECT_FALSE(FileExists(dir + "/out.tum"));
+  result = RunLieslam("filter --data=" + log + " --filter=ukf", dir);
+  EXPECT_EQ(result.exit_status, 2);
+  result = RunLieslam("filter --data=" + log + " --filter=liekf --bias", dir);
+  EXPECT_EQ(result.exit_status, 1);
+  EXPECT_NE(result.err.find("the bias filters take landmarks"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lieslam
