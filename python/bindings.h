@@ -19,6 +19,7 @@ void BindGroups(pybind11::module_& m);
 void BindPoseGraph(pybind11::module_& m);
 void BindSlam(pybind11::module_& m);
 void BindMonteCarlo(pybind11::module_& m);
+void BindFilters(pybind11::module_& m);
 
 // The choice named `value` of the option `argument`; std::invalid_argument
 // (ValueError) listing the names otherwise.

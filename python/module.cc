@@ -1,5 +1,5 @@
 // The compiled part of the Python package `lieslam`: the groups, the
-// pose-graph solve, batch SLAM with its data sets, and the Monte Carlo runs. Reader errors become lieslam.InputError, a ValueError
+// pose-graph solve, batch SLAM with its data sets, the Monte Carlo runs and the filters. Reader errors become lieslam.InputError, a ValueError
 // with the command line's "FILE:LINE: what" message.
 #include <pybind11/pybind11.h>
 
@@ -16,4 +16,5 @@ PYBIND11_MODULE(_lieslam, m) {
   lieslam::python::BindPoseGraph(m);
   lieslam::python::BindSlam(m);
   lieslam::python::BindMonteCarlo(m);
+  lieslam::python::BindFilters(m);
 }

@@ -5,7 +5,8 @@ the project's storage and tangent order; the g2o pose-graph solve
 (optimize_g2o) with the options of `lieslam pgo`; batch SLAM (slam) on logs
 (read_log) and simulated data (simulate, simulate_gyro_velocity) with the
 options of `lieslam slam`; and the Monte Carlo noise sweeps (montecarlo) of
-`lieslam montecarlo`, read back as numpy record arrays.
+`lieslam montecarlo`, read back as numpy record arrays; the SE(3) filters
+(Se3Filter) and `lieslam filter`'s pass over a log (filter_log).
 """
 import os
 from typing import Any, NamedTuple, Optional
@@ -13,7 +14,8 @@ from typing import Any, NamedTuple, Optional
 import numpy as np
 
 from ._lieslam import (SE2, SE3, SE23, SO2, SO3, Accuracy, Certificate,
-                       ExtendedPoseBias,
+                       ExtendedPoseBias, FilterLogResult, Se3Filter,
+                       filter_log,
                        GyroVelocityDataset, GyroVelocitySlamResult,
                        ImuDataset, ImuSlamResult, InputError, MonteCarloRun,
                        PoseGraphResult, Start, __version__, montecarlo_merge,
@@ -57,4 +59,5 @@ __all__ = ["SO2", "SE2", "SO3", "SE3", "SE23", "ExtendedPoseBias",
            "GyroVelocitySlamResult", "read_log", "simulate",
            "simulate_gyro_velocity", "slam", "MonteCarloRun",
            "MonteCarloResult", "run_montecarlo", "montecarlo",
-           "montecarlo_merge", "read_csv_records", "__version__"]
+           "montecarlo_merge", "read_csv_records", "Se3Filter",
+           "FilterLogResult", "filter_log", "__version__"]

@@ -260,3 +260,29 @@ def run_montecarlo(out: str, *, sweep: str = ..., levels: Optional[str] = ...,
                    progress: bool = ...) -> MonteCarloRun: ...
 
 def montecarlo_merge(out: str, shards: List[str]) -> None: ...
+
+class Se3Filter:
+    estimate: SE3
+    covariance: Array
+    def __init__(self, kind: str, initial: SE3,
+                 covariance: npt.ArrayLike) -> None: ...
+    def predict(self, u: npt.ArrayLike, dt: float,
+                input_variances: npt.ArrayLike) -> None: ...
+    def update_position(self, y: npt.ArrayLike, r: npt.ArrayLike) -> None: ...
+    def update_landmarks(self, landmarks: npt.ArrayLike,
+                         measurements: npt.ArrayLike,
+                         r: npt.ArrayLike) -> None: ...
+
+class FilterLogResult:
+    times: List[float]
+    states: Array
+    sigmas: Array
+    attitude_rmse: float
+    position_rmse: float
+    nees: List[float]
+    nees_inside: float
+    updates: int
+    def write_tum(self, path: str) -> None: ...
+
+def filter_log(path: str, *, filter: str = ...,
+               bias: bool = ...) -> FilterLogResult: ...

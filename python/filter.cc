@@ -1,0 +1,156 @@
+// Python bindings of the SE(3) filters (lieslam/filter/se3_filter.h,
+// se3_bias_filter.h) and of `lieslam filter`'s pass over a se3_landmarks log
+// (lieslam/filter/filter_log.h): the filter objects step by step with numpy
+// arrays, and filter_log() returning the estimate, the sigmas and the
+// accuracy as arrays.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "lieslam/filter/filter_log.h"
+#include "lieslam/filter/se3_bias_filter.h"
+#include "lieslam/filter/se3_filter.h"
+#include "lieslam/io/tum.h"
+#include "python/bindings.h"
+
+namespace py = pybind11;
+
+namespace lieslam::python {
+namespace {
+
+using filter::FilterKind;
+
+using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+FilterKind KindOf(const std::string& name) {
+  return Choose<FilterKind>("kind", name,
+                            {{"liekf", FilterKind::kLeftInvariant},
+                             {"riekf", FilterKind::kRightInvariant},
+                             {"mekf", FilterKind::kMultiplicative}});
+}
+
+std::vector<Eigen::Vector3d> PointsOf(const Eigen::Ref<const Rows3>& rows) {
+  std::vector<Eigen::Vector3d> points;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) points.push_back(rows.row(i).transpose());
+  return points;
+}
+
+struct FilterLogResult {
+  filter::LogFilterRun run;
+  bool has_truth = false;
+};
+
+}  // namespace
+
+void BindFilters(py::module_& m) {
+  py::class_<filter::Se3Filter>(
+      m, "Se3Filter",
+      "An SE(3) Kalman filter of thesis Section 4.1: kind 'liekf' (position "
+      "measurements), 'riekf' (relative landmarks) or 'mekf' (either); "
+      "docs/THEORY.md section 10.")
+      .def(py::init([](const std::string& kind, const SE3d& initial,
+                       const filter::Matrix6& covariance) {
+             return filter::Se3Filter(KindOf(kind), initial, covariance);
+           }),
+           py::arg("kind"), py::arg("initial"), py::arg("covariance"))
+      .def("predict", &filter::Se3Filter::Predict, py::arg("u"), py::arg("dt"),
+           py::arg("input_variances"),
+           "One input sample u = [gyro; body velocity] held over dt, with "
+           "per-sample variances of its 6 entries.")
+      .def(
+          "update_position",
+          [](filter::Se3Filter& f, const Eigen::Vector3d& y, const Eigen::Matrix3d& r) {
+            f.UpdatePosition(y, r);
+          },
+          py::arg("y"), py::arg("r"), "A position measurement y = r + v, v ~ N(0, r).")
+      .def(
+          "update_landmarks",
+          [](filter::Se3Filter& f, const Eigen::Ref<const Rows3>& landmarks,
+             const Eigen::Ref<const Rows3>& measurements, const Eigen::Matrix3d& r) {
+            if (landmarks.rows() != measurements.rows()) {
+              throw std::invalid_argument("landmarks and measurements need as many rows");
+            }
+            const std::vector<Eigen::Vector3d> p = PointsOf(landmarks);
+            const std::vector<Eigen::Vector3d> y = PointsOf(measurements);
+            f.UpdateLandmarks(p.data(), y.data(), static_cast<int>(p.size()), r);
+          },
+          py::arg("landmarks"), py::arg("measurements"), py::arg("r"),
+          "Landmarks p_i (N x 3) measured as y_i = C^T (p_i - r) + v at one time.")
+      .def_property_readonly("estimate", &filter::Se3Filter::estimate)
+      .def_property_readonly("covariance", &filter::Se3Filter::covariance,
+                             "In the filter's own error [phi; rho].")
+      .def("__repr__", [](const filter::Se3Filter& f) {
+        return std::string("Se3Filter(") + filter::FilterKindName(f.kind()) + ")";
+      });
+
+  py::class_<FilterLogResult>(m, "FilterLogResult",
+                              "The outcome of filter_log().")
+      .def_property_readonly("times", [](const FilterLogResult& r) { return r.run.times; })
+      .def_property_readonly(
+          "states",
+          [](const FilterLogResult& r) {
+            Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> rows(
+                r.run.estimates.size(), 7);
+            for (size_t i = 0; i < r.run.estimates.size(); ++i) {
+              r.run.estimates[i].ToArray(rows.row(i).data());
+            }
+            return rows;
+          },
+          "Estimated poses, N x 7 in SE3 storage.")
+      .def_property_readonly(
+          "sigmas",
+          [](const FilterLogResult& r) {
+            Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> rows(
+                r.run.sigmas.size(), 6);
+            for (size_t i = 0; i < r.run.sigmas.size(); ++i) {
+              rows.row(i) = r.run.sigmas[i].transpose();
+            }
+            return rows;
+          },
+          "Per pose, N x 6 in the pose axes (attitude about the body axes, "
+          "position along the world axes).")
+      .def_property_readonly("attitude_rmse",
+                             [](const FilterLogResult& r) { return r.run.attitude_rmse; })
+      .def_property_readonly("position_rmse",
+                             [](const FilterLogResult& r) { return r.run.position_rmse; })
+      .def_property_readonly("nees", [](const FilterLogResult& r) { return r.run.nees; },
+                             "Per pose (empty without truth).")
+      .def_property_readonly("nees_inside",
+                             [](const FilterLogResult& r) { return r.run.nees_inside; },
+                             "Share of corrections inside the 99% chi-squared band.")
+      .def_property_readonly("updates", [](const FilterLogResult& r) { return r.run.updates; })
+      .def(
+          "write_tum",
+          [](const FilterLogResult& r, const std::string& path) {
+            WriteTum(path, r.run.times, r.run.estimates);
+          },
+          py::arg("path"), "Writes the poses as `lieslam filter --output` (TUM).")
+      .def("__repr__", [](const FilterLogResult& r) {
+        return "FilterLogResult(poses=" + std::to_string(r.run.estimates.size()) +
+               ", updates=" + std::to_string(r.run.updates) + ")";
+      });
+  m.def(
+      "filter_log",
+      [](const std::string& path, const std::string& filter_name, bool bias) {
+        const filter::LogFilter which = filter::ParseLogFilter(filter_name);
+        const filter::FilterDataset data = filter::ReadFilterLog(path);
+        FilterLogResult result;
+        {
+          py::gil_scoped_release release;
+          result.run = filter::RunFilterOnLog(data, which, bias);
+        }
+        result.has_truth = data.has_truth();
+        return result;
+      },
+      py::arg("path"), py::kw_only(), py::arg("filter") = "riekf", py::arg("bias") = false,
+      "One filter pass over an se3_landmarks log, as `lieslam filter` "
+      "(filter: liekf | riekf | mekf-l | mekf-r; bias: the bias filters). "
+      "Raises lieslam.InputError for a bad log.");
+}
+
+}  // namespace lieslam::python
