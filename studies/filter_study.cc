@@ -221,8 +221,9 @@ std::string StudySummaryTable(const StudyOptions& options,
   std::string table =
       "| level | filter | mean attitude RMSE (rad) | mean position RMSE (m) | "
       "MEKF - filter, attitude: mean [10%, 90%] | position: mean [10%, 90%] | "
-      "beats its MEKF (attitude, position) | NEES inside 99% band |\n"
-      "|---|---|---|---|---|---|---|---|\n";
+      "beats its MEKF (attitude, position) | NEES inside 99% band | "
+      "consistent trials |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   char line[512];
   for (size_t l = 0; l < options.levels.size(); ++l) {
     for (int f = 0; f < filters; ++f) {
@@ -237,13 +238,14 @@ std::string StudySummaryTable(const StudyOptions& options,
       }
       std::vector<double> attitude, position, attitude_difference,
           position_difference;
-      double nees = 0.0;
+      double nees = 0.0, consistent = 0.0;
       for (int t = 0; t < options.trials; ++t) {
         const size_t base = (l * options.trials + t) * filters;
         const TrialResult& r = results[base + f];
         attitude.push_back(r.attitude_rmse);
         position.push_back(r.position_rmse);
         nees += r.nees_inside / options.trials;
+        if (r.nees_inside >= kConsistentShare) consistent += 100.0 / options.trials;
         if (mekf >= 0) {
           attitude_difference.push_back(results[base + mekf].attitude_rmse -
                                         r.attitude_rmse);
@@ -263,19 +265,19 @@ std::string StudySummaryTable(const StudyOptions& options,
       if (mekf >= 0 && mekf != f) {
         std::snprintf(line, sizeof(line),
                       "| %.3g | %s | %.4f | %.4f | %.4f [%.4f, %.4f] | %.4f [%.4f, "
-                      "%.4f] | %.0f%%, %.0f%% | %.0f%% |\n",
+                      "%.4f] | %.0f%%, %.0f%% | %.0f%% | %.0f%% |\n",
                       options.levels[l], filter.name, mean(attitude), mean(position),
                       mean(attitude_difference), Quantile(attitude_difference, 0.1),
                       Quantile(attitude_difference, 0.9), mean(position_difference),
                       Quantile(position_difference, 0.1),
                       Quantile(position_difference, 0.9),
                       share_positive(attitude_difference),
-                      share_positive(position_difference), 100 * nees);
+                      share_positive(position_difference), 100 * nees, consistent);
       } else {
         std::snprintf(line, sizeof(line),
-                      "| %.3g | %s | %.4f | %.4f | | | | %.0f%% |\n",
+                      "| %.3g | %s | %.4f | %.4f | | | | %.0f%% | %.0f%% |\n",
                       options.levels[l], filter.name, mean(attitude), mean(position),
-                      100 * nees);
+                      100 * nees, consistent);
       }
       table += line;
     }

@@ -115,10 +115,17 @@ StudyRunStatus RunFilterStudyInFolder(const StudyOptions& options,
 void MergeFilterStudy(const std::vector<std::string>& shard_dirs,
                       const std::string& out_dir);
 
+// A trial's filter stayed consistent when at least this share of its
+// correction times have their NEES inside the 99% band (a consistent filter
+// has 99% there; the margin allows for the correlation between neighbouring
+// times).
+constexpr double kConsistentShare = 0.95;
+
 // Per (level, filter): mean RMSEs, and against the MEKF of the same
 // measurement the mean difference MEKF - filter with its 10% and 90%
 // quantiles over the trials and the share of trials where the filter beat
-// the MEKF; as a Markdown table.
+// the MEKF, the mean NEES-in-band share and the share of consistent trials;
+// as a Markdown table.
 std::string StudySummaryTable(const StudyOptions& options,
                               const std::vector<TrialResult>& results);
 
