@@ -4,7 +4,8 @@
 // --model=se3_landmarks` writes them), from the log's prior. Prints the
 // accuracy and NEES against the ground truth when the log has it; --output
 // writes the estimate as TUM, --sigma_output the per-pose sigmas in the pose
-// axes (the files `slam` writes, so scripts/plot_trajectory.py draws both).
+// axes (the files `slam` writes, so scripts/plot_trajectory.py draws both),
+// --nees_output the NEES of every pose with its 99% band.
 #include <gflags/gflags.h>
 
 #include <cstdio>
@@ -22,6 +23,9 @@
 DECLARE_string(sigma_output);
 DECLARE_bool(bias);
 DEFINE_string(filter, "riekf", "filter: liekf | riekf | mekf-l | mekf-r");
+DEFINE_string(nees_output, "",
+              "filter: write t, NEES and the 99% chi-squared band of every pose "
+              "(logs with ground truth)");
 
 namespace lieslam::app {
 namespace {
@@ -52,6 +56,9 @@ int RunFilterCommand(int argc, char** /*argv*/) {
     if (!FLAGS_output.empty()) WriteTum(FLAGS_output, run.times, run.estimates);
     if (!FLAGS_sigma_output.empty()) {
       WritePoseSigmas(FLAGS_sigma_output, run.times, run.sigmas);
+    }
+    if (!FLAGS_nees_output.empty()) {
+      filter::WriteNeesCsv(run, FLAGS_bias ? 9 : 6, FLAGS_nees_output);
     }
   } catch (const std::exception& error) {
     std::fprintf(stderr, "filter: %s\n", error.what());

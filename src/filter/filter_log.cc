@@ -2,8 +2,10 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
+#include "lieslam/io/atomic_file.h"
 #include "lieslam/io/input_error.h"
 #include "lieslam/lie/rotation_math.h"
 #include "lieslam/solver/chi_squared.h"
@@ -355,6 +357,20 @@ LogFilterRun RunFilterOnLog(const FilterDataset& data, LogFilter which, bool bia
     run.nees_inside = run.updates > 0 ? static_cast<double>(inside) / run.updates : 0.0;
   }
   return run;
+}
+
+void WriteNeesCsv(const LogFilterRun& run, int dof, const std::string& path) {
+  if (run.nees.empty()) throw std::invalid_argument("--nees_output: the log has no ground truth");
+  const double low = ChiSquaredQuantile(dof, 0.005), high = ChiSquaredQuantile(dof, 0.995);
+  AtomicFile file(path);
+  file.stream() << "t,nees,lower_99,upper_99\n";
+  char line[160];
+  for (size_t k = 0; k < run.nees.size(); ++k) {
+    std::snprintf(line, sizeof(line), "%.17g,%.17g,%.17g,%.17g\n", run.times[k],
+                  run.nees[k], low, high);
+    file.stream() << line;
+  }
+  file.Commit();
 }
 
 }  // namespace lieslam::filter

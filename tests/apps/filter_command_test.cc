@@ -4,6 +4,7 @@
 // 1 and no output; bad flags exit 2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "testing/command_line.h"
@@ -33,10 +34,15 @@ TEST(FilterCommand, RunsEveryFilterOnASimulatedLog) {
     EXPECT_NE(ReadText(dir + "/est.tum").find("\n"), std::string::npos);
     EXPECT_NE(ReadText(dir + "/sig.csv").find("attitude_x"), std::string::npos);
   }
-  const testing::CommandResult bias =
-      RunLieslam("filter --data=" + log + " --filter=riekf --bias", dir);
+  const testing::CommandResult bias = RunLieslam(
+      "filter --data=" + log + " --filter=riekf --bias --nees_output=" + dir + "/nees.csv", dir);
   EXPECT_EQ(bias.exit_status, 0) << bias.err;
   EXPECT_NE(bias.out.find("(9 dof)"), std::string::npos) << bias.out;
+  // One row per pose (3 s at 100 Hz and pose 0) after the header, with the
+  // 9-dof band: chi2 quantiles 1.7349 and 23.589.
+  const std::string nees = ReadText(dir + "/nees.csv");
+  EXPECT_EQ(std::count(nees.begin(), nees.end(), '\n'), 302);
+  EXPECT_NE(nees.find(",1.73"), std::string::npos) << nees.substr(0, 200);
 }
 
 TEST(FilterCommand, BadInputAndBadFlags) {

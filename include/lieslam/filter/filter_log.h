@@ -98,6 +98,11 @@ struct LogFilterRun {
 LogFilterRun RunFilterOnLog(const FilterDataset& data, LogFilter filter,
                             bool bias);
 
+// CSV `t,nees,lower_99,upper_99`: the NEES of every pose of a run with truth
+// and the two-sided 99% chi-squared band of `dof` degrees of freedom.
+// Atomic (AtomicFile); std::invalid_argument for a run without truth.
+void WriteNeesCsv(const LogFilterRun& run, int dof, const std::string& path);
+
 }  // namespace lieslam::filter
 
 #endif  // LIESLAM_FILTER_FILTER_LOG_H_
