@@ -1,4 +1,5 @@
-// The stacked Kalman update of the filters in information form, for N error
+// What the SE(3) filters share: the MEKF's frame change and the stacked
+// Kalman update in information form, for N error
 // coordinates (lieslam/filter/se3_filter.h states the algebra): from the
 // prior covariance P, Omega = sum H_i^T R_i^-1 H_i and
 // g = sum H_i^T R_i^-1 z_i, the Joseph-form posterior covariance and the
@@ -10,6 +11,14 @@
 #include <Eigen/Core>
 
 namespace lieslam::filter {
+
+// D = diag(1, C): the MEKF error [phi; r - r_hat] from the left error
+// Log(T_hat^-1 T) = [phi; C_hat^T (r - r_hat)] to first order.
+inline Eigen::Matrix<double, 6, 6> MekfFrame(const Eigen::Matrix3d& c) {
+  Eigen::Matrix<double, 6, 6> d = Eigen::Matrix<double, 6, 6>::Identity();
+  d.bottomRightCorner<3, 3>() = c;
+  return d;
+}
 
 // Overwrites *covariance; returns d.
 template <int N>

@@ -26,12 +26,6 @@ Vector6 CorrectedInput(const Vector6& u, const Vector3d& bias) {
   return corrected;
 }
 
-Matrix6 MekfFrame(const Matrix3d& c) {
-  Matrix6 d = Matrix6::Identity();
-  d.bottomRightCorner<3, 3>() = c;
-  return d;
-}
-
 }  // namespace
 
 Vector9 BiasErrorOf(FilterKind kind, const BiasedPose& estimate,
@@ -128,8 +122,10 @@ void Se3BiasFilter::UpdateLandmarks(const Vector3d* landmarks,
   Matrix9 information = Matrix9::Zero();
   Vector9 weighted = Vector9::Zero();
   for (int i = 0; i < count; ++i) {
-    const Matrix39 h = BiasLandmarkH(kind_, estimate_, landmarks[i]);
-    const Matrix3d m = LandmarkJacobians(kind_, estimate_.pose, landmarks[i]).M;
+    const MeasurementJacobians j = LandmarkJacobians(kind_, estimate_.pose, landmarks[i]);
+    Matrix39 h = Matrix39::Zero();
+    h.leftCols<6>() = j.H;
+    const Matrix3d& m = j.M;
     const Matrix3d weight = (m * r * m.transpose()).inverse();
     information += h.transpose() * weight * h;
     weighted += h.transpose() * weight *

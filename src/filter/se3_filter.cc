@@ -20,14 +20,6 @@ SE3d Pose(const Eigen::Quaterniond& q, const Vector3d& r) {
   return SE3d::FromUnitQuaternionAndVectors(q.normalized(), r);
 }
 
-// D = diag(1, C): the MEKF error [phi; r - r_hat] from the left error
-// Log(T_hat^-1 T) = [phi; C_hat^T (r - r_hat)] to first order.
-Matrix6 MekfFrame(const Matrix3d& c) {
-  Matrix6 d = Matrix6::Identity();
-  d.bottomRightCorner<3, 3>() = c;
-  return d;
-}
-
 void RequireKind(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
