@@ -1,6 +1,7 @@
 // lieslam filter --data=LOG --filter=liekf|riekf|mekf-l|mekf-r [--bias]: one
 // pass of an SE(3) filter (lieslam/filter/filter_log.h) over a log of model
-// se3_landmarks (docs/LOG_FORMAT.md, version 3; `lieslam simulate
+// se3_landmarks; on a gyro_velocity log --filter=mekf-c|riekf-c|mekf-rl|riekf-rl
+// runs a Section 4.2 stereo filter instead (apps/gyro_velocity_filter.cc) (docs/LOG_FORMAT.md, version 3; `lieslam simulate
 // --model=se3_landmarks` writes them), from the log's prior. Prints the
 // accuracy and NEES against the ground truth when the log has it; --output
 // writes the estimate as TUM, --sigma_output the per-pose sigmas in the pose
@@ -16,13 +17,19 @@
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
+#include "apps/gyro_velocity_slam.h"
 #include "lieslam/filter/filter_log.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
+#include "lieslam/io/log.h"
 #include "lieslam/io/sigma_csv.h"
 #include "lieslam/io/tum.h"
 
 DECLARE_string(sigma_output);
 DECLARE_bool(bias);
-DEFINE_string(filter, "riekf", "filter: liekf | riekf | mekf-l | mekf-r");
+DEFINE_string(filter, "",
+              "filter: liekf | riekf | mekf-l | mekf-r on se3_landmarks logs "
+              "(default riekf), mekf-c | riekf-c | mekf-rl | riekf-rl on "
+              "gyro_velocity logs (default riekf-c)");
 DEFINE_string(nees_output, "",
               "filter: write t, NEES and the 99% chi-squared band of every pose "
               "(logs with ground truth)");
@@ -35,7 +42,20 @@ int RunFilterCommand(int argc, char** /*argv*/) {
   try {
     if (argc != 1) throw std::invalid_argument("unexpected positional argument");
     if (FLAGS_data.empty()) throw std::invalid_argument("--data=LOG is required");
-    which = filter::ParseLogFilter(FLAGS_filter);
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter: %s\n", error.what());
+    return kExitUsage;
+  }
+  try {
+    if (ReadLogHeader(FLAGS_data).model == LogModel::kGyroVelocity) {
+      return RunGyroVelocityFilter(gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter: %s\n", error.what());
+    return kExitFailure;
+  }
+  try {
+    which = filter::ParseLogFilter(FLAGS_filter.empty() ? "riekf" : FLAGS_filter);
   } catch (const std::exception& error) {
     std::fprintf(stderr, "filter: %s\n", error.what());
     return kExitUsage;

@@ -10,9 +10,9 @@
 #include "lieslam/io/log.h"
 
 namespace lieslam::app {
-namespace {
 
-gyro_velocity::Window ParseWindow(const std::string& text) {
+gyro_velocity::Window WindowFromFlag() {
+  const std::string& text = FLAGS_window;
   gyro_velocity::Window window;
   if (text.empty()) return window;
   const size_t colon = text.find(':');
@@ -30,8 +30,6 @@ gyro_velocity::Window ParseWindow(const std::string& text) {
   }
   return window;
 }
-
-}  // namespace
 
 bool IsGyroVelocityLog() {
   if (FLAGS_data.empty() ||
@@ -60,7 +58,7 @@ gyro_velocity::InitializationOptions GyroVelocityOptionsFromFlags() {
   problem.error = InvariantErrorFromFlag(problem.error);
   problem.robust = RobustLossFromFlags();
   problem.robust_width = FLAGS_robust_width;
-  problem.window = ParseWindow(FLAGS_window);
+  problem.window = WindowFromFlag();
   options.solve = SolveOptionsFromFlags();
   options.incremental = IncrementalOptionsFromFlags();
   return options;

@@ -34,18 +34,6 @@ using gyro_velocity::InitializationOptions;
 using gyro_velocity::ProblemOptions;
 using gyro_velocity::Solution;
 
-void PrintAccuracy(const char* label, const Accuracy& a) {
-  std::printf("%-16s attitude RMSE %8.4f deg, max %8.4f deg; position RMSE "
-              "%8.5f m, max %8.5f m",
-              label, a.attitude_rmse_deg, a.attitude_max_deg, a.position_rmse,
-              a.position_max);
-  if (!std::isnan(a.within_3_sigma)) {
-    std::printf("; %.2f%% of per-axis errors within 3 sigma",
-                100.0 * a.within_3_sigma);
-  }
-  std::printf("\n");
-}
-
 // What the starts printed while they were built: the incremental
 // initialization's windows and the notes of starts moved in front of the
 // cameras.
@@ -62,6 +50,18 @@ void PrintStartNotes(const std::vector<StartRun>& runs,
 }
 
 }  // namespace
+
+void PrintAccuracy(const char* label, const Accuracy& a) {
+  std::printf("%-16s attitude RMSE %8.4f deg, max %8.4f deg; position RMSE "
+              "%8.5f m, max %8.5f m",
+              label, a.attitude_rmse_deg, a.attitude_max_deg, a.position_rmse,
+              a.position_max);
+  if (!std::isnan(a.within_3_sigma)) {
+    std::printf("; %.2f%% of per-axis errors within 3 sigma",
+                100.0 * a.within_3_sigma);
+  }
+  std::printf("\n");
+}
 
 int RunGyroVelocitySlam(const Dataset& data) {
   const InitializationOptions options = GyroVelocityOptionsFromFlags();

@@ -23,10 +23,18 @@ bool IsGyroVelocityLog();
 // --robust_width, the solve flags, --window_length and --window_lag; throws
 // std::invalid_argument for a bad value.
 gyro_velocity::InitializationOptions GyroVelocityOptionsFromFlags();
+// --window K1:K2 (unset: the whole log, last = -1); throws
+// std::invalid_argument for a malformed one.
+gyro_velocity::Window WindowFromFlag();
+
+// One accuracy line of `slam` (and `filter`) against the ground truth.
+void PrintAccuracy(const char* label, const Accuracy& accuracy);
 
 // Solve, report and write the outputs (exit status: docs in the .cc and
 // README). Throws InputError / std::invalid_argument on bad input.
 int RunGyroVelocitySlam(const gyro_velocity::Dataset& data);
+// `lieslam filter` on such a log (apps/gyro_velocity_filter.cc).
+int RunGyroVelocityFilter(const gyro_velocity::Dataset& data);
 
 }  // namespace lieslam::app
 

@@ -187,6 +187,25 @@ MeasurementJacobians LandmarkJacobians(FilterKind kind, const SE3d& predicted,
   return j;
 }
 
+StereoCheck StereoJacobians(FilterKind kind, const SE3d& predicted,
+                            const StereoCamera& camera, const Vector3d& landmark,
+                            StereoJacobian* jacobian) {
+  RequireKind(kind != FilterKind::kLeftInvariant,
+              "stereo measurements: the LIEKF is not defined for them");
+  const Matrix3d c = predicted.rotation();
+  const Vector3d in_vehicle = c.transpose() * (landmark - predicted.vector(0));
+  const Vector3d in_camera = camera.camera_in_vehicle.Inverse().Act(in_vehicle);
+  if (!(in_camera.z() >= kMinStereoDepth)) return StereoCheck::kBehindCamera;
+  Matrix36 vehicle_jacobian = LandmarkJacobians(kind, predicted, landmark).H;
+  if (kind == FilterKind::kRightInvariant) {
+    vehicle_jacobian = (c.transpose() * vehicle_jacobian).eval();
+  }
+  jacobian->expected = camera.Project<double>(in_camera);
+  jacobian->H = camera.ProjectJacobian(in_camera) *
+                camera.camera_in_vehicle.rotation().transpose() * vehicle_jacobian;
+  return StereoCheck::kAccepted;
+}
+
 Se3Filter::Se3Filter(FilterKind kind, const SE3d& initial,
                      const Matrix6& covariance)
     : kind_(kind), estimate_(initial), covariance_(covariance) {}
@@ -220,6 +239,34 @@ void Se3Filter::UpdateLandmarks(const Vector3d* landmarks,
                 LandmarkInnovation(kind_, estimate_, landmarks[i], measurements[i]);
   }
   Update(information, weighted);
+}
+
+void Se3Filter::UpdateStereo(const StereoCamera& camera, const Vector3d* landmarks,
+                             const Vector4d* pixels, int count,
+                             const Vector4d& pixel_variances,
+                             StereoRejections* rejections) {
+  const Vector4d weight = pixel_variances.cwiseInverse();
+  Matrix6 information = Matrix6::Zero();
+  Vector6 weighted = Vector6::Zero();
+  int used = 0;
+  for (int i = 0; i < count; ++i) {
+    if (!(pixels[i](0) - pixels[i](2) > 0.0)) {
+      ++rejections->non_positive_disparity;
+      continue;
+    }
+    StereoJacobian j;
+    if (StereoJacobians(kind_, estimate_, camera, landmarks[i], &j) !=
+        StereoCheck::kAccepted) {
+      ++rejections->behind_camera;
+      continue;
+    }
+    const Eigen::Matrix<double, 6, 4> weighted_jacobian =
+        j.H.transpose() * weight.asDiagonal();
+    information += weighted_jacobian * j.H;
+    weighted += weighted_jacobian * (pixels[i] - j.expected);
+    ++used;
+  }
+  if (used > 0) Update(information, weighted);
 }
 
 void Se3Filter::Update(const Matrix6& information, const Vector6& weighted) {

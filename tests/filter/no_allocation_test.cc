@@ -1,4 +1,4 @@
-// A filter step (predict, position update, landmark update) of every filter
+// A filter step (predict, position, landmark and stereo updates) of every filter
 // allocates nothing on the heap: this binary counts calls to the global
 // operator new while they run (testing/allocation_counter.h).
 #include <gtest/gtest.h>
@@ -17,6 +17,10 @@ TEST(FilterNoAllocation, PredictAndUpdate) {
   const Eigen::Vector3d measured[3] = {{3, 0.1, 0}, {0.1, 4, 1}, {-2, -1, 2.9}};
   const Vector6 u = (Vector6() << 0.1, 0.2, -0.1, 1, 0, 0).finished();
   const Vector6 variances = Vector6::Constant(0.05 * 0.05);
+  StereoCamera camera;
+  camera.fu = camera.fv = 480;
+  camera.baseline = 0.24;
+  const Vector4d pixels[3] = {{10, 5, -20, 5}, {30, -8, 2, -8}, {-4, 9, -60, 9}};
   for (FilterKind kind : {FilterKind::kLeftInvariant, FilterKind::kRightInvariant,
                           FilterKind::kMultiplicative}) {
     Se3Filter filter(kind, SE3d::Identity(), 0.1 * Matrix6::Identity());
@@ -27,6 +31,8 @@ TEST(FilterNoAllocation, PredictAndUpdate) {
     }
     if (kind != FilterKind::kLeftInvariant) {
       filter.UpdateLandmarks(landmarks, measured, 3, 0.01 * Eigen::Matrix3d::Identity());
+      StereoRejections rejected;
+      filter.UpdateStereo(camera, landmarks, pixels, 3, Vector4d::Constant(4.0), &rejected);
     }
     EXPECT_EQ(testing::AllocationCount() - before, 0) << FilterKindName(kind);
     EXPECT_TRUE(std::isfinite(filter.covariance().trace()));

@@ -37,12 +37,26 @@
 //   MEKF   C_hat = C_check Exp(d_phi), r_hat = r_check + d_rho.
 // The thesis prints the RIEKF's correction as T_check Exp(-d) and its M as
 // C^T; both are errata (docs/THEORY.md section 10, tested).
+//
+// Stereo camera (Section 4.2, lieslam/models/stereo_camera.h): pixels
+// y = g(p_c) + v, v ~ N(0, diag(pixel variances)), of the landmark in the
+// camera frame p_c = C_v_c^T (C^T (p - r) - t_v_c) (4.13), (4.14). Neither
+// invariant error makes it invariant, so the standard innovation
+// z = y - g(p_c_check) is used (M = 1) with H = dg/dp_c C_v_c^T B, where
+// B = d(C^T (p - r))/de is the landmark Jacobian in the vehicle frame:
+//   RIEKF  B = C_check^T [-p^x  1]                    (4.16)
+//   MEKF   B = [(C_check^T (p - r_check))^x  -C_check^T]  (4.17)
+// (the LIEKF is refused, as for landmarks). A landmark predicted behind the
+// camera (depth below kMinStereoDepth) or measured with a non-positive
+// disparity is skipped and counted, so the state never sees the singular
+// projection.
 #ifndef LIESLAM_FILTER_SE3_FILTER_H_
 #define LIESLAM_FILTER_SE3_FILTER_H_
 
 #include <Eigen/Core>
 
 #include "lieslam/lie/se3.h"
+#include "lieslam/models/stereo_camera.h"
 
 namespace lieslam::filter {
 
@@ -97,6 +111,27 @@ Eigen::Vector3d LandmarkInnovation(FilterKind kind, const SE3d& predicted,
 MeasurementJacobians LandmarkJacobians(FilterKind kind, const SE3d& predicted,
                                        const Eigen::Vector3d& landmark);
 
+// Why a stereo measurement was not used.
+enum class StereoCheck { kAccepted, kBehindCamera, kNonPositiveDisparity };
+// The counts of skipped stereo measurements.
+struct StereoRejections {
+  int behind_camera = 0;
+  int non_positive_disparity = 0;
+  int total() const { return behind_camera + non_positive_disparity; }
+};
+
+struct StereoJacobian {
+  Vector4d expected;  // g(p_c_check)
+  Eigen::Matrix<double, 4, 6> H;
+};
+// The expected pixels of `landmark` and H at the predicted estimate, or
+// kBehindCamera (nothing written). RIEKF and MEKF; the LIEKF is refused
+// with std::invalid_argument.
+StereoCheck StereoJacobians(FilterKind kind, const SE3d& predicted,
+                            const StereoCamera& camera,
+                            const Eigen::Vector3d& landmark,
+                            StereoJacobian* jacobian);
+
 class Se3Filter {
  public:
   Se3Filter(FilterKind kind, const SE3d& initial, const Matrix6& covariance);
@@ -109,6 +144,12 @@ class Se3Filter {
   void UpdateLandmarks(const Eigen::Vector3d* landmarks,
                        const Eigen::Vector3d* measurements, int count,
                        const Eigen::Matrix3d& r);
+  // `count` stereo measurements of one time, pixels [u_l v_l u_r v_r] with
+  // per-pixel variances; skipped ones are added to *rejections.
+  void UpdateStereo(const StereoCamera& camera, const Eigen::Vector3d* landmarks,
+                    const Vector4d* pixels, int count,
+                    const Vector4d& pixel_variances,
+                    StereoRejections* rejections);
 
   FilterKind kind() const { return kind_; }
   const SE3d& estimate() const { return estimate_; }

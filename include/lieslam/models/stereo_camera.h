@@ -96,12 +96,28 @@ struct StereoCamera {
   }
 };
 
-// A relative-landmark pseudo-measurement (thesis Section 4.2.3): the landmark
-// in the vehicle frame, y_v = T_v_c Triangulate(pixels), with the first-order
-// covariance R_v = J diag(pixel_variances) J^T, J = C_v_c dTriangulate/dy,
-// and its upper square-root information S (S^T S = R_v^{-1}). Use it with
-// SE3PointFactor (measurement point_in_vehicle, offset identity,
-// sqrt_information), whose model y = T^{-1} p is the thesis's (4.18).
+// The thesis's pseudo-measurement map h(y) of Section 4.2.3: the landmark in
+// the vehicle frame seen at pixels y, h(y) = T_v_c Triangulate(y), and
+// (optionally) dh/dy = C_v_c dTriangulate/dy (3 x 4). False, with nothing
+// written, if the pixels cannot be triangulated (non-positive disparity).
+inline bool PseudoMeasurement(const StereoCamera& camera, const Vector4d& pixels,
+                              Eigen::Vector3d* point_in_vehicle,
+                              Eigen::Matrix<double, 3, 4>* jacobian = nullptr) {
+  Eigen::Vector3d point_in_camera;
+  Eigen::Matrix<double, 3, 4> J_pc_y;
+  if (!camera.Triangulate(pixels, &point_in_camera, &J_pc_y)) return false;
+  if (jacobian != nullptr) {
+    *jacobian = camera.camera_in_vehicle.rotation() * J_pc_y;
+  }
+  *point_in_vehicle = camera.camera_in_vehicle.Act(point_in_camera);
+  return true;
+}
+
+// A relative-landmark pseudo-measurement with its first-order covariance
+// R_v = J diag(pixel_variances) J^T, J = dh/dy, and its upper square-root
+// information S (S^T S = R_v^{-1}). Use it with SE3PointFactor (measurement
+// point_in_vehicle, offset identity, sqrt_information), whose model
+// y = T^{-1} p is the thesis's (4.18).
 struct RelativeLandmarkMeasurement {
   Eigen::Vector3d point_in_vehicle;
   Eigen::Matrix3d covariance;
@@ -114,11 +130,9 @@ inline bool RelativeLandmarkFromStereo(const StereoCamera& camera,
                                        const Vector4d& pixels,
                                        const Vector4d& pixel_variances,
                                        RelativeLandmarkMeasurement* out) {
-  Eigen::Vector3d point_in_camera;
-  Eigen::Matrix<double, 3, 4> J_pc_y;
-  if (!camera.Triangulate(pixels, &point_in_camera, &J_pc_y)) return false;
-  const Eigen::Matrix3d C_v_c = camera.camera_in_vehicle.rotation();
-  const Eigen::Matrix<double, 3, 4> J_pv_y = C_v_c * J_pc_y;
+  Eigen::Vector3d point_in_vehicle;
+  Eigen::Matrix<double, 3, 4> J_pv_y;
+  if (!PseudoMeasurement(camera, pixels, &point_in_vehicle, &J_pv_y)) return false;
   const Eigen::Matrix3d covariance =
       J_pv_y * pixel_variances.asDiagonal() * J_pv_y.transpose();
   const Eigen::LLT<Eigen::Matrix3d> information_llt(covariance.inverse());
@@ -126,7 +140,7 @@ inline bool RelativeLandmarkFromStereo(const StereoCamera& camera,
       information_llt.info() != Eigen::Success) {
     return false;
   }
-  out->point_in_vehicle = camera.camera_in_vehicle.Act(point_in_camera);
+  out->point_in_vehicle = point_in_vehicle;
   out->covariance = covariance;
   out->sqrt_information = information_llt.matrixU();
   return true;

@@ -1,0 +1,191 @@
+#include "lieslam/filter/stereo_filter.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace lieslam::filter {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using gyro_velocity::Dataset;
+using gyro_velocity::StereoMeasurement;
+
+StereoFilter ParseStereoFilter(const std::string& name) {
+  for (StereoFilter filter : kStereoFilters) {
+    if (name == StereoFilterName(filter)) return filter;
+  }
+  throw std::invalid_argument(
+      "--filter must be mekf-c, riekf-c, mekf-rl or riekf-rl on a gyro_velocity "
+      "log, got '" + name + "'");
+}
+
+const char* StereoFilterName(StereoFilter filter) {
+  switch (filter) {
+    case StereoFilter::kMekfC:
+      return "mekf-c";
+    case StereoFilter::kRiekfC:
+      return "riekf-c";
+    case StereoFilter::kMekfRl:
+      return "mekf-rl";
+    case StereoFilter::kRiekfRl:
+      return "riekf-rl";
+  }
+  return "";
+}
+
+const char* StereoFilterLabel(StereoFilter filter) {
+  switch (filter) {
+    case StereoFilter::kMekfC:
+      return "MEKF-C";
+    case StereoFilter::kRiekfC:
+      return "RIEKF-C";
+    case StereoFilter::kMekfRl:
+      return "MEKF-RL";
+    case StereoFilter::kRiekfRl:
+      return "RIEKF-RL";
+  }
+  return "";
+}
+
+FilterKind KindOf(StereoFilter filter) {
+  return filter == StereoFilter::kMekfC || filter == StereoFilter::kMekfRl
+             ? FilterKind::kMultiplicative
+             : FilterKind::kRightInvariant;
+}
+
+bool UsesPseudoMeasurements(StereoFilter filter) {
+  return filter == StereoFilter::kMekfRl || filter == StereoFilter::kRiekfRl;
+}
+
+namespace {
+
+void RequireMap(const Dataset& data) {
+  if (data.known_landmarks.empty()) {
+    throw std::invalid_argument(
+        "the filters need the log's surveyed landmarks (landmark records) as "
+        "their map");
+  }
+}
+
+}  // namespace
+
+PseudoMeasurementNoise EstimatePseudoMeasurementNoise(const Dataset& data) {
+  RequireMap(data);
+  if (!data.has_truth()) {
+    throw std::invalid_argument(
+        "the pseudo-measurement noise is estimated against the ground truth, "
+        "and the log has no true_pose");
+  }
+  // Two passes (mean, then centred second moments): exact to rounding for
+  // millimetre noise on metre-sized vectors.
+  std::vector<Vector3d> noise;
+  noise.reserve(data.measurements.size());
+  for (const StereoMeasurement& m : data.measurements) {
+    Vector3d point;
+    if (!PseudoMeasurement(data.camera, m.pixels, &point)) continue;
+    const SE3d& truth = data.true_poses[m.pose];
+    noise.push_back(point - truth.Inverse().Act(data.known_landmarks[m.landmark]));
+  }
+  if (noise.size() < 2) {
+    throw std::invalid_argument(
+        "the pseudo-measurement noise needs at least two stereo measurements "
+        "with positive disparity");
+  }
+  PseudoMeasurementNoise out;
+  out.count = static_cast<int>(noise.size());
+  for (const Vector3d& nu : noise) out.mean += nu / out.count;
+  out.covariance.setZero();
+  for (const Vector3d& nu : noise) {
+    out.covariance += (nu - out.mean) * (nu - out.mean).transpose();
+  }
+  out.covariance /= out.count - 1;
+  return out;
+}
+
+StereoFilterOptions GaugeStart(const Dataset& data,
+                               const gyro_velocity::Window& window,
+                               StereoFilter filter) {
+  const Prior<SE3d> gauge = gyro_velocity::GaugePrior(data, window);
+  StereoFilterOptions options;
+  options.filter = filter;
+  options.window = window;
+  options.initial = gauge.mean;
+  // The prior's error Log(T^-1 mean) is the LIEKF's; both errors map to the
+  // same pose-axes error, e_filter = G_filter^-1 G_left e_left.
+  const Matrix6 to_filter =
+      ErrorToPoseAxes(KindOf(filter), gauge.mean).inverse() *
+      ErrorToPoseAxes(FilterKind::kLeftInvariant, gauge.mean);
+  options.initial_covariance = to_filter *
+                               gauge.sigma.cwiseAbs2().asDiagonal() *
+                               to_filter.transpose();
+  if (UsesPseudoMeasurements(filter)) {
+    options.pseudo_covariance = EstimatePseudoMeasurementNoise(data).covariance;
+  }
+  return options;
+}
+
+StereoFilterRun RunStereoFilter(const Dataset& data,
+                                const StereoFilterOptions& options) {
+  RequireMap(data);
+  const gyro_velocity::Window& window = options.window;
+  const FilterKind kind = KindOf(options.filter);
+  const bool pseudo = UsesPseudoMeasurements(options.filter);
+  Se3Filter filter(kind, options.initial, options.initial_covariance);
+  StereoFilterRun run;
+  run.estimates.reserve(window.last - window.first + 1);
+  run.sigmas.reserve(window.last - window.first + 1);
+  // One pose's measurements, gathered into buffers sized once for the most
+  // a pose can have (one per landmark and more only for repeated sightings).
+  const gyro_velocity::MeasurementRange range = gyro_velocity::MeasurementsOf(data, window);
+  size_t most = 0;
+  for (auto it = range.begin(); it != range.end();) {
+    auto end = it;
+    while (end != range.end() && end->pose == it->pose) ++end;
+    most = std::max<size_t>(most, end - it);
+    it = end;
+  }
+  std::vector<Vector3d> landmarks(most), points(most);
+  std::vector<Vector4d> pixels(most);
+  auto next = range.begin();
+  for (int k = window.first; k <= window.last; ++k) {
+    if (k > window.first) {
+      const gyro_velocity::Input& input = data.inputs[k - 1];
+      Vector6 u;
+      u << input.gyro, input.velocity;
+      filter.Predict(u, input.dt, data.input_variances);
+    }
+    int count = 0;
+    for (; next != range.end() && next->pose == k; ++next) {
+      const Vector3d& landmark = data.known_landmarks[next->landmark];
+      if (pseudo) {
+        if (!PseudoMeasurement(data.camera, next->pixels, &points[count])) {
+          ++run.rejected.non_positive_disparity;
+          continue;
+        }
+      } else {
+        pixels[count] = next->pixels;
+      }
+      landmarks[count++] = landmark;
+    }
+    if (count > 0) {
+      const int rejected_before = run.rejected.total();
+      if (pseudo) {
+        filter.UpdateLandmarks(landmarks.data(), points.data(), count,
+                               options.pseudo_covariance);
+      } else {
+        filter.UpdateStereo(data.camera, landmarks.data(), pixels.data(), count,
+                            data.pixel_variances, &run.rejected);
+      }
+      const int used = count - (run.rejected.total() - rejected_before);
+      run.measurements += used;
+      if (used > 0) ++run.corrections;
+    }
+    run.estimates.push_back(filter.estimate());
+    const Matrix6 to_axes = ErrorToPoseAxes(kind, filter.estimate());
+    run.sigmas.push_back(
+        (to_axes * filter.covariance() * to_axes.transpose()).diagonal().cwiseSqrt());
+  }
+  return run;
+}
+
+}  // namespace lieslam::filter
