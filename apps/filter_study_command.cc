@@ -2,7 +2,11 @@
 // the SE(3) filters (studies/filter_study.h): --sweep unset gives Table 4.1
 // (sigma 0.05); --sweep=gyro|velocity|measurement|all with --levels the noise
 // sweeps of Table 4.2; --sweep=attitude the initial attitude errors of
-// Figure 4.12 (0 deg and --levels in degrees, default 7.5:7.5:172.5). Prints
+// Figure 4.12 (0 deg and --levels in degrees, default 7.5:7.5:172.5); the
+// stereo studies of Section 4.2.4: --sweep=stereo (Figure 4.14, simulated),
+// --sweep=stereo-attitude (Figure 4.13, P0's attitude sigma at --levels in
+// degrees, default 10:10:120), --sweep=stereo-real --data=LOG (Figure 4.15,
+// the real Starry Night log); 500 trials by default for the last two. Prints
 // the summary table. With --out=DIR the run goes into the folder (run.txt,
 // trials.csv grown by whole jobs, summary.md), with --shard=I/N, --resume, a
 // progress line on stderr and SIGINT stopping it between jobs (rows on disk
@@ -56,7 +60,19 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
   try {
     if (argc != 1) throw std::invalid_argument("unexpected positional argument");
     options.sweep = FlagGiven("sweep") ? FLAGS_sweep : "none";
-    if (options.sweep == "attitude") {
+    if (options.sweep == "stereo-attitude") {
+      options.levels.clear();
+      for (double degrees : imu::LevelValues(imu::ParseLevelRange(
+               FLAGS_levels.empty() ? "10:10:120" : FLAGS_levels))) {
+        options.levels.push_back(degrees * M_PI / 180.0);
+      }
+    } else if (options.sweep == "stereo" || options.sweep == "stereo-real") {
+      if (!FLAGS_levels.empty()) {
+        throw std::invalid_argument("--levels goes with the swept studies, not " +
+                                    options.sweep);
+      }
+      options.levels = {0.0};
+    } else if (options.sweep == "attitude") {
       // Degrees on the command line, as Figure 4.12's axis; ParseLevelRange
       // refuses a zero start, so 0 deg is always the first level.
       options.levels = {0.0};
@@ -72,7 +88,10 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
     }
     // The thesis runs 50 trials per level; the shared flag's default is the
     // IMU sweeps' 25.
-    options.trials = FlagGiven("trials") ? FLAGS_trials : 50;
+    // Figures 4.14 and 4.15 run 500.
+    const bool five_hundred = options.sweep == "stereo" || options.sweep == "stereo-real";
+    options.trials = FlagGiven("trials") ? FLAGS_trials : five_hundred ? 500 : 50;
+    options.data = FLAGS_data;
     options.threads = FLAGS_threads;
     options.seed = FLAGS_seed;
     options.bias = FLAGS_bias;

@@ -8,8 +8,11 @@
 #include <random>
 #include <stdexcept>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "lieslam/filter/stereo_filter.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/solver/chi_squared.h"
 
 namespace lieslam::filter {
@@ -64,6 +67,36 @@ Eigen::Matrix<double, 9, 9> BiasInitialCovariance() {
   return p0;
 }
 
+std::vector<StudyFilter> StereoFilters() {
+  std::vector<StudyFilter> filters;
+  for (StereoFilter f : kStereoFilters) {
+    filters.push_back({StereoFilterLabel(f), KindOf(f),
+                       UsesPseudoMeasurements(f) ? Measurement::kPseudoLandmarks
+                                                 : Measurement::kStereoPixels,
+                       KindOf(f)});
+  }
+  return filters;
+}
+
+Matrix6 StereoInitialCovariance(double attitude_sigma) {
+  Matrix6 p0 = Matrix6::Zero();
+  p0.diagonal().head<3>().setConstant(attitude_sigma * attitude_sigma);
+  p0.diagonal().tail<3>().setConstant(0.1 * 0.1);
+  return p0;
+}
+
+gyro_velocity::SimulationOptions StarryNightLikeSimulation(std::uint64_t seed) {
+  gyro_velocity::SimulationOptions options;
+  options.duration = 1899 / 11.25;
+  options.rate = 11.25;
+  options.num_landmarks = 20;
+  options.input_variances << 0.12056, 0.077122, 0.27602, 0.0026319, 0.0020748,
+      0.00079171;
+  options.pixel_variances << 37.980, 129.84, 41.953, 132.49;
+  options.seed = seed;
+  return options;
+}
+
 Matrix6 Table41InitialCovariance() {
   Matrix6 p0 = Matrix6::Zero();
   p0.diagonal().head<3>().setConstant(M_PI / 4 * M_PI / 4);
@@ -73,13 +106,26 @@ Matrix6 Table41InitialCovariance() {
 
 namespace {
 
+bool IsStereoSweep(const std::string& sweep) {
+  return sweep == "stereo" || sweep == "stereo-attitude" || sweep == "stereo-real";
+}
+
 void CheckOptions(const StudyOptions& options) {
   if (options.sweep != "none" && options.sweep != "gyro" &&
       options.sweep != "velocity" && options.sweep != "measurement" &&
-      options.sweep != "all" && options.sweep != "attitude") {
+      options.sweep != "all" && options.sweep != "attitude" &&
+      !IsStereoSweep(options.sweep)) {
     throw std::invalid_argument(
         "filter study: sweep must be none | gyro | velocity | measurement | "
-        "all | attitude, got '" + options.sweep + "'");
+        "all | attitude | stereo | stereo-attitude | stereo-real, got '" +
+        options.sweep + "'");
+  }
+  if (IsStereoSweep(options.sweep) && options.bias) {
+    throw std::invalid_argument("filter study: the stereo sweeps have no bias variant");
+  }
+  if ((options.sweep == "stereo-real") == options.data.empty()) {
+    throw std::invalid_argument(
+        "filter study: --data=LOG goes with --sweep=stereo-real, and only with it");
   }
   if (options.sweep == "attitude" && options.bias) {
     throw std::invalid_argument("filter study: the attitude sweep has no bias variant");
@@ -98,11 +144,69 @@ void CheckOptions(const StudyOptions& options) {
 }
 
 std::vector<StudyFilter> FiltersOf(const StudyOptions& options) {
+  if (IsStereoSweep(options.sweep)) return StereoFilters();
   return options.bias ? BiasFilters() : options.filters;
 }
 
+std::mt19937_64 JobRandom(const StudyOptions& options, int level_index, int trial) {
+  std::seed_seq seq{static_cast<std::uint32_t>(options.seed),
+                    static_cast<std::uint32_t>(options.seed >> 32),
+                    static_cast<std::uint32_t>(level_index),
+                    static_cast<std::uint32_t>(trial)};
+  return std::mt19937_64(seq);
+}
+
+// The rows of one job of a stereo sweep; `log` is the stereo-real log.
+std::vector<TrialResult> RunStereoJob(const StudyOptions& options,
+                                      const gyro_velocity::Dataset* log, int job) {
+  const int level_index = job / options.trials, trial = job % options.trials;
+  const double level = options.levels[level_index];
+  std::mt19937_64 rng = JobRandom(options, level_index, trial);
+  const std::uint64_t scenario_seed = rng();
+  std::optional<gyro_velocity::Dataset> simulated;
+  if (log == nullptr) {
+    simulated = gyro_velocity::Simulate(StarryNightLikeSimulation(scenario_seed));
+  }
+  const gyro_velocity::Dataset& data = log != nullptr ? *log : *simulated;
+  std::normal_distribution<double> normal;
+  Vector6 draw;
+  for (int k = 0; k < 6; ++k) draw(k) = normal(rng);
+  const Matrix6 p0 = StereoInitialCovariance(
+      options.sweep == "stereo-attitude" ? level : M_PI / 12);
+  const Vector6 initial_error = Eigen::LLT<Matrix6>(p0).matrixL() * draw;
+  const Eigen::Matrix3d pseudo_covariance =
+      EstimatePseudoMeasurementNoise(data).covariance;
+  gyro_velocity::ProblemOptions problem;
+  problem.window = gyro_velocity::ResolveWindow(data, problem);
+  std::vector<TrialResult> rows;
+  for (StereoFilter filter : kStereoFilters) {
+    StereoFilterOptions run;
+    run.filter = filter;
+    run.window = problem.window;
+    run.initial = EstimateWithError(KindOf(filter), data.true_poses[0], initial_error);
+    run.initial_covariance = p0;
+    run.pseudo_covariance = pseudo_covariance;
+    run.nees = true;
+    const StereoFilterRun r = RunStereoFilter(data, run);
+    const Accuracy accuracy =
+        gyro_velocity::EvaluateAgainstTruth(data, problem, r.estimates, {});
+    TrialResult out;
+    out.level_index = level_index;
+    out.level = level;
+    out.trial = trial;
+    out.filter = StereoFilterLabel(filter);
+    out.attitude_rmse = accuracy.attitude_rmse_deg * M_PI / 180.0;
+    out.position_rmse = accuracy.position_rmse;
+    out.nees_inside = r.nees_inside;
+    rows.push_back(out);
+  }
+  return rows;
+}
+
 // The rows of one job (level, trial), one per filter.
-std::vector<TrialResult> RunJob(const StudyOptions& options, int job) {
+std::vector<TrialResult> RunJob(const StudyOptions& options,
+                                const gyro_velocity::Dataset* log, int job) {
+  if (IsStereoSweep(options.sweep)) return RunStereoJob(options, log, job);
   const bool attitude_sweep = options.sweep == "attitude";
   const std::vector<StudyFilter> study_filters = FiltersOf(options);
   const Matrix6 table_p0 = Table41InitialCovariance();
@@ -114,11 +218,7 @@ std::vector<TrialResult> RunJob(const StudyOptions& options, int job) {
   const double nees_high = ChiSquaredQuantile(dof, 0.995);
   const int level_index = job / options.trials, trial = job % options.trials;
   const double level = options.levels[level_index];
-  std::seed_seq seq{static_cast<std::uint32_t>(options.seed),
-                    static_cast<std::uint32_t>(options.seed >> 32),
-                    static_cast<std::uint32_t>(level_index),
-                    static_cast<std::uint32_t>(trial)};
-  std::mt19937_64 rng(seq);
+  std::mt19937_64 rng = JobRandom(options, level_index, trial);
   ScenarioOptions scenario = ScenarioAt(options.sweep, level);
   scenario.seed = rng();
   if (options.bias) scenario.sigma_gyro_bias = 0.005;
@@ -178,13 +278,16 @@ size_t RunFilterStudyJobs(
     const std::function<void(int, const std::vector<TrialResult>&)>& on_job,
     const std::atomic<bool>* stop) {
   CheckOptions(options);
+  std::optional<gyro_velocity::Dataset> log;
+  if (!options.data.empty()) log = gyro_velocity::ReadGyroVelocityLog(options.data);
   std::atomic<size_t> next{0};
   std::atomic<size_t> finished{0};
   std::mutex report;
   const auto work = [&] {
     for (size_t i = next++; i < jobs.size(); i = next++) {
       if (stop != nullptr && stop->load()) return;
-      const std::vector<TrialResult> rows = RunJob(options, jobs[i]);
+      const std::vector<TrialResult> rows =
+          RunJob(options, log ? &*log : nullptr, jobs[i]);
       const std::lock_guard<std::mutex> lock(report);
       on_job(jobs[i], rows);
       ++finished;
@@ -215,8 +318,7 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
 
 std::string StudySummaryTable(const StudyOptions& options,
                               const std::vector<TrialResult>& results) {
-  const std::vector<StudyFilter> study_filters =
-      options.bias ? BiasFilters() : options.filters;
+  const std::vector<StudyFilter> study_filters = FiltersOf(options);
   const int filters = static_cast<int>(study_filters.size());
   std::string table =
       "| level | filter | mean attitude RMSE (rad) | mean position RMSE (m) | "

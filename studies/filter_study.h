@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "lieslam/filter/simulator.h"
+#include "lieslam/gyro_velocity/simulator.h"
 
 namespace lieslam::filter {
 
@@ -46,7 +47,7 @@ struct TrialResult {
   double nees_inside = 0.0;
 };
 
-// sweep: "none" (Table 4.1: sigma 0.05 everywhere), "gyro", "velocity",
+// sweep: the stereo sweeps above, or "none" (Table 4.1: sigma 0.05 everywhere), "gyro", "velocity",
 // "measurement" or "all" (Table 4.2; `levels` are the swept sigma), or
 // "attitude" (Section 4.1.5.4, Figure 4.12: `levels` are the initial attitude
 // error delta phi_3 about z in rad, applied exactly in each filter's error
@@ -60,8 +61,30 @@ struct TrialResult {
 std::vector<StudyFilter> BiasFilters();
 Eigen::Matrix<double, 9, 9> BiasInitialCovariance();
 
+// The stereo studies of Section 4.2.4 (lieslam/filter/stereo_filter.h): the
+// four filters MEKF-C, RIEKF-C, MEKF-RL, RIEKF-RL, each from the same draw
+// of the initial error in its own error definition, with
+// P0 = diag((pi/12)^2 1, 0.1^2 1) (attitude, position; the thesis prints
+// them in the other order) and R of the pseudo-measurements estimated
+// against the trial's ground truth:
+//   sweep "stereo"           Figure 4.14: simulated runs like Starry Night
+//                            (StarryNightLikeSimulation), one per trial;
+//   sweep "stereo-attitude"  Figure 4.13: the same, the attitude sigma of
+//                            P0 set to each level (rad);
+//   sweep "stereo-real"      Figure 4.15: the gyro_velocity log `data`
+//                            (the real Starry Night run), the initial error
+//                            drawn at its first true pose.
+std::vector<StudyFilter> StereoFilters();
+Matrix6 StereoInitialCovariance(double attitude_sigma);
+// 1900 poses over 169 s (11.25 Hz) of the circling run of
+// lieslam/gyro_velocity/simulator.h with 20 landmarks and Starry Night's
+// logged variances (its noise record, scripts/convert_starry_night.py).
+gyro_velocity::SimulationOptions StarryNightLikeSimulation(std::uint64_t seed);
+
 struct StudyOptions {
   std::string sweep = "none";
+  // The log of sweep "stereo-real".
+  std::string data;
   // Run the bias filters (BiasFilters(); `filters` is then ignored).
   bool bias = false;
   std::vector<double> levels = {0.05};

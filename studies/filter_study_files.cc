@@ -31,6 +31,7 @@ std::string RunText(const StudyOptions& options) {
   }
   text << "\ntrials=" << options.trials << "\nseed=" << options.seed
        << "\nbias=" << (options.bias ? 1 : 0) << "\n";
+  if (!options.data.empty()) text << "data=" << options.data << "\n";
   return text.str();
 }
 
@@ -67,6 +68,8 @@ StudyOptions ParseRunText(const std::string& text, const std::string& path) {
       options.seed = std::stoull(value);
     } else if (key == "bias") {
       options.bias = value == "1";
+    } else if (key == "data") {
+      options.data = value;
     }
   }
   return options;

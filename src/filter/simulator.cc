@@ -108,6 +108,12 @@ Scenario Simulate(const ScenarioOptions& o) {
 }
 
 FilterRun RunFilter(const Scenario& s, const FilterRunOptions& o) {
+  if (o.measurement != Measurement::kPosition &&
+      o.measurement != Measurement::kLandmarks) {
+    throw std::invalid_argument(
+        "RunFilter takes position or landmark measurements; the stereo "
+        "filters run on gyro_velocity logs");
+  }
   if (o.measurement == Measurement::kPosition &&
       o.kind == FilterKind::kRightInvariant) {
     throw std::invalid_argument("the RIEKF takes landmark measurements");

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
+
+#include "lieslam/solver/chi_squared.h"
+
 namespace lieslam::filter {
 
 using Eigen::Matrix3d;
@@ -127,6 +131,12 @@ StereoFilterOptions GaugeStart(const Dataset& data,
 StereoFilterRun RunStereoFilter(const Dataset& data,
                                 const StereoFilterOptions& options) {
   RequireMap(data);
+  if (options.nees && !data.has_truth()) {
+    throw std::invalid_argument("the NEES needs the log's ground truth");
+  }
+  const double nees_low = options.nees ? ChiSquaredQuantile(6, 0.005) : 0.0;
+  const double nees_high = options.nees ? ChiSquaredQuantile(6, 0.995) : 0.0;
+  int nees_in_band = 0;
   const gyro_velocity::Window& window = options.window;
   const FilterKind kind = KindOf(options.filter);
   const bool pseudo = UsesPseudoMeasurements(options.filter);
@@ -178,12 +188,22 @@ StereoFilterRun RunStereoFilter(const Dataset& data,
       }
       const int used = count - (run.rejected.total() - rejected_before);
       run.measurements += used;
-      if (used > 0) ++run.corrections;
+      if (used > 0) {
+        ++run.corrections;
+        if (options.nees) {
+          const Vector6 e = ErrorOf(kind, filter.estimate(), data.true_poses[k]);
+          const double nees = e.dot(filter.covariance().llt().solve(e));
+          if (nees >= nees_low && nees <= nees_high) ++nees_in_band;
+        }
+      }
     }
     run.estimates.push_back(filter.estimate());
     const Matrix6 to_axes = ErrorToPoseAxes(kind, filter.estimate());
     run.sigmas.push_back(
         (to_axes * filter.covariance() * to_axes.transpose()).diagonal().cwiseSqrt());
+  }
+  if (options.nees && run.corrections > 0) {
+    run.nees_inside = static_cast<double>(nees_in_band) / run.corrections;
   }
   return run;
 }

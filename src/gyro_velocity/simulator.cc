@@ -56,10 +56,12 @@ bool InImage(const Vector4d& pixels) {
 
 Dataset Simulate(const SimulationOptions& options) {
   if (!(options.duration > 0.0) || !(options.rate > 0.0) ||
-      options.num_landmarks < 0 || !(options.noise_scale >= 0.0)) {
+      options.num_landmarks < 0 || !(options.noise_scale >= 0.0) ||
+      !(options.input_variances.array() > 0.0).all() ||
+      !(options.pixel_variances.array() > 0.0).all()) {
     throw std::invalid_argument(
-        "Simulate: duration and rate must be positive, num_landmarks and "
-        "noise_scale not negative");
+        "Simulate: duration, rate and the variances must be positive, "
+        "num_landmarks and noise_scale not negative");
   }
   std::mt19937_64 geometry = Stream(options.seed, 0);
   std::mt19937_64 input_noise = Stream(options.seed, 1);
@@ -69,8 +71,8 @@ Dataset Simulate(const SimulationOptions& options) {
 
   Dataset data;
   data.camera = StarryNightLikeCamera();
-  data.input_variances << 0.01, 0.01, 0.01, 0.0025, 0.0025, 0.0025;
-  data.pixel_variances.setConstant(16.0);
+  data.input_variances = options.input_variances;
+  data.pixel_variances = options.pixel_variances;
   data.num_landmarks = options.num_landmarks;
   for (int j = 0; j < options.num_landmarks; ++j) {
     const double x = kClusterHalfWidth * uniform(geometry);

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lieslam/filter/stereo_filter.h"
 #include "lieslam/gyro_velocity/batch_slam.h"
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/gyro_velocity/simulator.h"
@@ -277,6 +278,55 @@ TEST(StarryNight, ConvertAndSolveAWindow) {
   EXPECT_LT(accuracy.attitude_rmse_deg, 0.5 * drift.attitude_rmse_deg);
   // docs/RESULTS.md: 96 to 98% on the long runs; 100 poses x 6 axes.
   EXPECT_GT(accuracy.within_3_sigma, 0.9);
+}
+
+// Section 4.2.4 on the real data (lieslam/filter/stereo_filter.h): the
+// pseudo-measurement noise statistics against the thesis's printed ones, and
+// a filter pass of `lieslam filter`. Erratum: the thesis defines
+// nu = upsilon - upsilon_hat but prints E[nu] = [0.0047 0.0031 -0.0024] m,
+// which is the mean of upsilon_hat - upsilon; R (sign-free) matches to its
+// three printed digits but for two entries off by one in the last digit.
+TEST(StarryNight, PseudoMeasurementNoiseAndAFilterPass) {
+  LIESLAM_SKIP_WITHOUT_DATA("starry_night/dataset3.mat");
+  const std::string dir = MakeTestDirectory();
+  const std::string log = dir + "/starry_night.log";
+  ASSERT_EQ(std::system(("/usr/bin/python3 scripts/convert_starry_night.py " +
+                         DataFile("starry_night/dataset3.mat") + " " + log +
+                         " > /dev/null")
+                            .c_str()),
+            0);
+  const Dataset data = ReadGyroVelocityLog(log);
+  const filter::PseudoMeasurementNoise noise =
+      filter::EstimatePseudoMeasurementNoise(data);
+  EXPECT_EQ(noise.count, 9410);
+  const Eigen::Vector3d thesis_mean(0.0047, 0.0031, -0.0024);
+  // Printed to 1e-4: half a unit of rounding, and one unit for the z entry
+  // (ours -0.00234 rounds to -0.0023).
+  EXPECT_LT((noise.mean + thesis_mean).cwiseAbs().maxCoeff(), 1.01e-4);
+  EXPECT_GT((noise.mean - thesis_mean).norm(), 0.01);
+  Eigen::Matrix3d thesis_r;
+  thesis_r << 1.11e-3, 1.59e-4, -1.23e-4,  //
+      1.59e-4, 2.42e-4, -1.07e-4,           //
+      -1.23e-4, -1.07e-4, 7.00e-4;
+  // Three printed digits: within 5% of each entry (the largest deviation,
+  // -1.28e-4 against -1.23e-4, is 4%).
+  EXPECT_LT(((noise.covariance - thesis_r).array() / thesis_r.array()).abs().maxCoeff(),
+            0.05);
+  const std::string est = dir + "/filter.tum", sigma = dir + "/filter_sigma.csv";
+  const CommandResult run = RunLieslam("filter --data=" + log +
+                                           " --filter=riekf-c --window=1215:1714 "
+                                           "--output=" + est + " --sigma_output=" + sigma,
+                                       dir);
+  ASSERT_EQ(run.exit_status, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("poses 1215:1714 (500)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("estimate:"), std::string::npos) << run.out;
+  EXPECT_TRUE(FileExists(est));
+  EXPECT_TRUE(FileExists(sigma));
+  const CommandResult bad = RunLieslam("filter --data=" + log + " --filter=riekf", dir);
+  EXPECT_NE(bad.exit_status, 0);
+  EXPECT_NE(bad.err.find("--filter must be mekf-c, riekf-c, mekf-rl or riekf-rl"),
+            std::string::npos)
+      << bad.err;
 }
 
 }  // namespace

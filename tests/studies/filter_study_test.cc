@@ -1,9 +1,10 @@
 // The filter studies (studies/filter_study.h): a trial's figures do not depend
-// on the thread count, and bad options are refused.
+// on the thread count (the stereo sweeps too), and bad options are refused.
 #include "studies/filter_study.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -22,6 +23,32 @@ TEST(FilterStudy, ResultsAreIdenticalWhateverTheThreadCount) {
   const std::string one = StudyCsv(RunFilterStudy(options));
   options.threads = 3;
   EXPECT_EQ(StudyCsv(RunFilterStudy(options)), one);
+}
+
+TEST(FilterStudy, StereoSweepsAreDeterministicAndPairTheFilters) {
+  StudyOptions options;
+  options.trials = 3;
+  options.sweep = "stereo-attitude";
+  options.levels = {0.2, 0.6};
+  const std::vector<TrialResult> one = RunFilterStudy(options);
+  options.threads = 2;
+  const std::vector<TrialResult> two = RunFilterStudy(options);
+  ASSERT_EQ(one.size(), 2u * 3u * 4u);
+  for (size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].filter, two[i].filter);
+    EXPECT_EQ(one[i].attitude_rmse, two[i].attitude_rmse);
+    EXPECT_EQ(one[i].position_rmse, two[i].position_rmse);
+    EXPECT_TRUE(std::isfinite(one[i].attitude_rmse));
+  }
+  EXPECT_EQ(one[0].filter, "MEKF-C");
+  EXPECT_EQ(one[3].filter, "RIEKF-RL");
+  const std::string table = StudySummaryTable(options, one);
+  EXPECT_NE(table.find("| RIEKF-C |"), std::string::npos) << table;
+  options.sweep = "stereo-real";
+  EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);  // no --data
+  options.sweep = "stereo";
+  options.bias = true;
+  EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);
 }
 
 TEST(FilterStudy, RefusesBadOptions) {

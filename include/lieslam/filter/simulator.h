@@ -60,7 +60,10 @@ struct Scenario {
 // Throws std::invalid_argument for inconsistent options.
 Scenario Simulate(const ScenarioOptions& options);
 
-enum class Measurement { kPosition, kLandmarks };
+// kStereoPixels and kPseudoLandmarks are the measurements of the stereo
+// filters (lieslam/filter/stereo_filter.h), named here for the studies;
+// RunFilter takes only kPosition and kLandmarks.
+enum class Measurement { kPosition, kLandmarks, kStereoPixels, kPseudoLandmarks };
 
 struct FilterRunOptions {
   FilterKind kind = FilterKind::kLeftInvariant;

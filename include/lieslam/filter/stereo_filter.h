@@ -64,6 +64,8 @@ struct StereoFilterOptions {
   Matrix6 initial_covariance = Matrix6::Identity();
   // R of the pseudo-measurements (the RL filters).
   Eigen::Matrix3d pseudo_covariance = Eigen::Matrix3d::Identity();
+  // Check the NEES against the ground truth (StereoFilterRun::nees_inside).
+  bool nees = false;
 };
 
 // The start of a pass over `window` from the log's gauge
@@ -83,9 +85,14 @@ struct StereoFilterRun {
   StereoRejections rejected;
   int corrections = 0;  // poses with at least one measurement used
   int measurements = 0;  // measurements used
+  // With options.nees: the share of corrected poses whose NEES
+  // e^T P^-1 e (e = ErrorOf(kind, estimate, truth)) lies inside the
+  // two-sided 99% chi-squared band of 6 degrees of freedom.
+  double nees_inside = 0.0;
 };
 
-// Throws std::invalid_argument when the log has no surveyed landmarks.
+// Throws std::invalid_argument when the log has no surveyed landmarks, or
+// options.nees without ground truth.
 StereoFilterRun RunStereoFilter(const gyro_velocity::Dataset& data,
                                 const StereoFilterOptions& options);
 

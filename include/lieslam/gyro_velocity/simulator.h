@@ -30,6 +30,11 @@ struct SimulationOptions {
   // Scales the drawn noise; the logged variances stay nominal. 0 gives
   // noise-free data.
   double noise_scale = 1.0;
+  // Per-sample variances of [omega; v] ((rad/s)^2, (m/s)^2) and of the four
+  // pixel coordinates (px^2), logged as the log's noise record.
+  Vector6d input_variances =
+      (Vector6d() << 0.01, 0.01, 0.01, 0.0025, 0.0025, 0.0025).finished();
+  Vector4d pixel_variances = Vector4d::Constant(16.0);
   std::uint64_t seed = 1;
 };
 
