@@ -62,7 +62,9 @@ DEFINE_string(init, "",
               "print each final cost, keep the lowest). slam: dead_reckoning "
               "(default: from the prior) | incremental (grow the batch over "
               "--window_length windows, each warm-started from the previous "
-              "solution plus dead reckoning) | truth (needs ground truth) | "
+              "solution plus dead reckoning) | filter (gyro_velocity logs: one "
+              "forward RIEKF-C pass over the surveyed landmarks) | truth "
+              "(needs ground truth) | "
               "compare (solve from each truth-free start, keep the lowest "
               "final cost; with ground truth also the cost reached from the "
               "truth)");

@@ -84,10 +84,11 @@ int RunGyroVelocitySlam(const Dataset& data) {
   PrintStartNotes(starts.runs, options.incremental);
   if (starts.runs.size() > 1) {
     for (const StartRun& run : starts.runs) {
-      std::printf("init %-14s final cost %.12g, %d iterations (%s), %.3f s\n",
+      std::printf("init %-14s final cost %.12g, %d iterations (%s), start "
+                  "%.4f s, solve %.3f s\n",
                   InitStrategyName(run.strategy), run.report.final_cost,
                   run.report.iterations, run.report.termination.c_str(),
-                  run.report.wall_time);
+                  run.init_time, run.report.wall_time);
       if (data.has_truth()) {
         PrintAccuracy(("  " + std::string(InitStrategyName(run.strategy)) + ":")
                           .c_str(),

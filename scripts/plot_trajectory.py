@@ -2,7 +2,7 @@
 """Plots an estimated trajectory against the ground truth.
 
     /usr/bin/python3 scripts/plot_trajectory.py EST.tum TRUTH.tum \
-        [--sigmas SIGMAS.csv] -o OUT.png
+        [--sigmas SIGMAS.csv] [--label NAME] [--also NAME=OTHER.tum ...] -o OUT.png
 
 EST.tum and TRUTH.tum: TUM trajectories ("t x y z qx qy qz qw", body-to-world,
 as `lieslam slam --output/--truth_output` write them), matched line by line.
@@ -10,7 +10,9 @@ Left: top view (x, y) of both. Right: the six per-axis errors of the
 estimate, attitude Log(C_hat^T C) about the body axes and position r - r_hat
 along the world axes (the axes `lieslam slam` counts its 3-sigma share in,
 the same for both perturbations), with the 3-sigma envelopes of SIGMAS.csv
-(`lieslam slam --sigma_output`) when given. Needs Debian's
+(`lieslam slam --sigma_output`) when given. Each --also adds another
+estimate of the same poses (`lieslam filter --output` beside the batch's)
+to both sides, without its envelope. Needs Debian's
 python3-matplotlib, python3-numpy and python3-scipy.
 """
 
@@ -24,6 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
+COLOURS = ["tab:blue", "tab:green", "tab:purple", "tab:orange"]
 AXES = ["attitude x [deg]", "attitude y [deg]", "attitude z [deg]",
         "position x [m]", "position y [m]", "position z [m]"]
 
@@ -57,12 +60,26 @@ def main():
     parser.add_argument("--sigmas", help="lieslam slam --sigma_output CSV")
     parser.add_argument("-o", "--output", required=True, help="PNG to write")
     parser.add_argument("--title", default="")
+    parser.add_argument("--label", default="estimate",
+                        help="legend name of ESTIMATE")
+    parser.add_argument("--also", action="append", default=[],
+                        metavar="NAME=FILE.tum",
+                        help="another estimate of the same poses")
     args = parser.parse_args()
     try:
         estimate = load_tum(args.estimate)
         truth = load_tum(args.truth)
         if estimate.shape != truth.shape:
             raise ValueError("estimate and truth have different lengths")
+        others = []
+        for item in args.also:
+            name, equals, path = item.partition("=")
+            if not equals or not name or not path:
+                raise ValueError(f"--also {item}: expected NAME=FILE.tum")
+            other = load_tum(path)
+            if other.shape != truth.shape:
+                raise ValueError(f"{path}: not the same poses as the truth")
+            others.append((name, other))
         sigmas = None
         if args.sigmas:
             sigmas = load_sigmas(args.sigmas)
@@ -79,7 +96,11 @@ def main():
     grid = figure.add_gridspec(3, 3, width_ratios=[1.4, 1, 1])
     top = figure.add_subplot(grid[:, 0])
     top.plot(truth[:, 1], truth[:, 2], "k-", lw=1.0, label="truth")
-    top.plot(estimate[:, 1], estimate[:, 2], "r-", lw=0.8, label="estimate")
+    top.plot(estimate[:, 1], estimate[:, 2], "r-", lw=0.8, label=args.label)
+    other_errors = []
+    for (name, other), colour in zip(others, COLOURS):
+        top.plot(other[:, 1], other[:, 2], "-", color=colour, lw=0.8, label=name)
+        other_errors.append((name, colour, axis_errors(other, truth)))
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
     top.set_aspect("equal", adjustable="datalim")
@@ -87,7 +108,10 @@ def main():
     top.set_title("top view" + (f": {args.title}" if args.title else ""))
     for axis in range(6):
         ax = figure.add_subplot(grid[axis % 3, 1 + axis // 3])
-        ax.plot(time, errors[:, axis] * scale[axis], "b-", lw=0.6, label="error")
+        ax.plot(time, errors[:, axis] * scale[axis], "r-", lw=0.6, label=args.label)
+        for name, colour, other in other_errors:
+            ax.plot(time, other[:, axis] * scale[axis], "-", color=colour, lw=0.6,
+                    label=name)
         if sigmas is not None:
             envelope = 3.0 * sigmas[:, 1 + axis] * scale[axis]
             ax.fill_between(time, -envelope, envelope, color="0.8",
@@ -97,6 +121,8 @@ def main():
         ax.set_ylabel(AXES[axis])
         if axis % 3 == 2:
             ax.set_xlabel("time [s]")
+        if axis == 0 and other_errors:
+            ax.legend(loc="best", fontsize=7)
     figure.tight_layout()
     figure.savefig(args.output, dpi=80)
     return 0

@@ -100,6 +100,18 @@ Estimate DeadReckon(const Dataset& data, const ProblemOptions& options) {
   return start;
 }
 
+Estimate StartFromPoses(const Dataset& data, const ProblemOptions& options,
+                        std::vector<SE3d> poses) {
+  const Window window = ResolveWindow(data, options);
+  if (poses.size() != static_cast<size_t>(window.last - window.first + 1)) {
+    throw std::invalid_argument("StartFromPoses: one pose per pose of the window");
+  }
+  Estimate start;
+  start.states = std::move(poses);
+  start.landmarks = StartLandmarks(data, options, window, start.states);
+  return start;
+}
+
 Estimate TruthStart(const Dataset& data, const ProblemOptions& options) {
   const Window window = ResolveWindow(data, options);
   if (!data.has_truth()) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "lieslam/filter/stereo_filter.h"
 #include "lieslam/models/gyro_velocity_process_model.h"
 #include "lieslam/solver/timing.h"
 #include "src/solver/held_block.h"
@@ -142,8 +143,8 @@ Estimate StartInFrontOfCameras(const Dataset& data,
   const SolveReport report = Solve(problem, options.solve);
   char line[256];
   std::snprintf(line, sizeof(line),
-                "start: %d stereo measurements behind their camera after dead "
-                "reckoning; starting from the relative-landmark solution (cost "
+                "start: %d stereo measurements behind their camera at the "
+                "start; starting from the relative-landmark solution (cost "
                 "%.10g, %d iterations)",
                 behind, report.final_cost, report.iterations);
   *note = line;
@@ -164,15 +165,29 @@ Estimate InitialEstimate(InitStrategy strategy, const Dataset& data,
       run->init_time = SecondsSince(start_time);
       return truth;
     }
-    case InitStrategy::kDeadReckoning:
-      return StartInFrontOfCameras(data, options,
-                                   DeadReckon(data, options.problem),
-                                   &run->note);
-    case InitStrategy::kIncremental: {
-      const Estimate incremental =
-          InitializeIncrementally(data, options, &run->windows);
+    case InitStrategy::kDeadReckoning: {
+      const Estimate start = StartInFrontOfCameras(
+          data, options, DeadReckon(data, options.problem), &run->note);
       run->init_time = SecondsSince(start_time);
-      return StartInFrontOfCameras(data, options, incremental, &run->note);
+      return start;
+    }
+    case InitStrategy::kIncremental: {
+      const Estimate start = StartInFrontOfCameras(
+          data, options, InitializeIncrementally(data, options, &run->windows),
+          &run->note);
+      run->init_time = SecondsSince(start_time);
+      return start;
+    }
+    case InitStrategy::kFilter: {
+      const Window window = ResolveWindow(data, options.problem);
+      filter::StereoFilterRun pass = filter::RunStereoFilter(
+          data, filter::GaugeStart(data, window, filter::StereoFilter::kRiekfC));
+      const Estimate start = StartInFrontOfCameras(
+          data, options,
+          StartFromPoses(data, options.problem, std::move(pass.estimates)),
+          &run->note);
+      run->init_time = SecondsSince(start_time);
+      return start;
     }
     default:
       break;

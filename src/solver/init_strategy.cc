@@ -16,6 +16,8 @@ const char* InitStrategyName(InitStrategy strategy) {
       return "dead_reckoning";
     case InitStrategy::kIncremental:
       return "incremental";
+    case InitStrategy::kFilter:
+      return "filter";
     case InitStrategy::kTruth:
       return "truth";
     case InitStrategy::kCompare:

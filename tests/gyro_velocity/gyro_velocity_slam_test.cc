@@ -282,7 +282,7 @@ TEST(StarryNight, ConvertAndSolveAWindow) {
 
 // Section 4.2.4 on the real data (lieslam/filter/stereo_filter.h): the
 // pseudo-measurement noise statistics against the thesis's printed ones, and
-// a filter pass of `lieslam filter`. Erratum: the thesis defines
+// a filter pass of `lieslam filter` and the filter start of `slam`. Erratum: the thesis defines
 // nu = upsilon - upsilon_hat but prints E[nu] = [0.0047 0.0031 -0.0024] m,
 // which is the mean of upsilon_hat - upsilon; R (sign-free) matches to its
 // three printed digits but for two entries off by one in the last digit.
@@ -322,6 +322,15 @@ TEST(StarryNight, PseudoMeasurementNoiseAndAFilterPass) {
   EXPECT_NE(run.out.find("estimate:"), std::string::npos) << run.out;
   EXPECT_TRUE(FileExists(est));
   EXPECT_TRUE(FileExists(sigma));
+  // --init=filter reaches the truth-started optimum over the whole run.
+  for (const char* landmarks : {"known", "estimated"}) {
+    const CommandResult slam = RunLieslam(
+        "slam --data=" + log + " --init=filter --landmarks=" + landmarks, dir);
+    ASSERT_EQ(slam.exit_status, 0) << slam.out << slam.err;
+    const size_t at = slam.out.find("relative difference ");
+    ASSERT_NE(at, std::string::npos) << slam.out;
+    EXPECT_LT(std::stod(slam.out.substr(at + 20)), 1e-6) << slam.out;
+  }
   const CommandResult bad = RunLieslam("filter --data=" + log + " --filter=riekf", dir);
   EXPECT_NE(bad.exit_status, 0);
   EXPECT_NE(bad.err.find("--filter must be mekf-c, riekf-c, mekf-rl or riekf-rl"),

@@ -4,8 +4,8 @@
 // a lag covering every window is the prefix-wide solve; runs are
 // deterministic. The start policies: a start with points behind their
 // cameras is replaced by the relative-landmark solution, one that has none is
-// kept; the multi-start keeps the lowest final cost and solves from the truth
-// when asked.
+// kept; the filter start reaches the truth-started optimum; the multi-start
+// keeps the lowest final cost and solves from the truth when asked.
 #include "lieslam/gyro_velocity/initialization.h"
 
 #include <cmath>
@@ -150,9 +150,10 @@ TEST(SolveFromStarts, KeepsTheLowestFinalCostAndSolvesFromTheTruth) {
   const Comparison c = SolveFromStarts(
       {std::begin(kTruthFreeStrategies), std::end(kTruthFreeStrategies)}, data,
       options, true);
-  ASSERT_EQ(c.starts.runs.size(), 2u);
+  ASSERT_EQ(c.starts.runs.size(), 3u);
   EXPECT_EQ(c.starts.runs[0].strategy, InitStrategy::kDeadReckoning);
   EXPECT_EQ(c.starts.runs[1].strategy, InitStrategy::kIncremental);
+  EXPECT_EQ(c.starts.runs[2].strategy, InitStrategy::kFilter);
   EXPECT_GT(c.starts.runs[1].windows, 0);
   for (const StartRun& run : c.starts.runs) {
     EXPECT_LE(c.starts.solution.report.final_cost, run.report.final_cost);
@@ -164,6 +165,32 @@ TEST(SolveFromStarts, KeepsTheLowestFinalCostAndSolvesFromTheTruth) {
   ASSERT_TRUE(c.truth.has_value());
   EXPECT_TRUE(ReachesOptimum(c.starts.solution.report.final_cost,
                              c.truth->report.final_cost));
+}
+
+// The filter start: the filtered poses and, with estimated landmarks, the
+// landmarks triangulated through them; it reaches the truth-started optimum
+// without ground truth, and needs the surveyed landmarks as its map.
+TEST(FilterStart, ReachesTheTruthStartedOptimumWithoutGroundTruth) {
+  Dataset data = Scenario(1.0);
+  for (LandmarkMode landmarks : {LandmarkMode::kKnown, LandmarkMode::kEstimated}) {
+    InitializationOptions options;
+    options.problem.landmarks = landmarks;
+    StartRun truth_run, filter_run;
+    const Solution truth = SolveFrom(InitStrategy::kTruth, data, options, &truth_run);
+    Dataset without_truth = data;
+    without_truth.true_poses.clear();
+    const Solution filtered =
+        SolveFrom(InitStrategy::kFilter, without_truth, options, &filter_run);
+    EXPECT_GT(filter_run.init_time, 0.0);
+    EXPECT_TRUE(ReachesOptimum(filtered.report.final_cost, truth.report.final_cost))
+        << filtered.report.final_cost << " vs " << truth.report.final_cost;
+  }
+  data.known_landmarks.clear();
+  InitializationOptions estimated;
+  estimated.problem.landmarks = LandmarkMode::kEstimated;
+  StartRun run;
+  EXPECT_THROW(InitialEstimate(InitStrategy::kFilter, data, estimated, &run),
+               std::invalid_argument);
 }
 
 TEST(SolveFromStarts, RefusesTheTruthStartWithoutGroundTruth) {

@@ -81,6 +81,10 @@ Prior<SE3d> GaugePrior(const Dataset& data, const Window& window);
 // stereo sighting in the window with positive disparity, through the
 // dead-reckoned pose (estimated; landmarks never seen stay at the origin).
 Estimate DeadReckon(const Dataset& data, const ProblemOptions& options);
+// A start at the window's `poses` (one per pose) with the landmarks of
+// DeadReckon placed through them.
+Estimate StartFromPoses(const Dataset& data, const ProblemOptions& options,
+                        std::vector<SE3d> poses);
 // The ground truth of the window (requires data.has_truth()); landmarks at
 // their known positions, or triangulated as in DeadReckon when the log has
 // none.

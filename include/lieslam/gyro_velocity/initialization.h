@@ -8,6 +8,12 @@
 //   stay at their surveyed positions), and is solved with the options'
 //   measurement model (the relative-landmark one when a stereo point lies
 //   behind its camera at the window's start);
+// - one forward pass of the RIEKF-C (lieslam/filter/stereo_filter.h: the
+//   invariant filter of the camera model, which needs no ground truth) from
+//   the gauge, with the landmarks placed as dead reckoning places them
+//   (batch_slam.h StartFromPoses) through the filtered poses; the filter's
+//   map is the log's surveyed landmarks, so this start needs them even when
+//   the batch estimates the landmarks;
 // - the ground truth (batch_slam.h TruthStart);
 // and the multi-start driver (lieslam/solver/multi_start.h) over them, with
 // the truth-started solve for comparison when the log has ground truth.
@@ -28,12 +34,13 @@ namespace lieslam::gyro_velocity {
 // The starts a gyro-velocity problem takes (--init).
 constexpr std::initializer_list<InitStrategy> kGyroVelocityStarts = {
     InitStrategy::kDeadReckoning, InitStrategy::kIncremental,
-    InitStrategy::kTruth, InitStrategy::kCompare};
+    InitStrategy::kFilter, InitStrategy::kTruth, InitStrategy::kCompare};
 
 // The truth-free strategies, in the order compare runs them (ties keep the
 // first).
 constexpr InitStrategy kTruthFreeStrategies[] = {InitStrategy::kDeadReckoning,
-                                                 InitStrategy::kIncremental};
+                                                 InitStrategy::kIncremental,
+                                                 InitStrategy::kFilter};
 
 struct InitializationOptions {
   ProblemOptions problem;
@@ -62,8 +69,8 @@ Estimate StartInFrontOfCameras(const Dataset& data,
                                const InitializationOptions& options,
                                const Estimate& start, std::string* note);
 
-// The start of `strategy` (dead reckoning and incremental moved in front of
-// the cameras, truth as it is), with its windows, time and notes in *run
+// The start of `strategy` (dead reckoning, incremental and filter moved in
+// front of the cameras, truth as it is), with its windows, time and notes in *run
 // (run->report is left to the solve). Throws std::invalid_argument for kTruth
 // on a log without ground truth and for strategies not in
 // kGyroVelocityStarts or kCompare.

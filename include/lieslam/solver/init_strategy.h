@@ -3,7 +3,7 @@
 // that make sense for it:
 //   pose graphs:          file, spanning_tree, chordal, compare
 //   IMU batch SLAM:       dead_reckoning, incremental, truth, compare
-//   gyro-velocity logs:   dead_reckoning, incremental, truth, compare
+//   gyro-velocity logs:   dead_reckoning, incremental, filter, truth, compare
 // kCompare solves from each truth-free start the problem has and keeps the
 // lowest final cost (lieslam/solver/multi_start.h).
 #ifndef LIESLAM_SOLVER_INIT_STRATEGY_H_
@@ -21,12 +21,13 @@ enum class InitStrategy {
   kDeadReckoning,  // the process model integrated from the prior
   kIncremental,    // the batch grown window by window
                    // (lieslam/solver/incremental_initialization.h)
+  kFilter,         // one forward Kalman filter pass (lieslam/filter/)
   kTruth,          // the ground truth (for studies: which optimum is right)
   kCompare,        // each truth-free start, the lowest final cost kept
 };
 
 // "file", "spanning_tree", "chordal", "dead_reckoning", "incremental",
-// "truth", "compare".
+// "filter", "truth", "compare".
 const char* InitStrategyName(InitStrategy strategy);
 
 // The strategy named `name` among `allowed`; throws std::invalid_argument
