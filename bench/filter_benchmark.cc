@@ -6,6 +6,8 @@
 
 #include "lieslam/filter/se3_bias_filter.h"
 #include "lieslam/filter/simulator.h"
+#include "lieslam/filter/stereo_filter.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/solver/timing.h"
 
 namespace lieslam::filter {
@@ -79,6 +81,31 @@ std::vector<FilterTiming> TimeFilterPasses(int repeats) {
     for (int run = 0; run < repeats; ++run) seconds.push_back(c.pass());
     timings.push_back({c.name, static_cast<int>(s.inputs.size()),
                        static_cast<int>(s.positions.size()), Median(seconds)});
+  }
+  return timings;
+}
+
+std::vector<FilterTiming> TimeStereoFilterPasses(const std::string& path,
+                                                 int repeats) {
+  if (repeats < 1) throw std::invalid_argument("bench-filter: --repeats >= 1");
+  const gyro_velocity::Dataset data = gyro_velocity::ReadGyroVelocityLog(path);
+  const gyro_velocity::Window window =
+      gyro_velocity::ResolveWindow(data, gyro_velocity::ProblemOptions());
+  std::vector<FilterTiming> timings;
+  for (StereoFilter filter : kStereoFilters) {
+    const StereoFilterOptions options = GaugeStart(data, window, filter);
+    std::vector<double> seconds;
+    int corrections = 0;
+    for (int run = 0; run < repeats; ++run) {
+      const auto start = std::chrono::steady_clock::now();
+      const StereoFilterRun pass = RunStereoFilter(data, options);
+      seconds.push_back(SecondsSince(start));
+      corrections = pass.corrections;
+    }
+    timings.push_back({std::string(StereoFilterLabel(filter)) + ", " +
+                           std::to_string(data.measurements.size()) + " stereo",
+                       static_cast<int>(data.inputs.size()), corrections,
+                       Median(seconds)});
   }
   return timings;
 }
