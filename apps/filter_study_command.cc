@@ -6,7 +6,8 @@
 // stereo studies of Section 4.2.4: --sweep=stereo (Figure 4.14, simulated),
 // --sweep=stereo-attitude (Figure 4.13, P0's attitude sigma at --levels in
 // degrees, default 10:10:120), --sweep=stereo-real --data=LOG (Figure 4.15,
-// the real Starry Night log); 500 trials by default for the last two. Prints
+// the real Starry Night log); 500 trials by default for the last two;
+// --own_errors starts each stereo filter from the draw in its own error. Prints
 // the summary table. With --out=DIR the run goes into the folder (run.txt,
 // trials.csv grown by whole jobs, summary.md), with --shard=I/N, --resume, a
 // progress line on stderr and SIGINT stopping it between jobs (rows on disk
@@ -39,6 +40,10 @@ DECLARE_string(shard);
 DECLARE_bool(resume);
 DECLARE_string(levels);
 DECLARE_int32(trials);
+DEFINE_bool(own_errors, false,
+            "filter-study, stereo sweeps: each filter starts from the drawn "
+            "error in its own error definition (default: one start for all, "
+            "drawn in the pose axes)");
 DEFINE_bool(bias, false,
             "filter-study: the gyro-bias filters of Section 4.3 (RIEKF on G1, "
             "MEKF with bias) instead of Table 4.1's");
@@ -92,6 +97,7 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
     const bool five_hundred = options.sweep == "stereo" || options.sweep == "stereo-real";
     options.trials = FlagGiven("trials") ? FLAGS_trials : five_hundred ? 500 : 50;
     options.data = FLAGS_data;
+    options.own_errors = FLAGS_own_errors;
     options.threads = FLAGS_threads;
     options.seed = FLAGS_seed;
     options.bias = FLAGS_bias;

@@ -120,6 +120,9 @@ void CheckOptions(const StudyOptions& options) {
         "all | attitude | stereo | stereo-attitude | stereo-real, got '" +
         options.sweep + "'");
   }
+  if (options.own_errors && !IsStereoSweep(options.sweep)) {
+    throw std::invalid_argument("filter study: own_errors is for the stereo sweeps");
+  }
   if (IsStereoSweep(options.sweep) && options.bias) {
     throw std::invalid_argument("filter study: the stereo sweeps have no bias variant");
   }
@@ -143,10 +146,6 @@ void CheckOptions(const StudyOptions& options) {
   }
 }
 
-std::vector<StudyFilter> FiltersOf(const StudyOptions& options) {
-  if (IsStereoSweep(options.sweep)) return StereoFilters();
-  return options.bias ? BiasFilters() : options.filters;
-}
 
 std::mt19937_64 JobRandom(const StudyOptions& options, int level_index, int trial) {
   std::seed_seq seq{static_cast<std::uint32_t>(options.seed),
@@ -178,13 +177,23 @@ std::vector<TrialResult> RunStereoJob(const StudyOptions& options,
       EstimatePseudoMeasurementNoise(data).covariance;
   gyro_velocity::ProblemOptions problem;
   problem.window = gyro_velocity::ResolveWindow(data, problem);
+  // One start for the four filters: the error drawn in the pose axes (the
+  // MEKF's error), P0 carried into each filter's error.
+  const SE3d initial =
+      EstimateWithError(FilterKind::kMultiplicative, data.true_poses[0], initial_error);
   std::vector<TrialResult> rows;
   for (StereoFilter filter : kStereoFilters) {
     StereoFilterOptions run;
     run.filter = filter;
     run.window = problem.window;
-    run.initial = EstimateWithError(KindOf(filter), data.true_poses[0], initial_error);
-    run.initial_covariance = p0;
+    if (options.own_errors) {
+      run.initial =
+          EstimateWithError(KindOf(filter), data.true_poses[0], initial_error);
+      run.initial_covariance = p0;
+    } else {
+      run.initial = initial;
+      run.initial_covariance = PoseAxesCovarianceToError(KindOf(filter), initial, p0);
+    }
     run.pseudo_covariance = pseudo_covariance;
     run.nees = true;
     const StereoFilterRun r = RunStereoFilter(data, run);
@@ -208,7 +217,7 @@ std::vector<TrialResult> RunJob(const StudyOptions& options,
                                 const gyro_velocity::Dataset* log, int job) {
   if (IsStereoSweep(options.sweep)) return RunStereoJob(options, log, job);
   const bool attitude_sweep = options.sweep == "attitude";
-  const std::vector<StudyFilter> study_filters = FiltersOf(options);
+  const std::vector<StudyFilter> study_filters = StudyFiltersOf(options);
   const Matrix6 table_p0 = Table41InitialCovariance();
   const Eigen::LLT<Matrix6> sqrt_p0(table_p0);
   const Eigen::Matrix<double, 9, 9> bias_p0 = BiasInitialCovariance();
@@ -273,6 +282,11 @@ std::vector<TrialResult> RunJob(const StudyOptions& options,
 
 }  // namespace
 
+std::vector<StudyFilter> StudyFiltersOf(const StudyOptions& options) {
+  if (IsStereoSweep(options.sweep)) return StereoFilters();
+  return options.bias ? BiasFilters() : options.filters;
+}
+
 size_t RunFilterStudyJobs(
     const StudyOptions& options, const std::vector<int>& jobs,
     const std::function<void(int, const std::vector<TrialResult>&)>& on_job,
@@ -302,7 +316,7 @@ size_t RunFilterStudyJobs(
 
 std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
   CheckOptions(options);
-  const int filters = static_cast<int>(FiltersOf(options).size());
+  const int filters = static_cast<int>(StudyFiltersOf(options).size());
   const int count = static_cast<int>(options.levels.size()) * options.trials;
   std::vector<int> jobs(count);
   for (int j = 0; j < count; ++j) jobs[j] = j;
@@ -318,7 +332,7 @@ std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
 
 std::string StudySummaryTable(const StudyOptions& options,
                               const std::vector<TrialResult>& results) {
-  const std::vector<StudyFilter> study_filters = FiltersOf(options);
+  const std::vector<StudyFilter> study_filters = StudyFiltersOf(options);
   const int filters = static_cast<int>(study_filters.size());
   std::string table =
       "| level | filter | mean attitude RMSE (rad) | mean position RMSE (m) | "

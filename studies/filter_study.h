@@ -62,11 +62,16 @@ std::vector<StudyFilter> BiasFilters();
 Eigen::Matrix<double, 9, 9> BiasInitialCovariance();
 
 // The stereo studies of Section 4.2.4 (lieslam/filter/stereo_filter.h): the
-// four filters MEKF-C, RIEKF-C, MEKF-RL, RIEKF-RL, each from the same draw
-// of the initial error in its own error definition, with
-// P0 = diag((pi/12)^2 1, 0.1^2 1) (attitude, position; the thesis prints
-// them in the other order) and R of the pseudo-measurements estimated
-// against the trial's ground truth:
+// four filters MEKF-C, RIEKF-C, MEKF-RL, RIEKF-RL from one initial estimate
+// per trial, its error drawn in the pose axes (attitude about the body axes,
+// position along the world axes) from P0 = diag((pi/12)^2 1, 0.1^2 1)
+// (attitude, position; the thesis prints them in the other order), P0 carried
+// into each filter's error (PoseAxesCovarianceToError), and R of the
+// pseudo-measurements estimated against the trial's ground truth. With
+// StudyOptions::own_errors the draw is applied in each filter's own error
+// with P0 as it is (the Table 4.1 rows' "own initialization"); the RIEKF's
+// initial position error then grows with the distance from the world origin
+// (Exp(e) T moves r by about phi x r).
 //   sweep "stereo"           Figure 4.14: simulated runs like Starry Night
 //                            (StarryNightLikeSimulation), one per trial;
 //   sweep "stereo-attitude"  Figure 4.13: the same, the attitude sigma of
@@ -85,6 +90,8 @@ struct StudyOptions {
   std::string sweep = "none";
   // The log of sweep "stereo-real".
   std::string data;
+  // The stereo sweeps: each filter starts from the draw in its own error.
+  bool own_errors = false;
   // Run the bias filters (BiasFilters(); `filters` is then ignored).
   bool bias = false;
   std::vector<double> levels = {0.05};
@@ -93,6 +100,10 @@ struct StudyOptions {
   int threads = 1;
   std::vector<StudyFilter> filters = Table41Filters();
 };
+
+// The filters of a study's rows, in row order: the stereo filters for the
+// stereo sweeps, the bias filters with `bias`, else options.filters.
+std::vector<StudyFilter> StudyFiltersOf(const StudyOptions& options);
 
 // Every (level, trial, filter), in that order. Throws std::invalid_argument
 // for an unknown sweep or a non-positive measurement noise.

@@ -32,6 +32,7 @@ std::string RunText(const StudyOptions& options) {
   text << "\ntrials=" << options.trials << "\nseed=" << options.seed
        << "\nbias=" << (options.bias ? 1 : 0) << "\n";
   if (!options.data.empty()) text << "data=" << options.data << "\n";
+  if (options.own_errors) text << "own_errors=1\n";
   return text.str();
 }
 
@@ -70,6 +71,8 @@ StudyOptions ParseRunText(const std::string& text, const std::string& path) {
       options.bias = value == "1";
     } else if (key == "data") {
       options.data = value;
+    } else if (key == "own_errors") {
+      options.own_errors = value == "1";
     }
   }
   return options;
@@ -117,7 +120,7 @@ std::vector<TrialResult> ReadRows(const std::string& path) {
 std::vector<TrialResult> Ordered(const StudyOptions& options,
                                  const std::vector<TrialResult>& rows,
                                  std::set<int>* complete, const std::string& what) {
-  const std::vector<StudyFilter> filters = options.bias ? BiasFilters() : options.filters;
+  const std::vector<StudyFilter> filters = StudyFiltersOf(options);
   std::map<std::string, int> order;
   for (size_t f = 0; f < filters.size(); ++f) order[filters[f].name] = static_cast<int>(f);
   std::map<int, std::vector<const TrialResult*>> by_job;

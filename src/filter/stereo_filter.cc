@@ -106,6 +106,12 @@ PseudoMeasurementNoise EstimatePseudoMeasurementNoise(const Dataset& data) {
   return out;
 }
 
+Matrix6 PoseAxesCovarianceToError(FilterKind kind, const SE3d& estimate,
+                                  const Matrix6& pose_axes_covariance) {
+  const Matrix6 from_axes = ErrorToPoseAxes(kind, estimate).inverse();
+  return from_axes * pose_axes_covariance * from_axes.transpose();
+}
+
 StereoFilterOptions GaugeStart(const Dataset& data,
                                const gyro_velocity::Window& window,
                                StereoFilter filter) {
@@ -114,14 +120,11 @@ StereoFilterOptions GaugeStart(const Dataset& data,
   options.filter = filter;
   options.window = window;
   options.initial = gauge.mean;
-  // The prior's error Log(T^-1 mean) is the LIEKF's; both errors map to the
-  // same pose-axes error, e_filter = G_filter^-1 G_left e_left.
-  const Matrix6 to_filter =
-      ErrorToPoseAxes(KindOf(filter), gauge.mean).inverse() *
-      ErrorToPoseAxes(FilterKind::kLeftInvariant, gauge.mean);
-  options.initial_covariance = to_filter *
-                               gauge.sigma.cwiseAbs2().asDiagonal() *
-                               to_filter.transpose();
+  // The prior's error Log(T^-1 mean) is the LIEKF's.
+  const Matrix6 to_axes = ErrorToPoseAxes(FilterKind::kLeftInvariant, gauge.mean);
+  options.initial_covariance = PoseAxesCovarianceToError(
+      KindOf(filter), gauge.mean,
+      to_axes * gauge.sigma.cwiseAbs2().asDiagonal() * to_axes.transpose());
   if (UsesPseudoMeasurements(filter)) {
     options.pseudo_covariance = EstimatePseudoMeasurementNoise(data).covariance;
   }

@@ -25,32 +25,6 @@ TEST(FilterStudy, ResultsAreIdenticalWhateverTheThreadCount) {
   EXPECT_EQ(StudyCsv(RunFilterStudy(options)), one);
 }
 
-TEST(FilterStudy, StereoSweepsAreDeterministicAndPairTheFilters) {
-  StudyOptions options;
-  options.trials = 3;
-  options.sweep = "stereo-attitude";
-  options.levels = {0.2, 0.6};
-  const std::vector<TrialResult> one = RunFilterStudy(options);
-  options.threads = 2;
-  const std::vector<TrialResult> two = RunFilterStudy(options);
-  ASSERT_EQ(one.size(), 2u * 3u * 4u);
-  for (size_t i = 0; i < one.size(); ++i) {
-    EXPECT_EQ(one[i].filter, two[i].filter);
-    EXPECT_EQ(one[i].attitude_rmse, two[i].attitude_rmse);
-    EXPECT_EQ(one[i].position_rmse, two[i].position_rmse);
-    EXPECT_TRUE(std::isfinite(one[i].attitude_rmse));
-  }
-  EXPECT_EQ(one[0].filter, "MEKF-C");
-  EXPECT_EQ(one[3].filter, "RIEKF-RL");
-  const std::string table = StudySummaryTable(options, one);
-  EXPECT_NE(table.find("| RIEKF-C |"), std::string::npos) << table;
-  options.sweep = "stereo-real";
-  EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);  // no --data
-  options.sweep = "stereo";
-  options.bias = true;
-  EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);
-}
-
 TEST(FilterStudy, RefusesBadOptions) {
   StudyOptions options;
   options.sweep = "wind";
@@ -117,6 +91,50 @@ TEST(FilterStudy, ShardsMergeIntoTheUnshardedRunAndAResumeFinishesIt) {
   EXPECT_THROW(RunFilterStudyInFolder(other, resume), std::runtime_error);
   EXPECT_THROW(RunFilterStudyInFolder(options, whole), std::runtime_error);
   EXPECT_THROW(MergeFilterStudy({shards[0]}, dir + "/partial"), std::runtime_error);
+}
+
+TEST(FilterStudy, StereoSweepsAreDeterministicAndPairTheFilters) {
+  StudyOptions options;
+  options.trials = 3;
+  options.sweep = "stereo-attitude";
+  options.levels = {0.2, 0.6};
+  const std::vector<TrialResult> one = RunFilterStudy(options);
+  options.threads = 2;
+  const std::vector<TrialResult> two = RunFilterStudy(options);
+  ASSERT_EQ(one.size(), 2u * 3u * 4u);
+  for (size_t i = 0; i < one.size(); ++i) {
+    EXPECT_EQ(one[i].filter, two[i].filter);
+    EXPECT_EQ(one[i].attitude_rmse, two[i].attitude_rmse);
+    EXPECT_EQ(one[i].position_rmse, two[i].position_rmse);
+    EXPECT_TRUE(std::isfinite(one[i].attitude_rmse));
+  }
+  EXPECT_EQ(one[0].filter, "MEKF-C");
+  EXPECT_EQ(one[3].filter, "RIEKF-RL");
+  const std::string table = StudySummaryTable(options, one);
+  EXPECT_NE(table.find("| RIEKF-C |"), std::string::npos) << table;
+  // The folder run and a two-shard merge hold the same rows.
+  const std::string dir = testing::MakeTestDirectory();
+  options.threads = 1;
+  StudyRunOptions whole;
+  whole.out_dir = dir + "/whole";
+  ASSERT_TRUE(RunFilterStudyInFolder(options, whole).finished);
+  EXPECT_EQ(Read(dir + "/whole/trials.csv"), StudyCsv(one));
+  std::vector<std::string> shards;
+  for (int i = 0; i < 2; ++i) {
+    StudyRunOptions shard;
+    shard.out_dir = dir + "/shard" + std::to_string(i);
+    shard.shard_index = i;
+    shard.shard_count = 2;
+    ASSERT_TRUE(RunFilterStudyInFolder(options, shard).finished);
+    shards.push_back(shard.out_dir);
+  }
+  MergeFilterStudy(shards, dir + "/merged");
+  EXPECT_EQ(Read(dir + "/merged/trials.csv"), Read(dir + "/whole/trials.csv"));
+  options.sweep = "stereo-real";
+  EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);  // no --data
+  options.sweep = "stereo";
+  options.bias = true;
+  EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);
 }
 
 }  // namespace

@@ -55,6 +55,14 @@ struct PseudoMeasurementNoise {
 PseudoMeasurementNoise EstimatePseudoMeasurementNoise(
     const gyro_velocity::Dataset& data);
 
+// A covariance of the pose-axes error (ErrorToPoseAxes: attitude about the
+// body axes, position along the world axes; the MEKF's error) as the
+// covariance of `kind`'s error at `estimate`, to first order:
+// G^-1 P G^-T with G = ErrorToPoseAxes(kind, estimate). The starts of the
+// four filters from one estimate then describe the same uncertainty.
+Matrix6 PoseAxesCovarianceToError(FilterKind kind, const SE3d& estimate,
+                                  const Matrix6& pose_axes_covariance);
+
 struct StereoFilterOptions {
   StereoFilter filter = StereoFilter::kRiekfC;
   // Resolved (gyro_velocity::ResolveWindow).
