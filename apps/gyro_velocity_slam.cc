@@ -103,7 +103,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
   const gyro_velocity::Window window = kept.problem->window();
   std::printf("gyro_velocity: poses %d:%d (%d), %d stereo measurements%s, "
               "landmarks %s, measurement %s, perturbation %s, error %s, "
-              "robust %s, start %s\n",
+              "robust %s, start %s (%.4f s)\n",
               window.first, window.last, kept.problem->num_poses(),
               kept.problem->num_measurements(),
               kept.problem->num_dropped_measurements() > 0
@@ -116,7 +116,8 @@ int RunGyroVelocitySlam(const Dataset& data) {
               PerturbationName(problem.perturbation),
               InvariantErrorName(problem.error),
               RobustLossName(problem.robust),
-              InitStrategyName(starts.runs[starts.kept].strategy));
+              InitStrategyName(starts.runs[starts.kept].strategy),
+              starts.runs[starts.kept].init_time);
   std::printf("cost %.12g -> %.12g after %d iterations (%s), %.3f s\n",
               report.initial_cost, report.final_cost, report.iterations,
               report.termination.c_str(), report.wall_time);
