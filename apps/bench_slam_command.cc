@@ -37,7 +37,7 @@ InitStrategy BenchInitStrategy() {
   if (start == InitStrategy::kCompare) {
     throw std::invalid_argument(
         "--init=compare solves from several starts; bench-slam times one: "
-        "dead_reckoning, incremental or truth");
+        "dead_reckoning, incremental, filter or truth");
   }
   return start;
 }

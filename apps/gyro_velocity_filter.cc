@@ -19,6 +19,11 @@
 #include "lieslam/solver/timing.h"
 
 DECLARE_string(filter);
+DEFINE_string(pseudo_noise, "estimated",
+              "filter, mekf-rl and riekf-rl: estimated (one R for all "
+              "pseudo-measurements, from the log's ground truth, as the thesis) "
+              "| first_order (each measurement's linearized triangulation "
+              "covariance; needs no truth)");
 DECLARE_string(truth_output);
 
 namespace lieslam::app {
@@ -34,7 +39,12 @@ int RunGyroVelocityFilter(const gyro_velocity::Dataset& data) {
   if (!FLAGS_truth_output.empty() && !data.has_truth()) {
     throw std::invalid_argument("--truth_output, but the log has no true_pose");
   }
-  const filter::StereoFilterOptions options = filter::GaugeStart(data, window, which);
+  const filter::PseudoNoise pseudo_noise = filter::ParsePseudoNoise(FLAGS_pseudo_noise);
+  if (!filter::UsesPseudoMeasurements(which) && FlagGiven("pseudo_noise")) {
+    throw std::invalid_argument("--pseudo_noise is for mekf-rl and riekf-rl");
+  }
+  const filter::StereoFilterOptions options =
+      filter::GaugeStart(data, window, which, pseudo_noise);
   const auto start = std::chrono::steady_clock::now();
   const filter::StereoFilterRun run = filter::RunStereoFilter(data, options);
   const double seconds = SecondsSince(start);
@@ -45,7 +55,8 @@ int RunGyroVelocityFilter(const gyro_velocity::Dataset& data) {
               run.estimates.size(), run.measurements, run.corrections,
               run.rejected.total(), run.rejected.behind_camera,
               run.rejected.non_positive_disparity, 1e3 * seconds);
-  if (filter::UsesPseudoMeasurements(which)) {
+  if (filter::UsesPseudoMeasurements(which) &&
+      pseudo_noise == filter::PseudoNoise::kEstimated) {
     const filter::PseudoMeasurementNoise noise =
         filter::EstimatePseudoMeasurementNoise(data);
     const Eigen::Matrix3d& r = noise.covariance;

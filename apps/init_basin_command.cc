@@ -1,6 +1,6 @@
 // lieslam init-basin: the IMU basin study. On the Monte Carlo
 // trials at the top of the Table 5.3 sweeps, solve from dead reckoning, from
-// incremental initialization and from the truth; print a Markdown table of
+// incremental initialization, from the IMU EKF-SLAM filter and from the truth; print a Markdown table of
 // how often each truth-free start reached the truth-started optimum, and
 // write one CSV row per solve to --out when given.
 #include <gflags/gflags.h>
@@ -78,7 +78,7 @@ int RunInitBasinCommand(int argc, char** /*argv*/) {
 }  // namespace lieslam::app
 
 LIESLAM_REGISTER_COMMAND(kInitBasin, "init-basin",
-                         "how often dead-reckoning and incremental starts "
+                         "how often dead-reckoning, incremental and filter starts "
                          "reach the truth-started optimum on the top of the "
                          "Table 5.3 sweeps (--sweep, --top, --levels, --trials, "
                          "--approaches, --window_length, --out CSV)",

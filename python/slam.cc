@@ -627,7 +627,7 @@ void BindSlam(py::module_& m) {
         "estimated), measurement (stereo | relative), perturbation, error, "
         "robust, robust_width, window (K1, K2) and marginals. Both: solver "
         "(lm | dogleg | gauss_newton), init (dead_reckoning | incremental | "
-        "truth | compare; gyro-velocity data also filter), max_iterations, threads, window_length, "
+        "filter | truth | compare), max_iterations, threads, window_length, "
         "window_lag. Returns an ImuSlamResult or a GyroVelocitySlamResult; "
         "raises lieslam.InputError for bad data, ValueError for a bad "
         "option, KeyboardInterrupt at Ctrl-C.");

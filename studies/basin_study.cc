@@ -95,9 +95,13 @@ std::string BasinTable(const std::vector<BasinSolve>& solves) {
   for (InitStrategy s : kTruthFreeStrategies) {
     text += std::string(" ") + InitStrategyName(s) + " |";
   }
-  text += " compare | incremental init time [s] |\n|---|---|---|---|---|";
-  for (size_t i = 0; i < std::size(kTruthFreeStrategies); ++i) text += "---|";
-  text += "---|---|\n";
+  text += " compare |";
+  for (InitStrategy s : kTruthFreeStrategies) {
+    text += std::string(" ") + InitStrategyName(s) + " init [s] |";
+  }
+  text += "\n|---|---|---|---|---|";
+  for (size_t i = 0; i < 2 * std::size(kTruthFreeStrategies) + 1; ++i) text += "---|";
+  text += "\n";
   // Groups in order of first appearance (trial key order, then modes and
   // approaches in the configuration's order).
   std::vector<std::vector<const BasinSolve*>> groups;
@@ -109,16 +113,12 @@ std::string BasinTable(const std::vector<BasinSolve>& solves) {
     if (inserted) groups.emplace_back();
     groups[it->second].push_back(&s);
   }
-  const size_t incremental = static_cast<size_t>(
-      std::find(std::begin(kTruthFreeStrategies),
-                std::end(kTruthFreeStrategies), InitStrategy::kIncremental) -
-      std::begin(kTruthFreeStrategies));
   for (const std::vector<const BasinSolve*>& g : groups) {
     const BasinSolve& first = *g.front();
     double low = first.planned.level, high = first.planned.level;
     std::vector<int> reached(std::size(kTruthFreeStrategies), 0);
     int compare_reached = 0;
-    std::vector<double> times;
+    std::vector<std::vector<double>> times(std::size(kTruthFreeStrategies));
     for (const BasinSolve* s : g) {
       low = std::min(low, s->planned.level);
       high = std::max(high, s->planned.level);
@@ -127,7 +127,9 @@ std::string BasinTable(const std::vector<BasinSolve>& solves) {
       }
       compare_reached +=
           ReachesOptimum(s->costs[s->kept], s->truth_cost) ? 1 : 0;
-      times.push_back(s->init_times[incremental]);
+      for (size_t i = 0; i < s->init_times.size(); ++i) {
+        times[i].push_back(s->init_times[i]);
+      }
     }
     const std::string n = std::to_string(g.size());
     text += std::string("| ") + NoiseSweepName(first.planned.key.sweep) +
@@ -135,8 +137,9 @@ std::string BasinTable(const std::vector<BasinSolve>& solves) {
             JacobianModeName(first.mode) + " | " +
             std::to_string(first.approach) + " | " + n + " |";
     for (int r : reached) text += " " + std::to_string(r) + "/" + n + " |";
-    text += " " + std::to_string(compare_reached) + "/" + n + " | " +
-            Format("%.3f", Median(times)) + " |\n";
+    text += " " + std::to_string(compare_reached) + "/" + n + " |";
+    for (const std::vector<double>& t : times) text += " " + Format("%.4f", Median(t)) + " |";
+    text += "\n";
   }
   return text;
 }

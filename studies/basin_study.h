@@ -1,7 +1,8 @@
 // The IMU basin study: on the simulated trials of the Monte Carlo
 // sweeps (monte_carlo.h: same trial keys and seeds, so a trial here is the
 // montecarlo trial of the same key), solve from each truth-free start
-// (initialization.h) and from the truth, and count how often each start
+// (initialization.h: dead reckoning, incremental, the EKF-SLAM filter) and
+// from the truth, and count how often each start
 // reaches the truth-started optimum (relative final-cost difference <= 1e-6).
 #ifndef LIESLAM_STUDIES_BASIN_STUDY_H_
 #define LIESLAM_STUDIES_BASIN_STUDY_H_
@@ -45,7 +46,7 @@ std::vector<BasinSolve> RunBasinStudy(const BasinStudyConfig& config,
 
 // A Markdown table: per sweep, mode and approach, the trials whose start
 // reached the truth-started optimum, for each truth-free start and for the
-// compare choice, and the median incremental initialization time.
+// compare choice, and the median initialization time of each start.
 std::string BasinTable(const std::vector<BasinSolve>& solves);
 
 // One CSV row per solve: key, approach, mode, truth cost, and per start its

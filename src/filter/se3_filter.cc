@@ -229,11 +229,23 @@ void Se3Filter::UpdatePosition(const Vector3d& y, const Matrix3d& r) {
 void Se3Filter::UpdateLandmarks(const Vector3d* landmarks,
                                 const Vector3d* measurements, int count,
                                 const Matrix3d& r) {
+  UpdateLandmarks(landmarks, measurements, count, &r, 0);
+}
+
+void Se3Filter::UpdateLandmarks(const Vector3d* landmarks,
+                                const Vector3d* measurements, int count,
+                                const Matrix3d* r) {
+  UpdateLandmarks(landmarks, measurements, count, r, 1);
+}
+
+void Se3Filter::UpdateLandmarks(const Vector3d* landmarks,
+                                const Vector3d* measurements, int count,
+                                const Matrix3d* r, int r_stride) {
   Matrix6 information = Matrix6::Zero();
   Vector6 weighted = Vector6::Zero();
   for (int i = 0; i < count; ++i) {
     const MeasurementJacobians j = LandmarkJacobians(kind_, estimate_, landmarks[i]);
-    const Matrix3d weight = (j.M * r * j.M.transpose()).inverse();
+    const Matrix3d weight = (j.M * r[i * r_stride] * j.M.transpose()).inverse();
     information += j.H.transpose() * weight * j.H;
     weighted += j.H.transpose() * weight *
                 LandmarkInnovation(kind_, estimate_, landmarks[i], measurements[i]);

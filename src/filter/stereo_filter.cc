@@ -112,9 +112,16 @@ Matrix6 PoseAxesCovarianceToError(FilterKind kind, const SE3d& estimate,
   return from_axes * pose_axes_covariance * from_axes.transpose();
 }
 
+PseudoNoise ParsePseudoNoise(const std::string& name) {
+  if (name == "estimated") return PseudoNoise::kEstimated;
+  if (name == "first_order") return PseudoNoise::kFirstOrder;
+  throw std::invalid_argument("--pseudo_noise must be estimated or first_order, got '" +
+                              name + "'");
+}
+
 StereoFilterOptions GaugeStart(const Dataset& data,
                                const gyro_velocity::Window& window,
-                               StereoFilter filter) {
+                               StereoFilter filter, PseudoNoise pseudo_noise) {
   const Prior<SE3d> gauge = gyro_velocity::GaugePrior(data, window);
   StereoFilterOptions options;
   options.filter = filter;
@@ -125,7 +132,8 @@ StereoFilterOptions GaugeStart(const Dataset& data,
   options.initial_covariance = PoseAxesCovarianceToError(
       KindOf(filter), gauge.mean,
       to_axes * gauge.sigma.cwiseAbs2().asDiagonal() * to_axes.transpose());
-  if (UsesPseudoMeasurements(filter)) {
+  options.pseudo_noise = pseudo_noise;
+  if (UsesPseudoMeasurements(filter) && pseudo_noise == PseudoNoise::kEstimated) {
     options.pseudo_covariance = EstimatePseudoMeasurementNoise(data).covariance;
   }
   return options;
@@ -159,6 +167,9 @@ StereoFilterRun RunStereoFilter(const Dataset& data,
   }
   std::vector<Vector3d> landmarks(most), points(most);
   std::vector<Vector4d> pixels(most);
+  const bool first_order = options.pseudo_noise == PseudoNoise::kFirstOrder;
+  std::vector<Matrix3d> covariances(first_order ? most : 0);
+  Eigen::Matrix<double, 3, 4> jacobian;
   auto next = range.begin();
   for (int k = window.first; k <= window.last; ++k) {
     if (k > window.first) {
@@ -171,9 +182,14 @@ StereoFilterRun RunStereoFilter(const Dataset& data,
     for (; next != range.end() && next->pose == k; ++next) {
       const Vector3d& landmark = data.known_landmarks[next->landmark];
       if (pseudo) {
-        if (!PseudoMeasurement(data.camera, next->pixels, &points[count])) {
+        if (!PseudoMeasurement(data.camera, next->pixels, &points[count],
+                               first_order ? &jacobian : nullptr)) {
           ++run.rejected.non_positive_disparity;
           continue;
+        }
+        if (first_order) {
+          covariances[count] =
+              jacobian * data.pixel_variances.asDiagonal() * jacobian.transpose();
         }
       } else {
         pixels[count] = next->pixels;
@@ -183,8 +199,13 @@ StereoFilterRun RunStereoFilter(const Dataset& data,
     if (count > 0) {
       const int rejected_before = run.rejected.total();
       if (pseudo) {
-        filter.UpdateLandmarks(landmarks.data(), points.data(), count,
-                               options.pseudo_covariance);
+        if (first_order) {
+          filter.UpdateLandmarks(landmarks.data(), points.data(), count,
+                                 covariances.data());
+        } else {
+          filter.UpdateLandmarks(landmarks.data(), points.data(), count,
+                                 options.pseudo_covariance);
+        }
       } else {
         filter.UpdateStereo(data.camera, landmarks.data(), pixels.data(), count,
                             data.pixel_variances, &run.rejected);

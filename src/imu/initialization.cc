@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "lieslam/filter/imu_slam_filter.h"
 #include "lieslam/solver/timing.h"
 #include "src/solver/held_block.h"
 
@@ -132,6 +133,8 @@ Estimate InitialEstimate(InitStrategy strategy, const Dataset& data,
       return Initialize(data);
     case InitStrategy::kIncremental:
       return InitializeIncrementallyImu(data, options, windows);
+    case InitStrategy::kFilter:
+      return filter::RunImuSlamFilter(data);
     case InitStrategy::kTruth: {
       if (!data.has_truth()) {
         throw std::invalid_argument(

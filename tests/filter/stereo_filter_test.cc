@@ -173,6 +173,40 @@ TEST(StereoFilter, EveryFilterBeatsDeadReckoningFromAPerturbedStart) {
   }
 }
 
+// Why the pseudo-measurement filters lose to the camera ones on simulated
+// Starry-Night-like data (docs/RESULTS.md): one R for every depth throws away
+// how the triangulation noise grows with depth. With each measurement's
+// first-order covariance the RIEKF-RL closes most of the gap to the
+// RIEKF-C; with the thesis's single R it does not.
+TEST(StereoFilter, FirstOrderPseudoNoiseRecoversTheCameraFilter) {
+  gyro_velocity::SimulationOptions simulation;
+  simulation.duration = 60.0;
+  simulation.rate = 11.25;
+  simulation.num_landmarks = 20;
+  simulation.input_variances << 0.12, 0.077, 0.28, 0.0026, 0.0021, 0.00079;
+  simulation.pixel_variances << 38, 130, 42, 132;
+  simulation.seed = 11;
+  const gyro_velocity::Dataset data = gyro_velocity::Simulate(simulation);
+  gyro_velocity::ProblemOptions problem;
+  const gyro_velocity::Window window = gyro_velocity::ResolveWindow(data, problem);
+  const auto rmse = [&](StereoFilter which, PseudoNoise noise) {
+    const StereoFilterRun run =
+        RunStereoFilter(data, GaugeStart(data, window, which, noise));
+    return gyro_velocity::EvaluateAgainstTruth(data, problem, run.estimates, {})
+        .position_rmse;
+  };
+  const double camera = rmse(StereoFilter::kRiekfC, PseudoNoise::kEstimated);
+  const double single_r = rmse(StereoFilter::kRiekfRl, PseudoNoise::kEstimated);
+  const double first_order = rmse(StereoFilter::kRiekfRl, PseudoNoise::kFirstOrder);
+  // The single R more than doubles the camera filter's error; the
+  // first-order covariances close most of that gap (what is left is the
+  // triangulation's nonlinearity at Starry Night's 6 to 11 px of noise).
+  EXPECT_GT(single_r, 2.0 * camera) << camera << " " << single_r << " " << first_order;
+  EXPECT_LT(first_order - camera, 0.5 * (single_r - camera))
+      << camera << " " << single_r << " " << first_order;
+  EXPECT_THROW(ParsePseudoNoise("sample"), std::invalid_argument);
+}
+
 TEST(StereoFilter, ParsesItsNames) {
   for (StereoFilter which : kStereoFilters) {
     EXPECT_EQ(ParseStereoFilter(StereoFilterName(which)), which);

@@ -96,7 +96,11 @@ TEST(IncrementalInitialization, ReachesTheTruthStartedOptimumWhereDeadReckoningF
   ASSERT_EQ(c.starts.runs[1].strategy, InitStrategy::kIncremental);
   EXPECT_FALSE(ReachesOptimum(c.starts.runs[0].report.final_cost, truth_cost));
   EXPECT_TRUE(ReachesOptimum(c.starts.runs[1].report.final_cost, truth_cost));
-  EXPECT_EQ(c.starts.kept, 1);
+  // The filter start reaches it too; either is kept (their costs differ by
+  // rounding), never dead reckoning.
+  ASSERT_EQ(c.starts.runs[2].strategy, InitStrategy::kFilter);
+  EXPECT_TRUE(ReachesOptimum(c.starts.runs[2].report.final_cost, truth_cost));
+  EXPECT_NE(c.starts.kept, 0);
 }
 
 InitializationOptions LaggedOptions(int approach, const std::string& window,
@@ -161,7 +165,8 @@ TEST(CompareInitializations, KeepsTheLowestFinalCost) {
   // incremental start).
   const Dataset data = Simulate(ShortScenario());
   const Comparison c = CompareInitializations(data, Options(3, "1s"));
-  ASSERT_EQ(c.starts.runs.size(), 2u);
+  ASSERT_EQ(c.starts.runs.size(), 3u);
+  EXPECT_EQ(c.starts.runs[2].strategy, InitStrategy::kFilter);
   for (const StartRun& run : c.starts.runs) {
     EXPECT_LE(c.starts.runs[c.starts.kept].report.final_cost, run.report.final_cost);
   }

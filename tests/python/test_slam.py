@@ -38,6 +38,7 @@ def test_simulators_equal_the_command_line(tmp_path):
 
 @pytest.mark.parametrize("approach,init", [(1, "dead_reckoning"),
                                            (4, "incremental"),
+                                           (2, "filter"),
                                            (6, "compare")])
 def test_imu_solve_equals_the_command_line(tmp_path, approach, init):
     log = tmp_path / "imu.log"
@@ -57,7 +58,7 @@ def test_imu_solve_equals_the_command_line(tmp_path, approach, init):
     # The per-state attitude errors give the printed attitude RMSE.
     rmse = np.sqrt(np.mean(result.state_errors[:, 0] ** 2))
     assert rmse == pytest.approx(result.accuracy.attitude_rmse_deg, rel=1e-12)
-    assert len(result.starts) == (2 if init == "compare" else 1)
+    assert len(result.starts) == (3 if init == "compare" else 1)
 
 
 @pytest.mark.parametrize("landmarks,measurement", [("known", "stereo"),

@@ -144,6 +144,10 @@ class Se3Filter {
   void UpdateLandmarks(const Eigen::Vector3d* landmarks,
                        const Eigen::Vector3d* measurements, int count,
                        const Eigen::Matrix3d& r);
+  // The same with covariance r[i] for measurement i.
+  void UpdateLandmarks(const Eigen::Vector3d* landmarks,
+                       const Eigen::Vector3d* measurements, int count,
+                       const Eigen::Matrix3d* r);
   // `count` stereo measurements of one time, pixels [u_l v_l u_r v_r] with
   // per-pixel variances; skipped ones are added to *rejections.
   void UpdateStereo(const StereoCamera& camera, const Eigen::Vector3d* landmarks,
@@ -156,6 +160,10 @@ class Se3Filter {
   const Matrix6& covariance() const { return covariance_; }
 
  private:
+  // Measurement i has covariance r[i * r_stride] (stride 0: one for all).
+  void UpdateLandmarks(const Eigen::Vector3d* landmarks,
+                       const Eigen::Vector3d* measurements, int count,
+                       const Eigen::Matrix3d* r, int r_stride);
   // The stacked update from sum H_i^T R_i^-1 H_i and sum H_i^T R_i^-1 z_i.
   void Update(const Matrix6& information, const Vector6& weighted_innovation);
 

@@ -10,7 +10,8 @@
 //                      measurement of Section 4.1 (Se3Filter::UpdateLandmarks)
 //                      with one covariance R for all of them, estimated from
 //                      the ground truth as the thesis does
-//                      (EstimatePseudoMeasurementNoise).
+//                      (EstimatePseudoMeasurementNoise), or with each one's
+//                      first-order covariance (PseudoNoise::kFirstOrder).
 // The filters use the log's surveyed landmarks as their map.
 //
 // A pass: the estimate starts at the window's first pose, is corrected with
@@ -63,6 +64,10 @@ PseudoMeasurementNoise EstimatePseudoMeasurementNoise(
 Matrix6 PoseAxesCovarianceToError(FilterKind kind, const SE3d& estimate,
                                   const Matrix6& pose_axes_covariance);
 
+enum class PseudoNoise { kEstimated, kFirstOrder };
+// "estimated" | "first_order"; std::invalid_argument otherwise.
+PseudoNoise ParsePseudoNoise(const std::string& name);
+
 struct StereoFilterOptions {
   StereoFilter filter = StereoFilter::kRiekfC;
   // Resolved (gyro_velocity::ResolveWindow).
@@ -70,7 +75,10 @@ struct StereoFilterOptions {
   SE3d initial;
   // Of the filter's own error at the first pose (Se3Filter).
   Matrix6 initial_covariance = Matrix6::Identity();
-  // R of the pseudo-measurements (the RL filters).
+  // The RL filters' measurement covariance: `pseudo_covariance` for all
+  // (the thesis's R, estimated against the truth), or each measurement's
+  // first-order J diag(pixel variances) J^T, J = dh/dy (needs no truth).
+  PseudoNoise pseudo_noise = PseudoNoise::kEstimated;
   Eigen::Matrix3d pseudo_covariance = Eigen::Matrix3d::Identity();
   // Check the NEES against the ground truth (StereoFilterRun::nees_inside).
   bool nees = false;
@@ -79,11 +87,12 @@ struct StereoFilterOptions {
 // The start of a pass over `window` from the log's gauge
 // (gyro_velocity::GaugePrior: the true first pose when the log has truth,
 // with the prior's sigmas, mapped to the filter's error to first order), and
-// R from EstimatePseudoMeasurementNoise for the RL filters (which therefore
-// need ground truth).
+// for the RL filters with kEstimated R from EstimatePseudoMeasurementNoise
+// (which needs ground truth).
 StereoFilterOptions GaugeStart(const gyro_velocity::Dataset& data,
                                const gyro_velocity::Window& window,
-                               StereoFilter filter);
+                               StereoFilter filter,
+                               PseudoNoise pseudo_noise = PseudoNoise::kEstimated);
 
 struct StereoFilterRun {
   // One per pose of the window, after its correction.

@@ -1,6 +1,7 @@
 // Initial estimates for the IMU batch SLAM: dead reckoning from the prior
 // (batch_slam.h Initialize), incremental initialization
 // (lieslam/solver/incremental_initialization.h applied to the IMU problem),
+// one forward pass of the IMU EKF-SLAM (lieslam/filter/imu_slam_filter.h),
 // or the ground truth; and the basin check that solves from each truth-free
 // start, keeps the lowest final cost (lieslam/solver/multi_start.h) and,
 // when the data has ground truth, compares it with the cost reached from the
@@ -22,12 +23,13 @@ namespace lieslam::imu {
 // The starts an IMU problem takes (--init).
 constexpr std::initializer_list<InitStrategy> kImuStarts = {
     InitStrategy::kDeadReckoning, InitStrategy::kIncremental,
-    InitStrategy::kTruth, InitStrategy::kCompare};
+    InitStrategy::kFilter, InitStrategy::kTruth, InitStrategy::kCompare};
 
 // The truth-free strategies, in the order compare runs them (ties keep the
 // first).
 constexpr InitStrategy kTruthFreeStrategies[] = {InitStrategy::kDeadReckoning,
-                                                 InitStrategy::kIncremental};
+                                                 InitStrategy::kIncremental,
+                                                 InitStrategy::kFilter};
 
 struct InitializationOptions {
   int approach = 1;
@@ -46,7 +48,8 @@ Estimate InitializeIncrementallyImu(const Dataset& data,
                                     const InitializationOptions& options,
                                     int* windows);
 
-// The initial estimate of `strategy` (dead reckoning, incremental or truth);
+// The initial estimate of `strategy` (dead reckoning, incremental, filter or
+// truth);
 // stores the number of windows in *windows (incremental only) when not null.
 // Throws std::invalid_argument for kTruth on data without ground truth.
 Estimate InitialEstimate(InitStrategy strategy, const Dataset& data,

@@ -2,7 +2,7 @@
 // problem of lieslam (the --init flag). Each problem accepts the strategies
 // that make sense for it:
 //   pose graphs:          file, spanning_tree, chordal, compare
-//   IMU batch SLAM:       dead_reckoning, incremental, truth, compare
+//   IMU batch SLAM:       dead_reckoning, incremental, filter, truth, compare
 //   gyro-velocity logs:   dead_reckoning, incremental, filter, truth, compare
 // kCompare solves from each truth-free start the problem has and keeps the
 // lowest final cost (lieslam/solver/multi_start.h).
