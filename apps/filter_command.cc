@@ -1,7 +1,8 @@
 // lieslam filter --data=LOG --filter=liekf|riekf|mekf-l|mekf-r [--bias]: one
 // pass of an SE(3) filter (lieslam/filter/filter_log.h) over a log of model
 // se3_landmarks; on a gyro_velocity log --filter=mekf-c|riekf-c|mekf-rl|riekf-rl
-// runs a Section 4.2 stereo filter instead (apps/gyro_velocity_filter.cc) (docs/LOG_FORMAT.md, version 3; `lieslam simulate
+// runs a Section 4.2 stereo filter instead (apps/gyro_velocity_filter.cc), and
+// on an IMU log the IMU EKF-SLAM (apps/imu_filter.cc) (docs/LOG_FORMAT.md, version 3; `lieslam simulate
 // --model=se3_landmarks` writes them), from the log's prior. Prints the
 // accuracy and NEES against the ground truth when the log has it; --output
 // writes the estimate as TUM, --sigma_output the per-pose sigmas in the pose
@@ -18,8 +19,10 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "apps/gyro_velocity_slam.h"
+#include "apps/imu_filter.h"
 #include "lieslam/filter/filter_log.h"
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
+#include "lieslam/imu/imu_log.h"
 #include "lieslam/io/log.h"
 #include "lieslam/io/sigma_csv.h"
 #include "lieslam/io/tum.h"
@@ -47,9 +50,11 @@ int RunFilterCommand(int argc, char** /*argv*/) {
     return kExitUsage;
   }
   try {
-    if (ReadLogHeader(FLAGS_data).model == LogModel::kGyroVelocity) {
+    const LogModel model = ReadLogHeader(FLAGS_data).model;
+    if (model == LogModel::kGyroVelocity) {
       return RunGyroVelocityFilter(gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
     }
+    if (model == LogModel::kImu) return RunImuFilter(imu::ReadImuLog(FLAGS_data));
   } catch (const std::exception& error) {
     std::fprintf(stderr, "filter: %s\n", error.what());
     return kExitFailure;
@@ -91,6 +96,7 @@ int RunFilterCommand(int argc, char** /*argv*/) {
 }  // namespace lieslam::app
 
 LIESLAM_REGISTER_COMMAND(kFilter, "filter",
-                         "one pass of an SE(3) filter (liekf, riekf, mekf-l, "
-                         "mekf-r; --bias) over an se3_landmarks --data log",
+                         "one filter pass over a --data log: se3_landmarks "
+                         "(liekf, riekf, mekf-l, mekf-r; --bias), gyro_velocity "
+                         "(mekf-c, riekf-c, mekf-rl, riekf-rl), IMU (the EKF-SLAM)",
                          lieslam::app::RunFilterCommand);

@@ -1,7 +1,8 @@
 // lieslam simulate --model=se3_landmarks and lieslam filter end to end: the
 // four filters (and the bias filters) run over a simulated log, print their
 // accuracy and write the TUM and sigma files; bad input gets FILE:LINE, exit
-// 1 and no output; bad flags exit 2.
+// 1 and no output; bad flags exit 2. On gyro_velocity logs the four stereo
+// filters, on IMU logs the EKF-SLAM, each with its own flags.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,6 +65,54 @@ TEST(FilterCommand, BadInputAndBadFlags) {
   result = RunLieslam("filter --data=" + log + " --filter=liekf --bias", dir);
   EXPECT_EQ(result.exit_status, 1);
   EXPECT_NE(result.err.find("the bias filters take landmarks"), std::string::npos);
+}
+
+TEST(FilterCommand, StereoFiltersOnAGyroVelocityLog) {
+  const std::string dir = MakeTestDirectory();
+  const std::string log = dir + "/gv.log";
+  ASSERT_EQ(RunLieslam("simulate --model=gyro_velocity --duration=5 --out=" + log, dir)
+                .exit_status, 0);
+  for (const char* filter : {"mekf-c", "riekf-c", "mekf-rl", "riekf-rl"}) {
+    const std::string est = dir + "/" + filter + ".tum";
+    const testing::CommandResult result =
+        RunLieslam(std::string("filter --data=") + log + " --filter=" + filter +
+                       " --window=10:60 --output=" + est + " --sigma_output=" + dir + "/s.csv",
+                   dir);
+    EXPECT_EQ(result.exit_status, 0) << filter << result.err;
+    EXPECT_NE(result.out.find("poses 10:60 (51)"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("0 skipped"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("estimate:        attitude RMSE"), std::string::npos) << result.out;
+    const std::string tum = ReadText(est);
+    EXPECT_EQ(std::count(tum.begin(), tum.end(), '\n'), 51) << tum.substr(0, 200);
+  }
+  const testing::CommandResult first_order = RunLieslam(
+      "filter --data=" + log + " --filter=riekf-rl --pseudo_noise=first_order", dir);
+  EXPECT_EQ(first_order.exit_status, 0) << first_order.err;
+  EXPECT_EQ(first_order.out.find("pseudo-measurement noise from the truth"), std::string::npos);
+  for (const std::string flags : {" --filter=riekf", " --filter=riekf-c --pseudo_noise=first_order",
+                                  " --filter=riekf-c --bias", " --window=5:1000"}) {
+    const std::string out = dir + "/bad.tum";
+    const testing::CommandResult bad =
+        RunLieslam("filter --data=" + log + flags + " --output=" + out, dir);
+    EXPECT_NE(bad.exit_status, 0) << flags;
+    EXPECT_NE(bad.err.find("filter: "), std::string::npos) << bad.err;
+    EXPECT_FALSE(FileExists(out)) << flags;
+  }
+}
+
+TEST(FilterCommand, TheEkfSlamOnAnImuLog) {
+  const std::string dir = MakeTestDirectory();
+  const std::string log = dir + "/imu.log";
+  ASSERT_EQ(RunLieslam("simulate --duration=3 --out=" + log, dir).exit_status, 0);
+  const testing::CommandResult result =
+      RunLieslam("filter --data=" + log + " --output=" + dir + "/est.csv", dir);
+  EXPECT_EQ(result.exit_status, 0) << result.err;
+  EXPECT_NE(result.out.find("filter imu-ekf: 301 states"), std::string::npos) << result.out;
+  EXPECT_NE(result.out.find("RMSE: attitude"), std::string::npos) << result.out;
+  EXPECT_NE(ReadText(dir + "/est.csv").find("type,index,converged"), std::string::npos);
+  const testing::CommandResult bad = RunLieslam("filter --data=" + log + " --filter=riekf", dir);
+  EXPECT_NE(bad.exit_status, 0);
+  EXPECT_NE(bad.err.find("--filter is not for IMU logs"), std::string::npos) << bad.err;
 }
 
 }  // namespace
