@@ -1,13 +1,28 @@
 // A filter step (predict, position, landmark and stereo updates) of every filter
 // allocates nothing on the heap: this binary counts calls to the global
-// operator new while they run (testing/allocation_counter.h).
+// operator new while they run (testing/allocation_counter.h) and, for the IMU
+// EKF-SLAM, whose dynamic-size Eigen blocks would allocate through malloc,
+// calls to malloc too (glibc's, interposed here; this binary is not built
+// with the sanitizers, which own malloc).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstddef>
 
+#include "lieslam/filter/imu_slam_filter.h"
 #include "lieslam/filter/se3_bias_filter.h"
 #include "lieslam/filter/se3_filter.h"
 #include "testing/allocation_counter.h"
+
+extern "C" void* __libc_malloc(std::size_t size);
+namespace {
+std::atomic<long> g_mallocs{0};
+}  // namespace
+extern "C" void* malloc(std::size_t size) {
+  ++g_mallocs;
+  return __libc_malloc(size);
+}
 
 namespace lieslam::filter {
 namespace {
@@ -53,6 +68,28 @@ TEST(FilterNoAllocation, BiasFiltersPredictAndUpdate) {
     EXPECT_EQ(testing::AllocationCount() - before, 0) << FilterKindName(kind);
     EXPECT_TRUE(std::isfinite(filter.covariance().trace()));
   }
+}
+
+TEST(FilterNoAllocation, ImuSlamFilterPredictAndUpdate) {
+  imu::ImuNoise noise;
+  ImuSlamFilter filter(ExtendedPoseBiasd::Identity(), 1e-4 * imu::Matrix15::Identity(), 3,
+                       noise, Eigen::Vector3d(0, 0, -9.81));
+  const imu::LandmarkMeasurement seen[3] = {
+      {0, 0, {1, 2, 3}}, {0, 1, {2, -1, 1}}, {0, 2, {-1, 1, 2}}};
+  filter.Update(seen, 2);  // places landmarks 0 and 1
+  imu::ImuInput u;
+  u.dt = 0.01;
+  u.gyro << 0.1, 0.2, 0.3;
+  u.accel << 0, 0, 9.81;
+  const long before = testing::AllocationCount(), mallocs_before = g_mallocs.load();
+  for (int step = 0; step < 5; ++step) {
+    filter.Predict(u);
+    filter.Update(seen, 3);  // landmark 2 is placed at the first step
+  }
+  EXPECT_EQ(testing::AllocationCount() - before, 0);
+  EXPECT_EQ(g_mallocs.load() - mallocs_before, 0);
+  EXPECT_EQ(filter.dimension(), 15 + 9);
+  EXPECT_TRUE(filter.state_covariance().allFinite());
 }
 
 }  // namespace
