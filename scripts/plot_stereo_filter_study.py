@@ -26,30 +26,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend choice)
 
+from plot_filter_study import band, save_figure  # noqa: E402  (same folder)
+
 FILTERS = ["MEKF-C", "RIEKF-C", "MEKF-RL", "RIEKF-RL"]
 COLOURS = {"MEKF-C": "tab:red", "RIEKF-C": "tab:blue", "MEKF-RL": "tab:orange",
            "RIEKF-RL": "tab:green"}
 STATES = (("attitude", "rad"), ("position", "m"))
-
-
-def quantile(values, q):
-    values = sorted(values)
-    return values[min(len(values) - 1, int(q * len(values)))]
-
-
-def band(values):
-    return (sum(values) / len(values), quantile(values, 0.1), quantile(values, 0.9))
-
-
-def save_figure(fig, path):
-    """Renames a finished temporary file onto `path`: never half a figure."""
-    temporary = f"{path}.tmp.{os.getpid()}"
-    try:
-        fig.savefig(temporary, dpi=80, format="png")
-        os.replace(temporary, path)
-    finally:
-        if os.path.exists(temporary):
-            os.remove(temporary)
 
 
 def shares_table(runs, indices, levels):

@@ -50,13 +50,14 @@ StudyOptions SmallSweep() {
   return options;
 }
 
-TEST(FilterStudy, ShardsMergeIntoTheUnshardedRunAndAResumeFinishesIt) {
-  const std::string dir = testing::MakeTestDirectory();
-  const StudyOptions options = SmallSweep();
+// Runs `options` into DIR/whole and as two shards merged into DIR/merged:
+// the whole run holds what the in-memory study gives, the merge the same
+// trials.csv. Returns the shard folders.
+std::vector<std::string> ExpectShardsMergeIntoTheWholeRun(const StudyOptions& options,
+                                                          const std::string& dir) {
   StudyRunOptions whole;
   whole.out_dir = dir + "/whole";
-  ASSERT_TRUE(RunFilterStudyInFolder(options, whole).finished);
-  // The folder holds what the in-memory study gives.
+  EXPECT_TRUE(RunFilterStudyInFolder(options, whole).finished);
   EXPECT_EQ(Read(dir + "/whole/trials.csv"), StudyCsv(RunFilterStudy(options)));
   std::vector<std::string> shards;
   for (int i = 0; i < 2; ++i) {
@@ -66,11 +67,22 @@ TEST(FilterStudy, ShardsMergeIntoTheUnshardedRunAndAResumeFinishesIt) {
     shard.shard_count = 2;
     const StudyRunStatus status = RunFilterStudyInFolder(options, shard);
     EXPECT_TRUE(status.finished);
-    EXPECT_EQ(status.jobs_planned, 3u);
+    // Jobs j with j % 2 == i.
+    const size_t jobs = options.levels.size() * options.trials;
+    EXPECT_EQ(status.jobs_planned, (jobs + 1 - i) / 2);
     shards.push_back(shard.out_dir);
   }
   MergeFilterStudy(shards, dir + "/merged");
   EXPECT_EQ(Read(dir + "/merged/trials.csv"), Read(dir + "/whole/trials.csv"));
+  return shards;
+}
+
+TEST(FilterStudy, ShardsMergeIntoTheUnshardedRunAndAResumeFinishesIt) {
+  const std::string dir = testing::MakeTestDirectory();
+  const StudyOptions options = SmallSweep();
+  StudyRunOptions whole;
+  whole.out_dir = dir + "/whole";
+  const std::vector<std::string> shards = ExpectShardsMergeIntoTheWholeRun(options, dir);
   EXPECT_EQ(Read(dir + "/merged/summary.md"), Read(dir + "/whole/summary.md"));
   // A run stopped after two whole jobs and part of a third line, resumed.
   const std::string full = Read(dir + "/whole/trials.csv");
@@ -113,23 +125,8 @@ TEST(FilterStudy, StereoSweepsAreDeterministicAndPairTheFilters) {
   const std::string table = StudySummaryTable(options, one);
   EXPECT_NE(table.find("| RIEKF-C |"), std::string::npos) << table;
   // The folder run and a two-shard merge hold the same rows.
-  const std::string dir = testing::MakeTestDirectory();
   options.threads = 1;
-  StudyRunOptions whole;
-  whole.out_dir = dir + "/whole";
-  ASSERT_TRUE(RunFilterStudyInFolder(options, whole).finished);
-  EXPECT_EQ(Read(dir + "/whole/trials.csv"), StudyCsv(one));
-  std::vector<std::string> shards;
-  for (int i = 0; i < 2; ++i) {
-    StudyRunOptions shard;
-    shard.out_dir = dir + "/shard" + std::to_string(i);
-    shard.shard_index = i;
-    shard.shard_count = 2;
-    ASSERT_TRUE(RunFilterStudyInFolder(options, shard).finished);
-    shards.push_back(shard.out_dir);
-  }
-  MergeFilterStudy(shards, dir + "/merged");
-  EXPECT_EQ(Read(dir + "/merged/trials.csv"), Read(dir + "/whole/trials.csv"));
+  ExpectShardsMergeIntoTheWholeRun(options, testing::MakeTestDirectory());
   options.sweep = "stereo-real";
   EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);  // no --data
   options.sweep = "stereo";
