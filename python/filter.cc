@@ -2,19 +2,24 @@
 // se3_bias_filter.h) and of `lieslam filter`'s pass over a se3_landmarks log
 // (lieslam/filter/filter_log.h): the filter objects step by step with numpy
 // arrays, and filter_log() returning the estimate, the sigmas and the
-// accuracy as arrays.
+// accuracy as arrays; stereo_filter_log() runs a Section 4.2 filter over a
+// gyro_velocity log (lieslam/filter/stereo_filter.h) as `lieslam filter`.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <stdexcept>
+#include <utility>
 #include <string>
 #include <vector>
 
 #include "lieslam/filter/filter_log.h"
 #include "lieslam/filter/se3_bias_filter.h"
 #include "lieslam/filter/se3_filter.h"
+#include "lieslam/filter/stereo_filter.h"
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/io/tum.h"
 #include "python/bindings.h"
 
@@ -44,6 +49,28 @@ struct FilterLogResult {
   filter::LogFilterRun run;
   bool has_truth = false;
 };
+
+struct StereoFilterResult {
+  filter::StereoFilterRun run;
+  std::vector<double> times;
+  std::optional<Accuracy> accuracy;
+  std::optional<filter::PseudoMeasurementNoise> pseudo_noise;
+};
+
+template <int N>
+Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor> RowsOf(
+    const std::vector<Eigen::Matrix<double, N, 1>>& vectors) {
+  Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor> rows(vectors.size(), N);
+  for (size_t i = 0; i < vectors.size(); ++i) rows.row(i) = vectors[i].transpose();
+  return rows;
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> PoseRows(
+    const std::vector<SE3d>& poses) {
+  Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> rows(poses.size(), 7);
+  for (size_t i = 0; i < poses.size(); ++i) poses[i].ToArray(rows.row(i).data());
+  return rows;
+}
 
 }  // namespace
 
@@ -92,26 +119,10 @@ void BindFilters(py::module_& m) {
                               "The outcome of filter_log().")
       .def_property_readonly("times", [](const FilterLogResult& r) { return r.run.times; })
       .def_property_readonly(
-          "states",
-          [](const FilterLogResult& r) {
-            Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> rows(
-                r.run.estimates.size(), 7);
-            for (size_t i = 0; i < r.run.estimates.size(); ++i) {
-              r.run.estimates[i].ToArray(rows.row(i).data());
-            }
-            return rows;
-          },
+          "states", [](const FilterLogResult& r) { return PoseRows(r.run.estimates); },
           "Estimated poses, N x 7 in SE3 storage.")
       .def_property_readonly(
-          "sigmas",
-          [](const FilterLogResult& r) {
-            Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor> rows(
-                r.run.sigmas.size(), 6);
-            for (size_t i = 0; i < r.run.sigmas.size(); ++i) {
-              rows.row(i) = r.run.sigmas[i].transpose();
-            }
-            return rows;
-          },
+          "sigmas", [](const FilterLogResult& r) { return RowsOf<6>(r.run.sigmas); },
           "Per pose, N x 6 in the pose axes (attitude about the body axes, "
           "position along the world axes).")
       .def_property_readonly("attitude_rmse",
@@ -151,6 +162,84 @@ void BindFilters(py::module_& m) {
       "One filter pass over an se3_landmarks log, as `lieslam filter` "
       "(filter: liekf | riekf | mekf-l | mekf-r; bias: the bias filters). "
       "Raises lieslam.InputError for a bad log.");
+
+  py::class_<filter::PseudoMeasurementNoise>(
+      m, "PseudoMeasurementNoise",
+      "The pseudo-measurement noise nu = h(y) - C^T (p - r) against the truth "
+      "(Section 4.2.3): sample mean, covariance R, count.")
+      .def_readonly("mean", &filter::PseudoMeasurementNoise::mean)
+      .def_readonly("covariance", &filter::PseudoMeasurementNoise::covariance)
+      .def_readonly("count", &filter::PseudoMeasurementNoise::count);
+  py::class_<StereoFilterResult>(m, "StereoFilterResult",
+                                 "The outcome of stereo_filter_log().")
+      .def_readonly("times", &StereoFilterResult::times)
+      .def_property_readonly(
+          "states", [](const StereoFilterResult& r) { return PoseRows(r.run.estimates); },
+          "Estimated poses of the window, N x 7 in SE3 storage.")
+      .def_property_readonly(
+          "sigmas", [](const StereoFilterResult& r) { return RowsOf<6>(r.run.sigmas); },
+          "Per pose, N x 6 in the pose axes, as `lieslam filter --sigma_output`.")
+      .def_readonly("accuracy", &StereoFilterResult::accuracy,
+                    "Against the truth (None without it), as the estimate line.")
+      .def_readonly("pseudo_noise", &StereoFilterResult::pseudo_noise,
+                    "The RL filters with pseudo_noise='estimated' (else None).")
+      .def_property_readonly("measurements",
+                             [](const StereoFilterResult& r) { return r.run.measurements; })
+      .def_property_readonly("behind_camera", [](const StereoFilterResult& r) {
+        return r.run.rejected.behind_camera;
+      })
+      .def_property_readonly("non_positive_disparity", [](const StereoFilterResult& r) {
+        return r.run.rejected.non_positive_disparity;
+      })
+      .def(
+          "write_tum",
+          [](const StereoFilterResult& r, const std::string& path) {
+            WriteTum(path, r.times, r.run.estimates);
+          },
+          py::arg("path"), "Writes the poses as `lieslam filter --output` (TUM).")
+      .def("__repr__", [](const StereoFilterResult& r) {
+        return "StereoFilterResult(poses=" + std::to_string(r.run.estimates.size()) +
+               ", measurements=" + std::to_string(r.run.measurements) + ")";
+      });
+  m.def(
+      "stereo_filter_log",
+      [](const std::string& path, const std::string& filter_name,
+         const std::optional<std::pair<int, int>>& window,
+         const std::string& pseudo_noise) {
+        const filter::StereoFilter which = filter::ParseStereoFilter(filter_name);
+        const filter::PseudoNoise noise = filter::ParsePseudoNoise(pseudo_noise);
+        if (window && (window->first < 0 || window->second < window->first)) {
+          throw std::invalid_argument("window must be (K1, K2) with 0 <= K1 <= K2");
+        }
+        const gyro_velocity::Dataset data = gyro_velocity::ReadGyroVelocityLog(path);
+        gyro_velocity::ProblemOptions problem;
+        if (window) problem.window = {window->first, window->second};
+        problem.window = gyro_velocity::ResolveWindow(data, problem);
+        return WithoutGil([&] {
+          StereoFilterResult result;
+          const filter::StereoFilterOptions options =
+              filter::GaugeStart(data, problem.window, which, noise);
+          result.run = filter::RunStereoFilter(data, options);
+          const std::vector<double> stamps = data.PoseTimes();
+          result.times.assign(stamps.begin() + problem.window.first,
+                              stamps.begin() + problem.window.last + 1);
+          if (data.has_truth()) {
+            result.accuracy = gyro_velocity::EvaluateAgainstTruth(
+                data, problem, result.run.estimates, result.run.sigmas);
+          }
+          if (filter::UsesPseudoMeasurements(which) &&
+              noise == filter::PseudoNoise::kEstimated) {
+            result.pseudo_noise = filter::EstimatePseudoMeasurementNoise(data);
+          }
+          return result;
+        });
+      },
+      py::arg("path"), py::kw_only(), py::arg("filter") = "riekf-c",
+      py::arg("window") = py::none(), py::arg("pseudo_noise") = "estimated",
+      "One pass of a Section 4.2 stereo filter over a gyro_velocity log, as "
+      "`lieslam filter` (filter: mekf-c | riekf-c | mekf-rl | riekf-rl; window "
+      "(K1, K2); pseudo_noise: estimated | first_order). Raises "
+      "lieslam.InputError for a bad log, ValueError for a bad option.");
 }
 
 }  // namespace lieslam::python

@@ -6,7 +6,8 @@ the project's storage and tangent order; the g2o pose-graph solve
 (read_log) and simulated data (simulate, simulate_gyro_velocity) with the
 options of `lieslam slam`; and the Monte Carlo noise sweeps (montecarlo) of
 `lieslam montecarlo`, read back as numpy record arrays; the SE(3) filters
-(Se3Filter) and `lieslam filter`'s pass over a log (filter_log).
+(Se3Filter) and `lieslam filter`'s pass over a log (filter_log; the Section 4.2
+stereo filters over a gyro_velocity log: stereo_filter_log).
 """
 import os
 from typing import Any, NamedTuple, Optional
@@ -15,7 +16,8 @@ import numpy as np
 
 from ._lieslam import (SE2, SE3, SE23, SO2, SO3, Accuracy, Certificate,
                        ExtendedPoseBias, FilterLogResult, Se3Filter,
-                       filter_log,
+                       filter_log, PseudoMeasurementNoise, StereoFilterResult,
+                       stereo_filter_log,
                        GyroVelocityDataset, GyroVelocitySlamResult,
                        ImuDataset, ImuSlamResult, InputError, MonteCarloRun,
                        PoseGraphResult, Start, __version__, montecarlo_merge,
@@ -60,4 +62,5 @@ __all__ = ["SO2", "SE2", "SO3", "SE3", "SE23", "ExtendedPoseBias",
            "simulate_gyro_velocity", "slam", "MonteCarloRun",
            "MonteCarloResult", "run_montecarlo", "montecarlo",
            "montecarlo_merge", "read_csv_records", "Se3Filter",
-           "FilterLogResult", "filter_log", "__version__"]
+           "FilterLogResult", "filter_log", "PseudoMeasurementNoise",
+           "StereoFilterResult", "stereo_filter_log", "__version__"]

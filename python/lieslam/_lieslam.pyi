@@ -286,3 +286,23 @@ class FilterLogResult:
 
 def filter_log(path: str, *, filter: str = ...,
                bias: bool = ...) -> FilterLogResult: ...
+
+class PseudoMeasurementNoise:
+    mean: Array
+    covariance: Array
+    count: int
+
+class StereoFilterResult:
+    times: List[float]
+    states: Array
+    sigmas: Array
+    accuracy: Optional[Accuracy]
+    pseudo_noise: Optional[PseudoMeasurementNoise]
+    measurements: int
+    behind_camera: int
+    non_positive_disparity: int
+    def write_tum(self, path: str) -> None: ...
+
+def stereo_filter_log(path: str, *, filter: str = ...,
+                      window: Optional[Tuple[int, int]] = ...,
+                      pseudo_noise: str = ...) -> StereoFilterResult: ...

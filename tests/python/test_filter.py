@@ -73,3 +73,37 @@ def test_bad_logs_and_options_raise(tmp_path):
         lieslam.filter_log(str(log), filter="ukf")
     with pytest.raises(ValueError, match="kind must be"):
         lieslam.Se3Filter("ukf", lieslam.SE3(), np.eye(6))
+
+
+@pytest.mark.parametrize("name", ["mekf-c", "riekf-c", "mekf-rl", "riekf-rl"])
+def test_stereo_filter_log_equals_the_command_line(tmp_path, name):
+    log = tmp_path / "gv.log"
+    subprocess.run([BINARY, "simulate", "--model=gyro_velocity", "--duration=3",
+                    f"--out={log}"], check=True, capture_output=True)
+    result = lieslam.stereo_filter_log(str(log), filter=name, window=(4, 30))
+    result.write_tum(str(tmp_path / "python.tum"))
+    out = subprocess.run([BINARY, "filter", f"--data={log}", f"--filter={name}",
+                          "--window=4:30", f"--output={tmp_path / 'cli.tum'}"],
+                         check=True, capture_output=True, text=True).stdout
+    assert ((tmp_path / "python.tum").read_text() ==
+            (tmp_path / "cli.tum").read_text())
+    assert f"position RMSE {result.accuracy.position_rmse:8.5f} m" in out
+    assert result.states.shape == (27, 7) and result.sigmas.shape == (27, 6)
+    assert result.behind_camera == 0 and result.non_positive_disparity == 0
+    assert (result.pseudo_noise is not None) == name.endswith("-rl")
+
+
+def test_stereo_filter_log_refuses_bad_options(tmp_path):
+    log = tmp_path / "gv.log"
+    subprocess.run([BINARY, "simulate", "--model=gyro_velocity", "--duration=1",
+                    f"--out={log}"], check=True, capture_output=True)
+    with pytest.raises(ValueError, match="--filter must be mekf-c"):
+        lieslam.stereo_filter_log(str(log), filter="riekf")
+    with pytest.raises(ValueError, match="--pseudo_noise must be"):
+        lieslam.stereo_filter_log(str(log), filter="riekf-rl", pseudo_noise="x")
+    with pytest.raises(ValueError, match="is not inside the log's poses"):
+        lieslam.stereo_filter_log(str(log), window=(0, 10000))
+    bad = tmp_path / "bad.log"
+    bad.write_text(log.read_text().replace("camera ", "camera x", 1))
+    with pytest.raises(lieslam.InputError, match=f"{bad}:"):
+        lieslam.stereo_filter_log(str(bad))
