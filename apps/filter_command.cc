@@ -49,21 +49,38 @@ int RunFilterCommand(int argc, char** /*argv*/) {
     std::fprintf(stderr, "filter: %s\n", error.what());
     return kExitUsage;
   }
+  LogModel model;
   try {
-    const LogModel model = ReadLogHeader(FLAGS_data).model;
+    model = ReadLogHeader(FLAGS_data).model;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter: %s\n", error.what());
+    return kExitFailure;
+  }
+  // Each model's flags first (bad ones exit 2), then the log and the pass.
+  GyroVelocityFilterFlags gyro_velocity_flags;
+  try {
     if (model == LogModel::kGyroVelocity) {
-      return RunGyroVelocityFilter(gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
+      gyro_velocity_flags = GyroVelocityFilterFlagsFromFlags();
+    } else if (model == LogModel::kImu) {
+      CheckImuFilterFlags();
+    } else {
+      RejectGivenFlags({"pseudo_noise", "window", "truth_output"},
+                       "is not for se3_landmarks logs");
+      which = filter::ParseLogFilter(FLAGS_filter.empty() ? "riekf" : FLAGS_filter);
+    }
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "filter: %s\n", error.what());
+    return kExitUsage;
+  }
+  try {
+    if (model == LogModel::kGyroVelocity) {
+      return RunGyroVelocityFilter(gyro_velocity::ReadGyroVelocityLog(FLAGS_data),
+                                   gyro_velocity_flags);
     }
     if (model == LogModel::kImu) return RunImuFilter(imu::ReadImuLog(FLAGS_data));
   } catch (const std::exception& error) {
     std::fprintf(stderr, "filter: %s\n", error.what());
     return kExitFailure;
-  }
-  try {
-    which = filter::ParseLogFilter(FLAGS_filter.empty() ? "riekf" : FLAGS_filter);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter: %s\n", error.what());
-    return kExitUsage;
   }
   try {
     const filter::FilterDataset data = filter::ReadFilterLog(FLAGS_data);

@@ -28,20 +28,34 @@ DECLARE_string(truth_output);
 
 namespace lieslam::app {
 
-int RunGyroVelocityFilter(const gyro_velocity::Dataset& data) {
+GyroVelocityFilterFlags GyroVelocityFilterFlagsFromFlags() {
   RejectGivenFlags({"bias", "nees_output"}, "is for se3_landmarks logs");
-  const filter::StereoFilter which =
-      filter::ParseStereoFilter(FLAGS_filter.empty() ? "riekf-c" : FLAGS_filter);
+  RejectGivenFlags({"landmarks", "init", "measurement"},
+                   "is for slam: the stereo filters use the surveyed landmarks");
+  GyroVelocityFilterFlags flags;
+  flags.filter = filter::ParseStereoFilter(FLAGS_filter.empty() ? "riekf-c" : FLAGS_filter);
+  flags.pseudo_noise = filter::ParsePseudoNoise(FLAGS_pseudo_noise);
+  if (!filter::UsesPseudoMeasurements(flags.filter) && FlagGiven("pseudo_noise")) {
+    throw std::invalid_argument("--pseudo_noise is for mekf-rl and riekf-rl");
+  }
+  flags.window = WindowFromFlag();
+  return flags;
+}
+
+int RunGyroVelocityFilter(const gyro_velocity::Dataset& data,
+                          const GyroVelocityFilterFlags& flags) {
+  const filter::StereoFilter which = flags.filter;
+  const filter::PseudoNoise pseudo_noise = flags.pseudo_noise;
+  // The filters need the surveyed landmarks whatever the batch's --landmarks:
+  // resolve the window without asking for them (RunStereoFilter says why
+  // when they are missing).
   gyro_velocity::ProblemOptions problem;
-  problem.window = WindowFromFlag();
+  problem.landmarks = gyro_velocity::LandmarkMode::kEstimated;
+  problem.window = flags.window;
   const gyro_velocity::Window window = gyro_velocity::ResolveWindow(data, problem);
   problem.window = window;
   if (!FLAGS_truth_output.empty() && !data.has_truth()) {
     throw std::invalid_argument("--truth_output, but the log has no true_pose");
-  }
-  const filter::PseudoNoise pseudo_noise = filter::ParsePseudoNoise(FLAGS_pseudo_noise);
-  if (!filter::UsesPseudoMeasurements(which) && FlagGiven("pseudo_noise")) {
-    throw std::invalid_argument("--pseudo_noise is for mekf-rl and riekf-rl");
   }
   const filter::StereoFilterOptions options =
       filter::GaugeStart(data, window, which, pseudo_noise);

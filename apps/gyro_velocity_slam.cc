@@ -72,12 +72,7 @@ int RunGyroVelocitySlam(const Dataset& data) {
     throw std::invalid_argument("--truth_output, but the log has no true_pose");
   }
   const bool from_truth = init == InitStrategy::kTruth;
-  const std::vector<InitStrategy> strategies =
-      init == InitStrategy::kCompare
-          ? std::vector<InitStrategy>(
-                std::begin(gyro_velocity::kTruthFreeStrategies),
-                std::end(gyro_velocity::kTruthFreeStrategies))
-          : std::vector<InitStrategy>{init};
+  const std::vector<InitStrategy> strategies = gyro_velocity::StartsOf(init, data);
   const gyro_velocity::Comparison comparison = gyro_velocity::SolveFromStarts(
       strategies, data, options, data.has_truth() && !from_truth);
   const MultiStart<Solution>& starts = comparison.starts;

@@ -6,6 +6,7 @@
 
 #include <gflags/gflags.h>
 
+#include "lieslam/filter/stereo_filter.h"
 #include "lieslam/gyro_velocity/initialization.h"
 #include "lieslam/gyro_velocity/dataset.h"
 
@@ -33,8 +34,16 @@ void PrintAccuracy(const char* label, const Accuracy& accuracy);
 // Solve, report and write the outputs (exit status: docs in the .cc and
 // README). Throws InputError / std::invalid_argument on bad input.
 int RunGyroVelocitySlam(const gyro_velocity::Dataset& data);
-// `lieslam filter` on such a log (apps/gyro_velocity_filter.cc).
-int RunGyroVelocityFilter(const gyro_velocity::Dataset& data);
+// `lieslam filter` on such a log (apps/gyro_velocity_filter.cc): its flags,
+// checked before the log is read (std::invalid_argument), and the pass.
+struct GyroVelocityFilterFlags {
+  filter::StereoFilter filter = filter::StereoFilter::kRiekfC;
+  filter::PseudoNoise pseudo_noise = filter::PseudoNoise::kEstimated;
+  gyro_velocity::Window window;
+};
+GyroVelocityFilterFlags GyroVelocityFilterFlagsFromFlags();
+int RunGyroVelocityFilter(const gyro_velocity::Dataset& data,
+                          const GyroVelocityFilterFlags& flags);
 
 }  // namespace lieslam::app
 

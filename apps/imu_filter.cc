@@ -16,10 +16,13 @@
 
 namespace lieslam::app {
 
-int RunImuFilter(const imu::Dataset& data) {
+void CheckImuFilterFlags() {
   RejectGivenFlags({"bias", "nees_output", "filter", "window", "sigma_output",
-                    "pseudo_noise"},
+                    "pseudo_noise", "truth_output"},
                    "is not for IMU logs (one filter: the IMU EKF-SLAM)");
+}
+
+int RunImuFilter(const imu::Dataset& data) {
   const auto start = std::chrono::steady_clock::now();
   const imu::Estimate estimate = filter::RunImuSlamFilter(data);
   const double seconds = SecondsSince(start);

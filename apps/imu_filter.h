@@ -6,9 +6,11 @@
 
 namespace lieslam::app {
 
+// Throws std::invalid_argument for flags of the other models (checked before
+// the log is read).
+void CheckImuFilterFlags();
 // One pass of the IMU EKF-SLAM; prints the accuracy lines `slam` prints on
-// IMU data and writes --output as `slam` does. Throws std::invalid_argument
-// for flags of the other models.
+// IMU data and writes --output as `slam` does.
 int RunImuFilter(const imu::Dataset& data);
 
 }  // namespace lieslam::app

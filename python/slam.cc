@@ -193,12 +193,7 @@ GyroVelocitySlamResult SolveGyroVelocity(
   options.incremental = IncrementalOptionsOf(window_length, window_lag);
   const InitStrategy strategy =
       ParseInitStrategy(init, gyro_velocity::kGyroVelocityStarts);
-  const std::vector<InitStrategy> strategies =
-      strategy == InitStrategy::kCompare
-          ? std::vector<InitStrategy>(
-                std::begin(gyro_velocity::kTruthFreeStrategies),
-                std::end(gyro_velocity::kTruthFreeStrategies))
-          : std::vector<InitStrategy>{strategy};
+  const std::vector<InitStrategy> strategies = gyro_velocity::StartsOf(strategy, data);
   GyroVelocitySlamResult result = WithoutGil([&] {
     // As `lieslam slam`: with ground truth, also the solve from the truth.
     gyro_velocity::Comparison comparison = gyro_velocity::SolveFromStarts(

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <random>
 #include <stdexcept>
 #include <mutex>
@@ -106,11 +107,24 @@ Matrix6 Table41InitialCovariance() {
 
 namespace {
 
+gyro_velocity::Dataset ReadStereoLog(const std::string& path) {
+  return gyro_velocity::ReadGyroVelocityLog(path);
+}
+
+// What the stereo-real trials need of their log, checked before any job.
+void CheckStereoLog(const gyro_velocity::Dataset& log, const std::string& path) {
+  if (!log.has_truth() || log.known_landmarks.empty()) {
+    throw std::invalid_argument(
+        path + ": the stereo-real study needs a log with ground truth (true_pose) "
+               "and surveyed landmarks (landmark)");
+  }
+}
+
 bool IsStereoSweep(const std::string& sweep) {
   return sweep == "stereo" || sweep == "stereo-attitude" || sweep == "stereo-real";
 }
 
-void CheckOptions(const StudyOptions& options) {
+void CheckOptionsWithoutData(const StudyOptions& options) {
   if (options.sweep != "none" && options.sweep != "gyro" &&
       options.sweep != "velocity" && options.sweep != "measurement" &&
       options.sweep != "all" && options.sweep != "attitude" &&
@@ -282,6 +296,11 @@ std::vector<TrialResult> RunJob(const StudyOptions& options,
 
 }  // namespace
 
+void CheckStudyOptions(const StudyOptions& options) {
+  CheckOptionsWithoutData(options);
+  if (!options.data.empty()) CheckStereoLog(ReadStereoLog(options.data), options.data);
+}
+
 std::vector<StudyFilter> StudyFiltersOf(const StudyOptions& options) {
   if (IsStereoSweep(options.sweep)) return StereoFilters();
   return options.bias ? BiasFilters() : options.filters;
@@ -291,31 +310,45 @@ size_t RunFilterStudyJobs(
     const StudyOptions& options, const std::vector<int>& jobs,
     const std::function<void(int, const std::vector<TrialResult>&)>& on_job,
     const std::atomic<bool>* stop) {
-  CheckOptions(options);
+  CheckOptionsWithoutData(options);
   std::optional<gyro_velocity::Dataset> log;
-  if (!options.data.empty()) log = gyro_velocity::ReadGyroVelocityLog(options.data);
+  if (!options.data.empty()) {
+    log = ReadStereoLog(options.data);
+    CheckStereoLog(*log, options.data);
+  }
   std::atomic<size_t> next{0};
   std::atomic<size_t> finished{0};
+  std::atomic<bool> failed{false};
+  std::exception_ptr failure;
   std::mutex report;
+  // A job that throws stops the others; the first exception is rethrown
+  // here, after every thread has joined.
   const auto work = [&] {
     for (size_t i = next++; i < jobs.size(); i = next++) {
-      if (stop != nullptr && stop->load()) return;
-      const std::vector<TrialResult> rows =
-          RunJob(options, log ? &*log : nullptr, jobs[i]);
-      const std::lock_guard<std::mutex> lock(report);
-      on_job(jobs[i], rows);
-      ++finished;
+      if ((stop != nullptr && stop->load()) || failed.load()) return;
+      try {
+        const std::vector<TrialResult> rows =
+            RunJob(options, log ? &*log : nullptr, jobs[i]);
+        const std::lock_guard<std::mutex> lock(report);
+        on_job(jobs[i], rows);
+        ++finished;
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(report);
+        if (!failed.exchange(true)) failure = std::current_exception();
+        return;
+      }
     }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < options.threads; ++t) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   return finished;
 }
 
 std::vector<TrialResult> RunFilterStudy(const StudyOptions& options) {
-  CheckOptions(options);
+  CheckOptionsWithoutData(options);
   const int filters = static_cast<int>(StudyFiltersOf(options).size());
   const int count = static_cast<int>(options.levels.size()) * options.trials;
   std::vector<int> jobs(count);

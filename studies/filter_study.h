@@ -101,6 +101,11 @@ struct StudyOptions {
   std::vector<StudyFilter> filters = Table41Filters();
 };
 
+// Throws std::invalid_argument for options no study runs with, and for a
+// stereo-real log without ground truth or surveyed landmarks (InputError for
+// one that does not read).
+void CheckStudyOptions(const StudyOptions& options);
+
 // The filters of a study's rows, in row order: the stereo filters for the
 // stereo sweeps, the bias filters with `bias`, else options.filters.
 std::vector<StudyFilter> StudyFiltersOf(const StudyOptions& options);

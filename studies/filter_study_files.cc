@@ -163,6 +163,7 @@ StudyRunStatus RunFilterStudyInFolder(const StudyOptions& options,
   if (run.shard_count < 1 || run.shard_index < 0 || run.shard_index >= run.shard_count) {
     throw std::invalid_argument("--shard must be I/N with 0 <= I < N");
   }
+  CheckStudyOptions(options);
   std::filesystem::create_directories(run.out_dir);
   const std::string run_path = run.out_dir + "/run.txt";
   const std::string trials_path = run.out_dir + "/trials.csv";

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "lieslam/lie/rotation_math.h"
 
@@ -30,27 +31,39 @@ ImuLandmarkJacobian ImuLandmarkJacobianOf(const ExtendedPoseBiasd& state,
   return j;
 }
 
+namespace {
+
+int CheckedCount(int count, const imu::ImuNoise& noise) {
+  if (count < 0 || !(noise.landmark > 0.0)) {
+    throw std::invalid_argument(
+        "ImuSlamFilter: counts >= 0 and a positive landmark noise");
+  }
+  return count;
+}
+
+}  // namespace
+
 ImuSlamFilter::ImuSlamFilter(const ExtendedPoseBiasd& initial,
                              const Matrix15& covariance, int num_landmarks,
-                             const imu::ImuNoise& noise, const Vector3d& gravity)
+                             int max_measurements, const imu::ImuNoise& noise,
+                             const Vector3d& gravity)
     : state_(initial),
       noise_(noise),
       gravity_(gravity),
-      slot_(num_landmarks, -1),
-      landmarks_(num_landmarks, Vector3d::Zero()) {
-  if (num_landmarks < 0 || !(noise.landmark > 0.0)) {
-    throw std::invalid_argument(
-        "ImuSlamFilter: num_landmarks >= 0 and a positive landmark noise");
-  }
+      slot_(CheckedCount(num_landmarks, noise), -1),
+      landmarks_(num_landmarks, Vector3d::Zero()),
+      max_measurements_(CheckedCount(max_measurements, noise)) {
   const int most = 15 + 3 * num_landmarks;
+  // The predict step borrows w_'s first 15 rows for P_xl (15 x 3 landmarks).
+  const int rows = 3 * std::max(max_measurements, num_landmarks);
   covariance_ = Eigen::MatrixXd::Zero(most, most);
   covariance_.topLeftCorner<15, 15>() = covariance;
-  h_.resize(3 * num_landmarks, most);
-  w_.resize(most, 3 * num_landmarks);
-  s_.resize(3 * num_landmarks, 3 * num_landmarks);
-  z_.resize(3 * num_landmarks);
+  h_.resize(rows, most);
+  w_.resize(most, rows);
+  s_.resize(rows, rows);
+  z_.resize(rows);
   correction_.resize(most);
-  used_.reserve(num_landmarks);
+  used_.reserve(max_measurements);
 }
 
 Vector3d ImuSlamFilter::landmark(int landmark) const {
@@ -89,6 +102,11 @@ void ImuSlamFilter::Place(const imu::LandmarkMeasurement& m) {
 }
 
 void ImuSlamFilter::Update(const imu::LandmarkMeasurement* measurements, int count) {
+  if (count > max_measurements_) {
+    throw std::invalid_argument("ImuSlamFilter: " + std::to_string(count) +
+                                " measurements at one state, sized for " +
+                                std::to_string(max_measurements_));
+  }
   used_.clear();
   for (int i = 0; i < count; ++i) {
     if (seen(measurements[i].landmark)) {
@@ -141,12 +159,19 @@ void ImuSlamFilter::Update(const imu::LandmarkMeasurement* measurements, int cou
 
 imu::Estimate RunImuSlamFilter(const imu::Dataset& data) {
   const Matrix15 p0 = data.prior.sigma.cwiseAbs2().asDiagonal();
-  ImuSlamFilter filter(data.prior.mean, p0, data.num_landmarks, data.noise,
+  int most = 0;
+  for (auto it = data.measurements.begin(); it != data.measurements.end();) {
+    auto end = it;
+    while (end != data.measurements.end() && end->state == it->state) ++end;
+    most = std::max<int>(most, end - it);
+    it = end;
+  }
+  ImuSlamFilter filter(data.prior.mean, p0, data.num_landmarks, most, data.noise,
                        data.gravity);
   imu::Estimate estimate;
   estimate.states.reserve(data.num_states());
   std::vector<imu::LandmarkMeasurement> now;
-  now.reserve(data.num_landmarks);
+  now.reserve(most);
   auto next = data.measurements.begin();
   for (int k = 0; k < data.num_states(); ++k) {
     if (k > 0) filter.Predict(data.inputs[k - 1]);

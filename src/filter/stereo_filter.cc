@@ -149,6 +149,11 @@ StereoFilterRun RunStereoFilter(const Dataset& data,
   const double nees_high = options.nees ? ChiSquaredQuantile(6, 0.995) : 0.0;
   int nees_in_band = 0;
   const gyro_velocity::Window& window = options.window;
+  if (window.first < 0 || window.last < window.first || window.last >= data.num_poses()) {
+    throw std::invalid_argument(
+        "RunStereoFilter: options.window must be a resolved window of the log "
+        "(gyro_velocity::ResolveWindow)");
+  }
   const FilterKind kind = KindOf(options.filter);
   const bool pseudo = UsesPseudoMeasurements(options.filter);
   Se3Filter filter(kind, options.initial, options.initial_covariance);

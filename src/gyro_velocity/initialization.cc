@@ -130,6 +130,16 @@ Estimate InitializeIncrementally(const Dataset& data,
   return problem.estimate();
 }
 
+std::vector<InitStrategy> StartsOf(InitStrategy strategy, const Dataset& data) {
+  if (strategy != InitStrategy::kCompare) return {strategy};
+  std::vector<InitStrategy> starts;
+  for (InitStrategy s : kTruthFreeStrategies) {
+    if (s == InitStrategy::kFilter && data.known_landmarks.empty()) continue;
+    starts.push_back(s);
+  }
+  return starts;
+}
+
 Estimate StartInFrontOfCameras(const Dataset& data,
                                const InitializationOptions& options,
                                const Estimate& start, std::string* note) {

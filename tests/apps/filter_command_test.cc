@@ -89,12 +89,14 @@ TEST(FilterCommand, StereoFiltersOnAGyroVelocityLog) {
       "filter --data=" + log + " --filter=riekf-rl --pseudo_noise=first_order", dir);
   EXPECT_EQ(first_order.exit_status, 0) << first_order.err;
   EXPECT_EQ(first_order.out.find("pseudo-measurement noise from the truth"), std::string::npos);
-  for (const std::string flags : {" --filter=riekf", " --filter=riekf-c --pseudo_noise=first_order",
-                                  " --filter=riekf-c --bias", " --window=5:1000"}) {
+  // Bad flags exit 2 before the log is read; a window outside the log, 1.
+  for (const std::string flags :
+       {" --filter=riekf", " --filter=riekf-c --pseudo_noise=first_order",
+        " --filter=riekf-c --bias", " --landmarks=estimated", " --window=5:1000"}) {
     const std::string out = dir + "/bad.tum";
     const testing::CommandResult bad =
         RunLieslam("filter --data=" + log + flags + " --output=" + out, dir);
-    EXPECT_NE(bad.exit_status, 0) << flags;
+    EXPECT_EQ(bad.exit_status, flags == " --window=5:1000" ? 1 : 2) << flags;
     EXPECT_NE(bad.err.find("filter: "), std::string::npos) << bad.err;
     EXPECT_FALSE(FileExists(out)) << flags;
   }
@@ -111,7 +113,7 @@ TEST(FilterCommand, TheEkfSlamOnAnImuLog) {
   EXPECT_NE(result.out.find("RMSE: attitude"), std::string::npos) << result.out;
   EXPECT_NE(ReadText(dir + "/est.csv").find("type,index,converged"), std::string::npos);
   const testing::CommandResult bad = RunLieslam("filter --data=" + log + " --filter=riekf", dir);
-  EXPECT_NE(bad.exit_status, 0);
+  EXPECT_EQ(bad.exit_status, 2);
   EXPECT_NE(bad.err.find("--filter is not for IMU logs"), std::string::npos) << bad.err;
 }
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <stdexcept>
 
 #include "lieslam/imu/initialization.h"
 #include "lieslam/imu/simulator.h"
@@ -79,7 +80,8 @@ TEST(ImuSlamFilter, LandmarkJacobianMatchesTheMeasurement) {
 TEST(ImuSlamFilter, PlacesNewLandmarksAndUpdatesWithSeenOnes) {
   const ExtendedPoseBiasd x = ExtendedPoseBiasd::Identity();
   imu::ImuNoise noise;
-  ImuSlamFilter filter(x, 1e-4 * Matrix15::Identity(), 2, noise, Eigen::Vector3d(0, 0, -9.81));
+  ImuSlamFilter filter(x, 1e-4 * Matrix15::Identity(), 2, 3, noise,
+                       Eigen::Vector3d(0, 0, -9.81));
   const imu::LandmarkMeasurement first[1] = {{0, 1, Eigen::Vector3d(1, 2, 3)}};
   filter.Update(first, 1);
   EXPECT_EQ(filter.dimension(), 18);
@@ -91,6 +93,15 @@ TEST(ImuSlamFilter, PlacesNewLandmarksAndUpdatesWithSeenOnes) {
   EXPECT_EQ(filter.dimension(), 18);
   EXPECT_GT((filter.landmark(1) - Eigen::Vector3d(1, 2, 3)).norm(), 1e-4);
   EXPECT_TRUE(filter.state_covariance().allFinite());
+  // One landmark measured three times at one state (more than the two
+  // landmarks): stacked, within the sized workspaces; a fourth is refused.
+  const imu::LandmarkMeasurement thrice[4] = {{0, 1, Eigen::Vector3d(1, 2, 3)},
+                                              {0, 1, Eigen::Vector3d(1, 2.01, 3)},
+                                              {0, 1, Eigen::Vector3d(1, 2, 2.99)},
+                                              {0, 1, Eigen::Vector3d(1, 2, 3)}};
+  filter.Update(thrice, 3);
+  EXPECT_TRUE(filter.state_covariance().allFinite());
+  EXPECT_THROW(filter.Update(thrice, 4), std::invalid_argument);
 }
 
 TEST(ImuSlamFilter, APassStaysNearTheTruthAndStartsTheBatchAtItsOptimum) {

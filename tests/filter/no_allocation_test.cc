@@ -72,7 +72,7 @@ TEST(FilterNoAllocation, BiasFiltersPredictAndUpdate) {
 
 TEST(FilterNoAllocation, ImuSlamFilterPredictAndUpdate) {
   imu::ImuNoise noise;
-  ImuSlamFilter filter(ExtendedPoseBiasd::Identity(), 1e-4 * imu::Matrix15::Identity(), 3,
+  ImuSlamFilter filter(ExtendedPoseBiasd::Identity(), 1e-4 * imu::Matrix15::Identity(), 3, 3,
                        noise, Eigen::Vector3d(0, 0, -9.81));
   const imu::LandmarkMeasurement seen[3] = {
       {0, 0, {1, 2, 3}}, {0, 1, {2, -1, 1}}, {0, 2, {-1, 1, 2}}};

@@ -284,8 +284,8 @@ TEST(StarryNight, ConvertAndSolveAWindow) {
 // pseudo-measurement noise statistics against the thesis's printed ones, and
 // a filter pass of `lieslam filter` and the filter start of `slam`. Erratum: the thesis defines
 // nu = upsilon - upsilon_hat but prints E[nu] = [0.0047 0.0031 -0.0024] m,
-// which is the mean of upsilon_hat - upsilon; R (sign-free) matches to its
-// three printed digits but for two entries off by one in the last digit.
+// which is the mean of upsilon_hat - upsilon; R (sign-free) matches within
+// 4.1% in every entry (the diagonal to its three printed digits).
 TEST(StarryNight, PseudoMeasurementNoiseAndAFilterPass) {
   LIESLAM_SKIP_WITHOUT_DATA("starry_night/dataset3.mat");
   const std::string dir = MakeTestDirectory();
@@ -309,7 +309,7 @@ TEST(StarryNight, PseudoMeasurementNoiseAndAFilterPass) {
       1.59e-4, 2.42e-4, -1.07e-4,           //
       -1.23e-4, -1.07e-4, 7.00e-4;
   // Three printed digits: within 5% of each entry (the largest deviation,
-  // -1.28e-4 against -1.23e-4, is 4%).
+  // -1.28e-4 against -1.23e-4, is 4.1%).
   EXPECT_LT(((noise.covariance - thesis_r).array() / thesis_r.array()).abs().maxCoeff(),
             0.05);
   const std::string est = dir + "/filter.tum", sigma = dir + "/filter_sigma.csv";

@@ -193,6 +193,17 @@ TEST(FilterStart, ReachesTheTruthStartedOptimumWithoutGroundTruth) {
                std::invalid_argument);
 }
 
+TEST(StartsOf, CompareLeavesOutTheFilterWithoutSurveyedLandmarks) {
+  Dataset data = Scenario(1.0);
+  EXPECT_EQ(StartsOf(InitStrategy::kCompare, data).size(), 3u);
+  EXPECT_EQ(StartsOf(InitStrategy::kFilter, data),
+            std::vector<InitStrategy>{InitStrategy::kFilter});
+  data.known_landmarks.clear();
+  EXPECT_EQ(StartsOf(InitStrategy::kCompare, data),
+            (std::vector<InitStrategy>{InitStrategy::kDeadReckoning,
+                                       InitStrategy::kIncremental}));
+}
+
 TEST(SolveFromStarts, RefusesTheTruthStartWithoutGroundTruth) {
   Dataset data = Scenario(1.0);
   data.true_poses.clear();

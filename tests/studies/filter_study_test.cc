@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "testing/command_line.h"
 
 namespace lieslam::filter {
@@ -132,6 +133,28 @@ TEST(FilterStudy, StereoSweepsAreDeterministicAndPairTheFilters) {
   options.sweep = "stereo";
   options.bias = true;
   EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);
+}
+
+// A stereo-real log without ground truth is refused before any job runs and
+// before the folder is made, on any thread count.
+TEST(FilterStudy, StereoRealRefusesALogWithoutTruthBeforeItStarts) {
+  const std::string dir = testing::MakeTestDirectory();
+  gyro_velocity::SimulationOptions simulation;
+  simulation.duration = 2.0;
+  gyro_velocity::Dataset data = gyro_velocity::Simulate(simulation);
+  data.true_poses.clear();
+  gyro_velocity::WriteGyroVelocityLog(data, dir + "/no_truth.log");
+  StudyOptions options;
+  options.sweep = "stereo-real";
+  options.levels = {0.0};
+  options.trials = 4;
+  options.threads = 2;
+  options.data = dir + "/no_truth.log";
+  EXPECT_THROW(RunFilterStudy(options), std::invalid_argument);
+  StudyRunOptions run;
+  run.out_dir = dir + "/out";
+  EXPECT_THROW(RunFilterStudyInFolder(options, run), std::invalid_argument);
+  EXPECT_FALSE(std::filesystem::exists(run.out_dir));
 }
 
 }  // namespace

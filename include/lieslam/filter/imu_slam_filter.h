@@ -52,13 +52,17 @@ ImuLandmarkJacobian ImuLandmarkJacobianOf(const ExtendedPoseBiasd& state,
 
 class ImuSlamFilter {
  public:
-  // `covariance` of e_x at the start; landmarks 0..num_landmarks-1 unseen.
+  // `covariance` of e_x at the start; landmarks 0..num_landmarks-1 unseen;
+  // at most `max_measurements` measurements at one state (the workspaces'
+  // size). Throws std::invalid_argument for negative counts or a
+  // non-positive landmark noise.
   ImuSlamFilter(const ExtendedPoseBiasd& initial, const imu::Matrix15& covariance,
-                int num_landmarks, const imu::ImuNoise& noise,
+                int num_landmarks, int max_measurements, const imu::ImuNoise& noise,
                 const Eigen::Vector3d& gravity);
 
   void Predict(const imu::ImuInput& u);
-  // The measurements of the current state (each of a different landmark).
+  // The measurements of the current state, at most max_measurements (a
+  // landmark may be measured more than once); std::invalid_argument for more.
   void Update(const imu::LandmarkMeasurement* measurements, int count);
 
   const ExtendedPoseBiasd& state() const { return state_; }
@@ -82,6 +86,7 @@ class ImuSlamFilter {
   std::vector<int> slot_;
   std::vector<Eigen::Vector3d> landmarks_;
   int dimension_ = 15;
+  int max_measurements_ = 0;
   Eigen::MatrixXd covariance_;  // the leading dimension_ x dimension_ block
   // Workspaces of the update (3 rows per landmark measured at once).
   Eigen::MatrixXd h_, w_, s_;

@@ -108,8 +108,8 @@ struct StereoFilterRun {
   double nees_inside = 0.0;
 };
 
-// Throws std::invalid_argument when the log has no surveyed landmarks, or
-// options.nees without ground truth.
+// Throws std::invalid_argument when the log has no surveyed landmarks, for
+// options.nees without ground truth, or an unresolved window.
 StereoFilterRun RunStereoFilter(const gyro_velocity::Dataset& data,
                                 const StereoFilterOptions& options);
 

@@ -42,6 +42,12 @@ constexpr InitStrategy kTruthFreeStrategies[] = {InitStrategy::kDeadReckoning,
                                                  InitStrategy::kIncremental,
                                                  InitStrategy::kFilter};
 
+// The starts `strategy` stands for on `data`: kCompare gives the truth-free
+// strategies the log supports (the filter start needs surveyed landmarks, so a
+// log without them compares dead reckoning and incremental only), any other
+// strategy itself.
+std::vector<InitStrategy> StartsOf(InitStrategy strategy, const Dataset& data);
+
 struct InitializationOptions {
   ProblemOptions problem;
   // The final solve; the window solves of the incremental strategy use the
