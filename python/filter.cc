@@ -31,6 +31,7 @@ namespace {
 using filter::FilterKind;
 
 using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+using Rows4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
 
 FilterKind KindOf(const std::string& name) {
   return Choose<FilterKind>("kind", name,
@@ -75,6 +76,42 @@ Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> PoseRows(
 }  // namespace
 
 void BindFilters(py::module_& m) {
+  py::class_<StereoCamera>(
+      m, "StereoCamera",
+      "The rectified stereo camera of thesis (4.14): intrinsics fu, fv, cu, cv "
+      "(px), baseline (m) and camera_in_vehicle T_v_c (docs/CONVENTIONS.md).")
+      .def(py::init([](double fu, double fv, double cu, double cv, double baseline,
+                       const SE3d& camera_in_vehicle) {
+             if (!(fu > 0) || !(fv > 0) || !(baseline > 0)) {
+               throw std::invalid_argument("StereoCamera: fu, fv and baseline must be > 0");
+             }
+             return StereoCamera{fu, fv, cu, cv, baseline, camera_in_vehicle};
+           }),
+           py::arg("fu"), py::arg("fv"), py::arg("cu"), py::arg("cv"), py::arg("baseline"),
+           py::arg("camera_in_vehicle") = SE3d::Identity())
+      .def_readonly("fu", &StereoCamera::fu)
+      .def_readonly("fv", &StereoCamera::fv)
+      .def_readonly("cu", &StereoCamera::cu)
+      .def_readonly("cv", &StereoCamera::cv)
+      .def_readonly("baseline", &StereoCamera::baseline)
+      .def_readonly("camera_in_vehicle", &StereoCamera::camera_in_vehicle)
+      .def(
+          "project",
+          [](const StereoCamera& c, const Eigen::Vector3d& point_in_camera) {
+            return Vector4d(c.Project<double>(point_in_camera));
+          },
+          py::arg("point_in_camera"), "Pixels [u_l v_l u_r v_r] of a point in the camera frame.")
+      .def(
+          "pseudo_measurement",
+          [](const StereoCamera& c, const Vector4d& pixels) -> std::optional<Eigen::Vector3d> {
+            Eigen::Vector3d point;
+            if (!PseudoMeasurement(c, pixels, &point)) return std::nullopt;
+            return point;
+          },
+          py::arg("pixels"),
+          "h(y): the landmark in the vehicle frame seen at the pixels (None for a "
+          "non-positive disparity).");
+
   py::class_<filter::Se3Filter>(
       m, "Se3Filter",
       "An SE(3) Kalman filter of thesis Section 4.1: kind 'liekf' (position "
@@ -108,6 +145,29 @@ void BindFilters(py::module_& m) {
           },
           py::arg("landmarks"), py::arg("measurements"), py::arg("r"),
           "Landmarks p_i (N x 3) measured as y_i = C^T (p_i - r) + v at one time.")
+      .def(
+          "update_stereo",
+          [](filter::Se3Filter& f, const StereoCamera& camera,
+             const Eigen::Ref<const Rows3>& landmarks, const Eigen::Ref<const Rows4>& pixels,
+             const Vector4d& pixel_variances) {
+            if (landmarks.rows() != pixels.rows()) {
+              throw std::invalid_argument("landmarks and pixels need as many rows");
+            }
+            if (!(pixel_variances.array() > 0.0).all()) {
+              throw std::invalid_argument("pixel_variances must be > 0");
+            }
+            const std::vector<Eigen::Vector3d> p = PointsOf(landmarks);
+            std::vector<Vector4d> y;
+            for (Eigen::Index i = 0; i < pixels.rows(); ++i) y.push_back(pixels.row(i).transpose());
+            filter::StereoRejections rejected;
+            f.UpdateStereo(camera, p.data(), y.data(), static_cast<int>(p.size()),
+                           pixel_variances, &rejected);
+            return std::make_pair(rejected.behind_camera, rejected.non_positive_disparity);
+          },
+          py::arg("camera"), py::arg("landmarks"), py::arg("pixels"), py::arg("pixel_variances"),
+          "Stereo pixels (N x 4) of landmarks p_i (N x 3) at one time, through the camera "
+          "model (4.14) (the RIEKF-C and MEKF-C). Returns the skipped measurements "
+          "(behind the camera, non-positive disparity).")
       .def_property_readonly("estimate", &filter::Se3Filter::estimate)
       .def_property_readonly("covariance", &filter::Se3Filter::covariance,
                              "In the filter's own error [phi; rho].")

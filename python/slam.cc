@@ -392,6 +392,8 @@ void BindDatasets(py::module_& m) {
                                return d.measurements.size();
                              })
       .def_property_readonly("has_truth", &gyro_velocity::Dataset::has_truth)
+      .def_readonly("camera", &gyro_velocity::Dataset::camera)
+      .def_readonly("pixel_variances", &gyro_velocity::Dataset::pixel_variances)
       .def_property_readonly("times", &gyro_velocity::Dataset::PoseTimes,
                              "The time of every pose (s).")
       .def_property_readonly(

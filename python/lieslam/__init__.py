@@ -16,7 +16,8 @@ import numpy as np
 
 from ._lieslam import (SE2, SE3, SE23, SO2, SO3, Accuracy, Certificate,
                        ExtendedPoseBias, FilterLogResult, Se3Filter,
-                       filter_log, PseudoMeasurementNoise, StereoFilterResult,
+                       filter_log, PseudoMeasurementNoise, StereoCamera,
+                       StereoFilterResult,
                        stereo_filter_log,
                        GyroVelocityDataset, GyroVelocitySlamResult,
                        ImuDataset, ImuSlamResult, InputError, MonteCarloRun,
@@ -62,5 +63,5 @@ __all__ = ["SO2", "SE2", "SO3", "SE3", "SE23", "ExtendedPoseBias",
            "simulate_gyro_velocity", "slam", "MonteCarloRun",
            "MonteCarloResult", "run_montecarlo", "montecarlo",
            "montecarlo_merge", "read_csv_records", "Se3Filter",
-           "FilterLogResult", "filter_log", "PseudoMeasurementNoise",
+           "FilterLogResult", "filter_log", "PseudoMeasurementNoise", "StereoCamera",
            "StereoFilterResult", "stereo_filter_log", "__version__"]

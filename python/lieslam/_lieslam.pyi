@@ -144,6 +144,8 @@ class GyroVelocityDataset:
     num_landmarks: int
     num_measurements: int
     has_truth: bool
+    camera: StereoCamera
+    pixel_variances: Array
     times: List[float]
     true_poses: Array
     known_landmarks: Array
@@ -272,6 +274,9 @@ class Se3Filter:
     def update_landmarks(self, landmarks: npt.ArrayLike,
                          measurements: npt.ArrayLike,
                          r: npt.ArrayLike) -> None: ...
+    def update_stereo(self, camera: StereoCamera, landmarks: npt.ArrayLike,
+                      pixels: npt.ArrayLike,
+                      pixel_variances: npt.ArrayLike) -> Tuple[int, int]: ...
 
 class FilterLogResult:
     times: List[float]
@@ -286,6 +291,18 @@ class FilterLogResult:
 
 def filter_log(path: str, *, filter: str = ...,
                bias: bool = ...) -> FilterLogResult: ...
+
+class StereoCamera:
+    fu: float
+    fv: float
+    cu: float
+    cv: float
+    baseline: float
+    camera_in_vehicle: SE3
+    def __init__(self, fu: float, fv: float, cu: float, cv: float, baseline: float,
+                 camera_in_vehicle: SE3 = ...) -> None: ...
+    def project(self, point_in_camera: npt.ArrayLike) -> Array: ...
+    def pseudo_measurement(self, pixels: npt.ArrayLike) -> Optional[Array]: ...
 
 class PseudoMeasurementNoise:
     mean: Array

@@ -107,3 +107,33 @@ def test_stereo_filter_log_refuses_bad_options(tmp_path):
     bad.write_text(log.read_text().replace("camera ", "camera x", 1))
     with pytest.raises(lieslam.InputError, match=f"{bad}:"):
         lieslam.stereo_filter_log(str(bad))
+
+
+def test_update_stereo_steps_the_camera_filters(tmp_path):
+    log = tmp_path / "gv.log"
+    subprocess.run([BINARY, "simulate", "--model=gyro_velocity", "--duration=2",
+                    f"--out={log}"], check=True, capture_output=True)
+    data = lieslam.read_log(str(log))
+    camera = data.camera
+    truth = data.true_poses[0]
+    pose = lieslam.SE3.from_storage(truth)
+    # Two surveyed landmarks seen from the true first pose, one behind the
+    # camera and one with a negative disparity.
+    to_camera = (pose @ camera.camera_in_vehicle).inverse()
+    landmarks = np.array(data.known_landmarks[:2])
+    pixels = np.array([camera.project(to_camera.act(p)) for p in landmarks])
+    behind = (pose @ camera.camera_in_vehicle).act(np.array([0.1, 0.0, -2.0]))
+    bad = pixels[0].copy()
+    bad[2] = bad[0] + 5.0
+    f = lieslam.Se3Filter("riekf", pose, 0.01 * np.eye(6))
+    skipped = f.update_stereo(camera, np.vstack([landmarks, behind, landmarks[0]]),
+                              np.vstack([pixels, pixels[0], bad]), data.pixel_variances)
+    assert skipped == (1, 1)
+    assert np.allclose(f.estimate.log(), pose.log(), atol=1e-12)
+    point = camera.pseudo_measurement(pixels[0])
+    assert np.allclose(point, pose.inverse().act(landmarks[0]), atol=1e-9)
+    assert camera.pseudo_measurement(bad) is None
+    with pytest.raises(ValueError, match="as many rows"):
+        f.update_stereo(camera, landmarks, pixels[:1], data.pixel_variances)
+    with pytest.raises(ValueError, match="fu, fv and baseline"):
+        lieslam.StereoCamera(0.0, 1.0, 0.0, 0.0, 0.2)
