@@ -1,10 +1,13 @@
 // The parts of the Python module `lieslam` (python/module.cc), each bound in
-// its own file, and what they share: option names checked against their
-// choices, and solves run without the GIL that stop at Ctrl-C.
+// its own file, and what they share: arrays of states and vectors as numpy
+// rows, option names checked against their choices, and solves run without
+// the GIL that stop at Ctrl-C.
 #ifndef LIESLAM_PYTHON_BINDINGS_H_
 #define LIESLAM_PYTHON_BINDINGS_H_
 
 #include <pybind11/pybind11.h>
+
+#include <Eigen/Core>
 
 #include <functional>
 #include <initializer_list>
@@ -12,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace lieslam::python {
 
@@ -20,6 +24,25 @@ void BindPoseGraph(pybind11::module_& m);
 void BindSlam(pybind11::module_& m);
 void BindMonteCarlo(pybind11::module_& m);
 void BindFilters(pybind11::module_& m);
+
+// N x C row-major arrays (numpy's layout).
+template <int C>
+using Rows = Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor>;
+
+// The storage vectors of `states`, one per row.
+template <class G>
+Rows<G::kNumParameters> StorageRows(const std::vector<G>& states) {
+  Rows<G::kNumParameters> rows(states.size(), G::kNumParameters);
+  for (size_t i = 0; i < states.size(); ++i) states[i].ToArray(rows.row(i).data());
+  return rows;
+}
+
+template <int C>
+Rows<C> VectorRows(const std::vector<Eigen::Matrix<double, C, 1>>& vectors) {
+  Rows<C> rows(vectors.size(), C);
+  for (size_t i = 0; i < vectors.size(); ++i) rows.row(i) = vectors[i].transpose();
+  return rows;
+}
 
 // The choice named `value` of the option `argument`; std::invalid_argument
 // (ValueError) listing the names otherwise.

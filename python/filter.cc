@@ -30,8 +30,6 @@ namespace {
 
 using filter::FilterKind;
 
-using Rows3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-using Rows4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>;
 
 FilterKind KindOf(const std::string& name) {
   return Choose<FilterKind>("kind", name,
@@ -40,7 +38,7 @@ FilterKind KindOf(const std::string& name) {
                              {"mekf", FilterKind::kMultiplicative}});
 }
 
-std::vector<Eigen::Vector3d> PointsOf(const Eigen::Ref<const Rows3>& rows) {
+std::vector<Eigen::Vector3d> PointsOf(const Eigen::Ref<const Rows<3>>& rows) {
   std::vector<Eigen::Vector3d> points;
   for (Eigen::Index i = 0; i < rows.rows(); ++i) points.push_back(rows.row(i).transpose());
   return points;
@@ -57,21 +55,6 @@ struct StereoFilterResult {
   std::optional<Accuracy> accuracy;
   std::optional<filter::PseudoMeasurementNoise> pseudo_noise;
 };
-
-template <int N>
-Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor> RowsOf(
-    const std::vector<Eigen::Matrix<double, N, 1>>& vectors) {
-  Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor> rows(vectors.size(), N);
-  for (size_t i = 0; i < vectors.size(); ++i) rows.row(i) = vectors[i].transpose();
-  return rows;
-}
-
-Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> PoseRows(
-    const std::vector<SE3d>& poses) {
-  Eigen::Matrix<double, Eigen::Dynamic, 7, Eigen::RowMajor> rows(poses.size(), 7);
-  for (size_t i = 0; i < poses.size(); ++i) poses[i].ToArray(rows.row(i).data());
-  return rows;
-}
 
 }  // namespace
 
@@ -134,8 +117,8 @@ void BindFilters(py::module_& m) {
           py::arg("y"), py::arg("r"), "A position measurement y = r + v, v ~ N(0, r).")
       .def(
           "update_landmarks",
-          [](filter::Se3Filter& f, const Eigen::Ref<const Rows3>& landmarks,
-             const Eigen::Ref<const Rows3>& measurements, const Eigen::Matrix3d& r) {
+          [](filter::Se3Filter& f, const Eigen::Ref<const Rows<3>>& landmarks,
+             const Eigen::Ref<const Rows<3>>& measurements, const Eigen::Matrix3d& r) {
             if (landmarks.rows() != measurements.rows()) {
               throw std::invalid_argument("landmarks and measurements need as many rows");
             }
@@ -148,7 +131,7 @@ void BindFilters(py::module_& m) {
       .def(
           "update_stereo",
           [](filter::Se3Filter& f, const StereoCamera& camera,
-             const Eigen::Ref<const Rows3>& landmarks, const Eigen::Ref<const Rows4>& pixels,
+             const Eigen::Ref<const Rows<3>>& landmarks, const Eigen::Ref<const Rows<4>>& pixels,
              const Vector4d& pixel_variances) {
             if (landmarks.rows() != pixels.rows()) {
               throw std::invalid_argument("landmarks and pixels need as many rows");
@@ -179,10 +162,10 @@ void BindFilters(py::module_& m) {
                               "The outcome of filter_log().")
       .def_property_readonly("times", [](const FilterLogResult& r) { return r.run.times; })
       .def_property_readonly(
-          "states", [](const FilterLogResult& r) { return PoseRows(r.run.estimates); },
+          "states", [](const FilterLogResult& r) { return StorageRows(r.run.estimates); },
           "Estimated poses, N x 7 in SE3 storage.")
       .def_property_readonly(
-          "sigmas", [](const FilterLogResult& r) { return RowsOf<6>(r.run.sigmas); },
+          "sigmas", [](const FilterLogResult& r) { return VectorRows<6>(r.run.sigmas); },
           "Per pose, N x 6 in the pose axes (attitude about the body axes, "
           "position along the world axes).")
       .def_property_readonly("attitude_rmse",
@@ -234,10 +217,10 @@ void BindFilters(py::module_& m) {
                                  "The outcome of stereo_filter_log().")
       .def_readonly("times", &StereoFilterResult::times)
       .def_property_readonly(
-          "states", [](const StereoFilterResult& r) { return PoseRows(r.run.estimates); },
+          "states", [](const StereoFilterResult& r) { return StorageRows(r.run.estimates); },
           "Estimated poses of the window, N x 7 in SE3 storage.")
       .def_property_readonly(
-          "sigmas", [](const StereoFilterResult& r) { return RowsOf<6>(r.run.sigmas); },
+          "sigmas", [](const StereoFilterResult& r) { return VectorRows<6>(r.run.sigmas); },
           "Per pose, N x 6 in the pose axes, as `lieslam filter --sigma_output`.")
       .def_readonly("accuracy", &StereoFilterResult::accuracy,
                     "Against the truth (None without it), as the estimate line.")

@@ -37,25 +37,6 @@ namespace py = pybind11;
 namespace lieslam::python {
 namespace {
 
-// N x C row-major arrays (numpy's layout).
-template <int C>
-using Rows = Eigen::Matrix<double, Eigen::Dynamic, C, Eigen::RowMajor>;
-
-// The storage vectors of `states`, one per row.
-template <class G>
-Rows<G::kNumParameters> StorageRows(const std::vector<G>& states) {
-  Rows<G::kNumParameters> rows(states.size(), G::kNumParameters);
-  for (size_t i = 0; i < states.size(); ++i) states[i].ToArray(rows.row(i).data());
-  return rows;
-}
-
-template <int C>
-Rows<C> VectorRows(const std::vector<Eigen::Matrix<double, C, 1>>& vectors) {
-  Rows<C> rows(vectors.size(), C);
-  for (size_t i = 0; i < vectors.size(); ++i) rows.row(i) = vectors[i].transpose();
-  return rows;
-}
-
 SolveOptions SolveOptionsOf(const std::string& solver, int max_iterations,
                             int threads) {
   if (max_iterations < 0 || threads < 1) {

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <utility>
 
 #include "lieslam/filter/stereo_filter.h"
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
@@ -111,6 +112,13 @@ gyro_velocity::Dataset ReadStereoLog(const std::string& path) {
   return gyro_velocity::ReadGyroVelocityLog(path);
 }
 
+// The stereo-real log and its pseudo-measurement R, estimated once for all
+// the trials on it.
+struct StereoLog {
+  gyro_velocity::Dataset data;
+  Eigen::Matrix3d pseudo_covariance;
+};
+
 // What the stereo-real trials need of their log, checked before any job.
 void CheckStereoLog(const gyro_velocity::Dataset& log, const std::string& path) {
   if (!log.has_truth() || log.known_landmarks.empty()) {
@@ -169,9 +177,10 @@ std::mt19937_64 JobRandom(const StudyOptions& options, int level_index, int tria
   return std::mt19937_64(seq);
 }
 
-// The rows of one job of a stereo sweep; `log` is the stereo-real log.
-std::vector<TrialResult> RunStereoJob(const StudyOptions& options,
-                                      const gyro_velocity::Dataset* log, int job) {
+// The rows of one job of a stereo sweep; `log` is the stereo-real log, null
+// for the simulated sweeps.
+std::vector<TrialResult> RunStereoJob(const StudyOptions& options, const StereoLog* log,
+                                      int job) {
   const int level_index = job / options.trials, trial = job % options.trials;
   const double level = options.levels[level_index];
   std::mt19937_64 rng = JobRandom(options, level_index, trial);
@@ -180,7 +189,7 @@ std::vector<TrialResult> RunStereoJob(const StudyOptions& options,
   if (log == nullptr) {
     simulated = gyro_velocity::Simulate(StarryNightLikeSimulation(scenario_seed));
   }
-  const gyro_velocity::Dataset& data = log != nullptr ? *log : *simulated;
+  const gyro_velocity::Dataset& data = log != nullptr ? log->data : *simulated;
   std::normal_distribution<double> normal;
   Vector6 draw;
   for (int k = 0; k < 6; ++k) draw(k) = normal(rng);
@@ -188,7 +197,8 @@ std::vector<TrialResult> RunStereoJob(const StudyOptions& options,
       options.sweep == "stereo-attitude" ? level : M_PI / 12);
   const Vector6 initial_error = Eigen::LLT<Matrix6>(p0).matrixL() * draw;
   const Eigen::Matrix3d pseudo_covariance =
-      EstimatePseudoMeasurementNoise(data).covariance;
+      log != nullptr ? log->pseudo_covariance
+                     : EstimatePseudoMeasurementNoise(data).covariance;
   gyro_velocity::ProblemOptions problem;
   problem.window = gyro_velocity::ResolveWindow(data, problem);
   // One start for the four filters: the error drawn in the pose axes (the
@@ -228,7 +238,7 @@ std::vector<TrialResult> RunStereoJob(const StudyOptions& options,
 
 // The rows of one job (level, trial), one per filter.
 std::vector<TrialResult> RunJob(const StudyOptions& options,
-                                const gyro_velocity::Dataset* log, int job) {
+                                const StereoLog* log, int job) {
   if (IsStereoSweep(options.sweep)) return RunStereoJob(options, log, job);
   const bool attitude_sweep = options.sweep == "attitude";
   const std::vector<StudyFilter> study_filters = StudyFiltersOf(options);
@@ -311,10 +321,12 @@ size_t RunFilterStudyJobs(
     const std::function<void(int, const std::vector<TrialResult>&)>& on_job,
     const std::atomic<bool>* stop) {
   CheckOptionsWithoutData(options);
-  std::optional<gyro_velocity::Dataset> log;
+  std::optional<StereoLog> log;
   if (!options.data.empty()) {
-    log = ReadStereoLog(options.data);
-    CheckStereoLog(*log, options.data);
+    gyro_velocity::Dataset data = ReadStereoLog(options.data);
+    CheckStereoLog(data, options.data);
+    const Eigen::Matrix3d r = EstimatePseudoMeasurementNoise(data).covariance;
+    log = StereoLog{std::move(data), r};
   }
   std::atomic<size_t> next{0};
   std::atomic<size_t> finished{0};

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 #include "lieslam/filter/se3_bias_filter.h"
 #include "lieslam/lie/rotation_math.h"
@@ -39,6 +40,29 @@ Vector6 TrueInput(double t) {
                                   Eigen::Vector3d(0, theta_dot, 0));
   u.tail<3>() = Eigen::Vector3d(1, 0, 0);
   return u;
+}
+
+// Appends the thesis's attitude error |Log(C_hat^T C)|, the position error
+// |r - r_hat| and the NEES of one state to *run.
+void RecordErrors(const SE3d& estimate, const SE3d& truth, double nees, FilterRun* run) {
+  run->estimates.push_back(estimate);
+  run->attitude_errors.push_back(
+      LogQuaternion(Eigen::Quaterniond(estimate.quaternion().conjugate() *
+                                       truth.quaternion()))
+          .norm());
+  run->position_errors.push_back((truth.vector(0) - estimate.vector(0)).norm());
+  run->nees.push_back(nees);
+}
+
+// The RMSEs of the recorded errors.
+void SetRmse(FilterRun* run) {
+  const auto rms = [](const std::vector<double>& errors) {
+    double sum = 0.0;
+    for (double e : errors) sum += e * e;
+    return std::sqrt(sum / errors.size());
+  };
+  run->attitude_rmse = rms(run->attitude_errors);
+  run->position_rmse = rms(run->position_errors);
 }
 
 }  // namespace
@@ -127,7 +151,6 @@ FilterRun RunFilter(const Scenario& s, const FilterRunOptions& o) {
                    o.initial_covariance);
   const Eigen::Matrix3d r = s.measurement_variance * Eigen::Matrix3d::Identity();
   FilterRun run;
-  double attitude_sum = 0.0, position_sum = 0.0;
   for (size_t k = 0; k < s.truth.size(); ++k) {
     if (k > 0) {
       filter.Predict(s.inputs[k - 1], s.dt, s.input_variances);
@@ -142,23 +165,11 @@ FilterRun RunFilter(const Scenario& s, const FilterRunOptions& o) {
         }
       }
     }
-    const SE3d& x = filter.estimate();
-    const SE3d& truth = s.truth[k];
-    const double attitude =
-        LogQuaternion(Eigen::Quaterniond(x.quaternion().conjugate() *
-                                         truth.quaternion()))
-            .norm();
-    const double position = (truth.vector(0) - x.vector(0)).norm();
-    const Vector6 e = ErrorOf(o.kind, x, truth);
-    run.estimates.push_back(x);
-    run.attitude_errors.push_back(attitude);
-    run.position_errors.push_back(position);
-    run.nees.push_back(e.dot(filter.covariance().llt().solve(e)));
-    attitude_sum += attitude * attitude;
-    position_sum += position * position;
+    const Vector6 e = ErrorOf(o.kind, filter.estimate(), s.truth[k]);
+    RecordErrors(filter.estimate(), s.truth[k], e.dot(filter.covariance().llt().solve(e)),
+                 &run);
   }
-  run.attitude_rmse = std::sqrt(attitude_sum / s.truth.size());
-  run.position_rmse = std::sqrt(position_sum / s.truth.size());
+  SetRmse(&run);
   return run;
 }
 
@@ -172,7 +183,6 @@ FilterRun RunBiasFilter(const Scenario& s, const BiasFilterRunOptions& o) {
   Vector9 variances;
   variances << s.input_variances, Eigen::Vector3d::Constant(s.bias_variance);
   FilterRun run;
-  double attitude_sum = 0.0, position_sum = 0.0;
   for (size_t k = 0; k < s.truth.size(); ++k) {
     if (k > 0) {
       filter.Predict(s.inputs[k - 1], s.dt, variances);
@@ -184,22 +194,11 @@ FilterRun RunBiasFilter(const Scenario& s, const BiasFilterRunOptions& o) {
     }
     const BiasedPose& x = filter.estimate();
     const BiasedPose truth{s.truth[k], s.gyro_biases[k]};
-    const double attitude =
-        LogQuaternion(Eigen::Quaterniond(x.pose.quaternion().conjugate() *
-                                         truth.pose.quaternion()))
-            .norm();
-    const double position = (truth.pose.vector(0) - x.pose.vector(0)).norm();
     const Vector9 e = BiasErrorOf(o.kind, x, truth);
     run.gyro_bias_errors.push_back((truth.gyro_bias - x.gyro_bias).norm());
-    run.estimates.push_back(x.pose);
-    run.attitude_errors.push_back(attitude);
-    run.position_errors.push_back(position);
-    run.nees.push_back(e.dot(filter.covariance().llt().solve(e)));
-    attitude_sum += attitude * attitude;
-    position_sum += position * position;
+    RecordErrors(x.pose, truth.pose, e.dot(filter.covariance().llt().solve(e)), &run);
   }
-  run.attitude_rmse = std::sqrt(attitude_sum / s.truth.size());
-  run.position_rmse = std::sqrt(position_sum / s.truth.size());
+  SetRmse(&run);
   return run;
 }
 
