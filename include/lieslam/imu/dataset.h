@@ -5,10 +5,12 @@
 #ifndef LIESLAM_IMU_DATASET_H_
 #define LIESLAM_IMU_DATASET_H_
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "lieslam/models/imu_noise_density.h"
 #include "lieslam/models/imu_process_model.h"
 #include "lieslam/lie/extended_pose_bias.h"
 #include "lieslam/models/prior.h"
@@ -25,6 +27,11 @@ struct LandmarkMeasurement {
 struct Dataset {
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
   ImuNoise noise;
+  // The same IMU in datasheet units, when the data states it (the continuous
+  // simulator, recorded logs); the keyframe solve uses it, and otherwise
+  // derives it from `noise` at the nominal sample period
+  // (NoiseDensityOf in lieslam/imu/preintegration.h).
+  std::optional<ImuNoiseDensity> noise_density;
   // On X_0, tangent order [phi, nu, rho, beta_g, beta_a]
   // (docs/CONVENTIONS.md).
   Prior<ExtendedPoseBiasd> prior;
