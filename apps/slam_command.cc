@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "apps/common_flags.h"
 #include "apps/gyro_velocity_slam.h"
 #include "apps/imu_scenario.h"
+#include "apps/keyframe_slam.h"
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/initialization.h"
@@ -126,7 +128,29 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
         InitStrategyFromFlag(InitStrategy::kDeadReckoning, imu::kImuStarts);
     imu::InitializationOptions options = InitializationOptionsFromFlags();
     options.solve.record_iterations = true;
+    std::optional<imu::KeyframeOptions> keyframes;
+    try {
+      keyframes = KeyframeOptionsFromFlags(options);
+      if (keyframes && init != InitStrategy::kDeadReckoning) {
+        throw std::invalid_argument(
+            "--keyframes starts from dead reckoning through the "
+            "preintegrations: --init must be dead_reckoning");
+      }
+      if (keyframes && !FLAGS_sigma_output.empty()) {
+        throw std::invalid_argument(
+            "--sigma_output is not available with --keyframes");
+      }
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "slam: %s\n", e.what());
+      return kExitUsage;
+    }
     const imu::Dataset data = LoadOrSimulate();
+    if (keyframes) {
+      imu::RejectUnconstrainedLandmarks(
+          data, options.approach, options.mode,
+          FLAGS_data.empty() ? "simulated data" : FLAGS_data);
+      return RunKeyframeSlam(data, *keyframes, options);
+    }
     imu::RejectUnconstrainedLandmarks(
         data, options.approach, options.mode,
         FLAGS_data.empty() ? "simulated data" : FLAGS_data);

@@ -1,0 +1,34 @@
+// `--keyframes` and `--preintegration` of the IMU solve commands, and
+// `lieslam slam --keyframes`: the keyframe solve of lieslam/imu/keyframes.h,
+// printed as the per-sample solve prints.
+#ifndef LIESLAM_APPS_KEYFRAME_SLAM_H_
+#define LIESLAM_APPS_KEYFRAME_SLAM_H_
+
+#include <optional>
+
+#include <gflags/gflags.h>
+
+#include "lieslam/imu/dataset.h"
+#include "lieslam/imu/initialization.h"
+#include "lieslam/imu/keyframes.h"
+
+DECLARE_string(keyframes);
+DECLARE_string(preintegration);
+
+namespace lieslam::app {
+
+// The keyframe options when --keyframes is given (approach and mode from
+// `options`), else empty. Throws std::invalid_argument for a malformed
+// --keyframes or --preintegration, or --preintegration without --keyframes.
+std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
+    const imu::InitializationOptions& options);
+
+// Solves `data` on keyframes, prints the result, writes --output; returns the
+// exit status.
+int RunKeyframeSlam(const imu::Dataset& data,
+                    const imu::KeyframeOptions& keyframes,
+                    const imu::InitializationOptions& options);
+
+}  // namespace lieslam::app
+
+#endif  // LIESLAM_APPS_KEYFRAME_SLAM_H_

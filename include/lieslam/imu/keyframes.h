@@ -1,0 +1,154 @@
+// Batch IMU + landmark SLAM on keyframes (docs/THEORY.md section 11.5): one
+// 15-DOF state per keyframe, the samples between consecutive keyframes
+// preintegrated into one PreintegratedImuFactor (left-invariant,
+// right-invariant or Forster error, combined with the bias random walk), the
+// prior on state 0 and the landmark measurements of the keyframes.
+//
+// Keyframe schedules (`slam --keyframes`):
+//   every:N     every N-th sample (N >= 1; N = 1 is every sample)
+//   dt:SECONDS  the first sample at or after each multiple of SECONDS since
+//               the start (SECONDS at least the median sample period)
+//   measurements  every sample with an aiding measurement
+// The first and last states are always keyframes, and so is every state with
+// a measurement: a measurement between two keyframes would otherwise need the
+// pose at its time extrapolated from the earlier keyframe through the same
+// samples the next factor uses, which correlates the two. A log's
+// measurements sit on sample times; data stamped between two samples is
+// placed by splitting that sample at the measurement's time (its input is
+// held constant over the sample, so both pieces are exact under the model).
+//
+// The six approaches map as on samples (lieslam/imu/batch_slam.h): 1, 2, 4, 5
+// take the left-invariant error on the right perturbation, 3 and 6 the
+// right-invariant error on the left perturbation; `error` overrides the
+// preintegrated error (e.g. Forster's). Thesis mode changes the measurement
+// factors only (the thesis prints no preintegrated Jacobians), so on
+// keyframes 1 and 2 (and 4 and 5) coincide.
+#ifndef LIESLAM_IMU_KEYFRAMES_H_
+#define LIESLAM_IMU_KEYFRAMES_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <ceres/manifold.h>
+#include <ceres/problem.h>
+
+#include "lieslam/factors/jacobian_mode.h"
+#include "lieslam/factors/preintegrated_imu_factor.h"
+#include "lieslam/imu/batch_slam.h"
+#include "lieslam/imu/dataset.h"
+#include "lieslam/imu/preintegration.h"
+
+namespace lieslam::imu {
+
+struct KeyframeSchedule {
+  enum class Kind { kEvery, kInterval, kMeasurements };
+  Kind kind = Kind::kEvery;
+  int every = 10;
+  double interval = 0.1;  // s
+};
+
+// Parses every:N | dt:SECONDS | measurements; throws std::invalid_argument
+// "--keyframes: ..." for anything else.
+KeyframeSchedule ParseKeyframeSchedule(const std::string& text);
+std::string KeyframeScheduleName(const KeyframeSchedule& schedule);
+
+// The keyframes' state indices, ascending, from 0 to data.num_states() - 1.
+// Throws std::invalid_argument for an interval finer than the median sample
+// period.
+std::vector<int> SelectKeyframes(const Dataset& data,
+                                 const KeyframeSchedule& schedule);
+
+// The error of approach 1..6 on keyframes: left-invariant on the right
+// perturbation, right-invariant on the left.
+PreintegratedError ApproachPreintegratedError(int approach);
+
+struct KeyframeOptions {
+  int approach = 1;
+  JacobianMode mode = JacobianMode::kExact;
+  KeyframeSchedule schedule;
+  // Empty: the approach's own error.
+  std::optional<PreintegratedError> error;
+  // After a solve, an interval whose first-order bias correction neglects
+  // more than this fraction of a sigma (ImuPreintegration::NeedsReintegration)
+  // is re-integrated at the estimated bias and the problem solved again, at
+  // most max_reintegration_rounds times.
+  double reintegration_fraction = 0.1;
+  int max_reintegration_rounds = 3;
+};
+
+// Owns the preintegrations, the parameter blocks and the ceres::Problem.
+class KeyframeProblem {
+ public:
+  // Throws std::invalid_argument for inconsistent data or options.
+  KeyframeProblem(const Dataset& data, const KeyframeOptions& options);
+  KeyframeProblem(const KeyframeProblem&) = delete;
+  KeyframeProblem& operator=(const KeyframeProblem&) = delete;
+
+  ceres::Problem& problem() { return *problem_; }
+  const std::vector<int>& keyframes() const { return keyframes_; }
+  int num_keyframes() const { return static_cast<int>(keyframes_.size()); }
+  PreintegratedError error() const { return error_; }
+  Perturbation perturbation() const { return perturbation_; }
+  double* state(int k);
+  double* landmark(int j);
+  // Dead reckoning through the preintegrations from the prior mean, the
+  // landmarks at their first observation.
+  Estimate DeadReckoning() const;
+  void SetEstimate(const Estimate& estimate);
+  Estimate estimate() const;
+  // Re-integrates the intervals whose bias correction has grown too large
+  // at the current estimate (see KeyframeOptions); returns how many.
+  int ReintegrateWhereNeeded(double fraction);
+  // Seconds spent preintegrating the samples when the problem was built.
+  double preintegration_time() const { return preintegration_time_; }
+
+ private:
+  void Preintegrate(int interval, const Eigen::Vector3d& gyro_bias,
+                    const Eigen::Vector3d& accel_bias);
+
+  const Dataset& data_;
+  const std::vector<int> keyframes_;
+  const PreintegratedError error_;
+  const Perturbation perturbation_;
+  const int num_landmarks_;
+  ImuNoiseDensity noise_;
+  // One per interval (keyframe k to k + 1); the invariant forms use
+  // invariant_, Forster's forster_.
+  std::vector<ImuPreintegration> invariant_;
+  std::vector<ForsterPreintegration> forster_;
+  // Read by the factors at every evaluation (stable addresses: sized once).
+  std::vector<PreintegratedMotion> motions_;
+  std::vector<double> parameters_;
+  std::unique_ptr<ceres::Manifold> manifold_;
+  std::unique_ptr<ceres::Problem> problem_;
+  double preintegration_time_ = 0.0;
+};
+
+struct KeyframeSolution {
+  Solution solution;  // estimate of the keyframes; accuracy at the keyframes
+  std::vector<int> keyframes;
+  PreintegratedError error = PreintegratedError::kLeftInvariant;
+  int reintegrated_intervals = 0;
+  int solves = 0;
+  double preintegration_time = 0.0;  // s
+  double build_time = 0.0;           // s, preintegration included
+};
+
+// Builds, starts by dead reckoning, solves, re-integrates where needed and
+// solves again. Throws std::invalid_argument like KeyframeProblem.
+KeyframeSolution SolveKeyframes(const Dataset& data,
+                                const KeyframeOptions& options,
+                                const SolveOptions& solve);
+
+// The data's ground truth at the given states, as a Dataset whose
+// true_states align with a keyframe estimate (EvaluateEstimate on it).
+Dataset TruthAt(const Dataset& data, const std::vector<int>& states);
+// The states of `estimate` at the given indices (a per-sample estimate
+// restricted to the keyframes, for a comparison at the same states).
+Estimate EstimateAt(const Estimate& estimate, const std::vector<int>& states);
+
+}  // namespace lieslam::imu
+
+#endif  // LIESLAM_IMU_KEYFRAMES_H_

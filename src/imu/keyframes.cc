@@ -1,0 +1,383 @@
+#include "lieslam/imu/keyframes.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+#include <type_traits>
+
+#include <ceres/solver.h>
+
+#include "lieslam/factors/invariant_landmark_factor.h"
+#include "lieslam/factors/landmark_factor.h"
+#include "lieslam/factors/prior_factor.h"
+#include "lieslam/solver/timing.h"
+
+namespace lieslam::imu {
+namespace {
+
+constexpr int kStateSize = ExtendedPoseBiasd::kNumParameters;
+
+double MedianPeriod(const Dataset& data) {
+  std::vector<double> periods;
+  for (const ImuInput& u : data.inputs) periods.push_back(u.dt);
+  if (periods.empty()) throw std::invalid_argument("the data has no IMU samples");
+  std::nth_element(periods.begin(), periods.begin() + periods.size() / 2,
+                   periods.end());
+  return periods[periods.size() / 2];
+}
+
+void CheckData(const Dataset& data) {
+  for (size_t k = 0; k < data.inputs.size(); ++k) {
+    try {
+      ValidateSample(data.inputs[k]);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("sample " + std::to_string(k) + ": " +
+                                  e.what());
+    }
+  }
+  for (const LandmarkMeasurement& m : data.measurements) {
+    if (m.landmark < 0 || m.landmark >= data.num_landmarks || m.state < 0 ||
+        m.state >= data.num_states()) {
+      throw std::invalid_argument("measurement of an unknown state/landmark");
+    }
+  }
+}
+
+Perturbation SideOf(const KeyframeOptions& options) {
+  return ApproachPerturbation(options.approach);
+}
+
+}  // namespace
+
+KeyframeSchedule ParseKeyframeSchedule(const std::string& text) {
+  const auto fail = [&](const std::string& why) {
+    return std::invalid_argument("--keyframes: " + why + ", got '" + text +
+                                 "' (every:N | dt:SECONDS | measurements)");
+  };
+  KeyframeSchedule schedule;
+  if (text == "measurements") {
+    schedule.kind = KeyframeSchedule::Kind::kMeasurements;
+    return schedule;
+  }
+  const size_t colon = text.find(':');
+  if (colon == std::string::npos) throw fail("unknown schedule");
+  const std::string kind = text.substr(0, colon);
+  const std::string value = text.substr(colon + 1);
+  char* end = nullptr;
+  if (kind == "every") {
+    const long n = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || n < 1 || n > 1000000000) {
+      throw fail("every:N needs an integer N >= 1");
+    }
+    schedule.kind = KeyframeSchedule::Kind::kEvery;
+    schedule.every = static_cast<int>(n);
+    return schedule;
+  }
+  if (kind == "dt") {
+    const double seconds = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !(seconds > 0.0) ||
+        !std::isfinite(seconds)) {
+      throw fail("dt:SECONDS needs a positive, finite number of seconds");
+    }
+    schedule.kind = KeyframeSchedule::Kind::kInterval;
+    schedule.interval = seconds;
+    return schedule;
+  }
+  throw fail("unknown schedule");
+}
+
+std::string KeyframeScheduleName(const KeyframeSchedule& schedule) {
+  switch (schedule.kind) {
+    case KeyframeSchedule::Kind::kEvery:
+      return "every:" + std::to_string(schedule.every);
+    case KeyframeSchedule::Kind::kInterval: {
+      char buffer[64];
+      std::snprintf(buffer, sizeof(buffer), "dt:%g", schedule.interval);
+      return buffer;
+    }
+    case KeyframeSchedule::Kind::kMeasurements:
+      return "measurements";
+  }
+  return "";
+}
+
+std::vector<int> SelectKeyframes(const Dataset& data,
+                                 const KeyframeSchedule& schedule) {
+  const int last = data.num_states() - 1;
+  std::vector<bool> chosen(data.num_states(), false);
+  chosen[0] = true;
+  chosen[last] = true;
+  for (const LandmarkMeasurement& m : data.measurements) {
+    if (m.state >= 0 && m.state <= last) chosen[m.state] = true;
+  }
+  if (schedule.kind == KeyframeSchedule::Kind::kEvery) {
+    for (int k = 0; k <= last; k += schedule.every) chosen[k] = true;
+  } else if (schedule.kind == KeyframeSchedule::Kind::kInterval) {
+    const double period = MedianPeriod(data);
+    if (schedule.interval < period * (1.0 - 1e-9)) {
+      throw std::invalid_argument(
+          "--keyframes=" + KeyframeScheduleName(schedule) +
+          " is finer than the IMU's sample period (" + std::to_string(period) +
+          " s)");
+    }
+    // Time of state k relative to the start, summed in order; the next
+    // keyframe is the first state at or after the next multiple.
+    double t = 0.0;
+    double next = schedule.interval;
+    for (int k = 1; k <= last; ++k) {
+      t += data.inputs[k - 1].dt;
+      // 1e-9 s: the log's own time tolerance, so that a multiple that falls
+      // on a sample up to rounding takes that sample.
+      if (t >= next - 1e-9) {
+        chosen[k] = true;
+        while (next <= t + 1e-9) next += schedule.interval;
+      }
+    }
+  }
+  std::vector<int> keyframes;
+  for (int k = 0; k <= last; ++k) {
+    if (chosen[k]) keyframes.push_back(k);
+  }
+  return keyframes;
+}
+
+PreintegratedError ApproachPreintegratedError(int approach) {
+  return ApproachPerturbation(approach) == Perturbation::kRight
+             ? PreintegratedError::kLeftInvariant
+             : PreintegratedError::kRightInvariant;
+}
+
+KeyframeProblem::KeyframeProblem(const Dataset& data,
+                                 const KeyframeOptions& options)
+    : data_(data),
+      keyframes_((CheckData(data), SelectKeyframes(data, options.schedule))),
+      error_(options.error.value_or(ApproachPreintegratedError(options.approach))),
+      perturbation_(SideOf(options)),
+      num_landmarks_(data.num_landmarks),
+      noise_(NoiseDensityOf(data)) {
+  ValidateNoiseDensity(noise_);
+  const int intervals = num_keyframes() - 1;
+  if (intervals < 1) {
+    throw std::invalid_argument("keyframes need at least two states");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const Eigen::Vector3d bg = data.prior.mean.bias(epb::kGyro);
+  const Eigen::Vector3d ba = data.prior.mean.bias(epb::kAccel);
+  motions_.resize(intervals);
+  if (error_ == PreintegratedError::kForster) {
+    forster_.reserve(intervals);
+  } else {
+    invariant_.reserve(intervals);
+  }
+  for (int i = 0; i < intervals; ++i) {
+    if (error_ == PreintegratedError::kForster) {
+      forster_.emplace_back(bg, ba, noise_);
+    } else {
+      invariant_.emplace_back(bg, ba, noise_);
+    }
+    for (int k = keyframes_[i]; k < keyframes_[i + 1]; ++k) {
+      if (error_ == PreintegratedError::kForster) {
+        forster_.back().Integrate(data.inputs[k]);
+      } else {
+        invariant_.back().Integrate(data.inputs[k]);
+      }
+    }
+    motions_[i] = error_ == PreintegratedError::kForster
+                      ? forster_.back().Motion()
+                      : invariant_.back().Motion(error_);
+  }
+  preintegration_time_ = SecondsSince(start);
+
+  parameters_.resize(kStateSize * num_keyframes() + 3 * num_landmarks_);
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_ = std::make_unique<ceres::Problem>(problem_options);
+  const auto add = [&](auto side) {
+    constexpr Perturbation kSide = decltype(side)::value;
+    manifold_ = std::make_unique<PerturbationManifold<ExtendedPoseBiasd, kSide>>();
+    const Matrix15 prior_sqrt_information =
+        data.prior.sigma.cwiseInverse().asDiagonal();
+    problem_->AddResidualBlock(new PriorFactor<ExtendedPoseBiasd, kSide>(
+                                   data.prior.mean, prior_sqrt_information),
+                               nullptr, state(0));
+    for (int i = 0; i < intervals; ++i) {
+      problem_->AddResidualBlock(
+          new PreintegratedImuFactor<kSide>(&motions_[i], error_, data.gravity),
+          nullptr, state(i), state(i + 1));
+    }
+    const double sigma = data.noise.landmark;
+    const Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity() / sigma;
+    const Eigen::Matrix3d covariance =
+        Eigen::Matrix3d::Identity() * sigma * sigma;
+    for (const LandmarkMeasurement& m : data.measurements) {
+      const int k = static_cast<int>(
+          std::lower_bound(keyframes_.begin(), keyframes_.end(), m.state) -
+          keyframes_.begin());
+      ceres::CostFunction* cost = nullptr;
+      if (options.mode == JacobianMode::kThesis && options.approach >= 4) {
+        cost = new InvariantLandmarkFactor<kSide>(m.position, covariance);
+      } else {
+        cost = new LandmarkFactor<kSide>(m.position, sqrt_information);
+      }
+      problem_->AddResidualBlock(cost, nullptr, state(k), landmark(m.landmark));
+    }
+  };
+  if (perturbation_ == Perturbation::kRight) {
+    add(std::integral_constant<Perturbation, Perturbation::kRight>{});
+  } else {
+    add(std::integral_constant<Perturbation, Perturbation::kLeft>{});
+  }
+  for (int k = 0; k < num_keyframes(); ++k) {
+    problem_->SetManifold(state(k), manifold_.get());
+  }
+  SetEstimate(DeadReckoning());
+}
+
+double* KeyframeProblem::state(int k) {
+  return parameters_.data() + kStateSize * k;
+}
+
+double* KeyframeProblem::landmark(int j) {
+  return parameters_.data() + kStateSize * num_keyframes() + 3 * j;
+}
+
+Estimate KeyframeProblem::DeadReckoning() const {
+  Estimate estimate;
+  estimate.states.reserve(num_keyframes());
+  estimate.states.push_back(data_.prior.mean);
+  for (int i = 0; i + 1 < num_keyframes(); ++i) {
+    const ExtendedPoseBiasd& x = estimate.states.back();
+    estimate.states.push_back(error_ == PreintegratedError::kForster
+                                  ? forster_[i].Predict(x, data_.gravity)
+                                  : invariant_[i].Predict(x, data_.gravity));
+  }
+  estimate.landmarks.assign(num_landmarks_, Eigen::Vector3d::Zero());
+  std::vector<bool> seen(num_landmarks_, false);
+  for (const LandmarkMeasurement& m : data_.measurements) {
+    if (seen[m.landmark]) continue;
+    seen[m.landmark] = true;
+    const int k = static_cast<int>(
+        std::lower_bound(keyframes_.begin(), keyframes_.end(), m.state) -
+        keyframes_.begin());
+    estimate.landmarks[m.landmark] =
+        LandmarkFromMeasurement(estimate.states[k], m);
+  }
+  return estimate;
+}
+
+void KeyframeProblem::SetEstimate(const Estimate& estimate) {
+  for (int k = 0; k < num_keyframes(); ++k) estimate.states[k].ToArray(state(k));
+  for (int j = 0; j < num_landmarks_; ++j) {
+    Eigen::Map<Eigen::Vector3d>(landmark(j)) = estimate.landmarks[j];
+  }
+}
+
+Estimate KeyframeProblem::estimate() const {
+  Estimate estimate;
+  estimate.states.reserve(num_keyframes());
+  for (int k = 0; k < num_keyframes(); ++k) {
+    ExtendedPoseBiasd x{ExtendedPoseBiasd::ViewType<ConstMap>(
+        parameters_.data() + kStateSize * k)};
+    x.Normalize();
+    estimate.states.push_back(x);
+  }
+  for (int j = 0; j < num_landmarks_; ++j) {
+    estimate.landmarks.emplace_back(Eigen::Map<const Eigen::Vector3d>(
+        parameters_.data() + kStateSize * num_keyframes() + 3 * j));
+  }
+  return estimate;
+}
+
+int KeyframeProblem::ReintegrateWhereNeeded(double fraction) {
+  const Estimate current = estimate();
+  int count = 0;
+  for (int i = 0; i + 1 < num_keyframes(); ++i) {
+    const Eigen::Vector3d bg = current.states[i].bias(epb::kGyro);
+    const Eigen::Vector3d ba = current.states[i].bias(epb::kAccel);
+    const bool needed = error_ == PreintegratedError::kForster
+                            ? forster_[i].NeedsReintegration(bg, ba, fraction)
+                            : invariant_[i].NeedsReintegration(bg, ba, fraction);
+    if (!needed) continue;
+    Preintegrate(i, bg, ba);
+    ++count;
+  }
+  return count;
+}
+
+void KeyframeProblem::Preintegrate(int interval, const Eigen::Vector3d& gyro_bias,
+                                   const Eigen::Vector3d& accel_bias) {
+  if (error_ == PreintegratedError::kForster) {
+    forster_[interval].Reintegrate(gyro_bias, accel_bias);
+    motions_[interval] = forster_[interval].Motion();
+  } else {
+    invariant_[interval].Reintegrate(gyro_bias, accel_bias);
+    motions_[interval] = invariant_[interval].Motion(error_);
+  }
+}
+
+KeyframeSolution SolveKeyframes(const Dataset& data,
+                                const KeyframeOptions& options,
+                                const SolveOptions& solve) {
+  const auto start = std::chrono::steady_clock::now();
+  KeyframeProblem problem(data, options);
+  KeyframeSolution result;
+  result.build_time = SecondsSince(start);
+  result.preintegration_time = problem.preintegration_time();
+  result.keyframes = problem.keyframes();
+  result.error = problem.error();
+  const ceres::Solver::Options ceres_options =
+      BatchSlamSolverOptions(solve, problem.problem().NumParameters());
+  StopCallback stop(solve.should_stop);
+  ceres::Solver::Options with_stop = ceres_options;
+  if (solve.should_stop) with_stop.callbacks.push_back(&stop);
+  SolveReport total;
+  double initial_cost = 0.0;
+  for (int round = 0;; ++round) {
+    ceres::Solver::Summary summary;
+    ceres::Solve(with_stop, &problem.problem(), &summary);
+    ++result.solves;
+    const SolveReport report = ReportFromSummary(summary);
+    if (round == 0) initial_cost = report.initial_cost;
+    const int iterations = total.iterations + report.iterations;
+    const double wall = total.wall_time + report.wall_time;
+    const double evaluation = total.evaluation_time + report.evaluation_time;
+    const double linear = total.linear_solver_time + report.linear_solver_time;
+    total = report;
+    total.iterations = iterations;
+    total.wall_time = wall;
+    total.evaluation_time = evaluation;
+    total.linear_solver_time = linear;
+    if (!report.converged || round >= options.max_reintegration_rounds) break;
+    const int reintegrated =
+        problem.ReintegrateWhereNeeded(options.reintegration_fraction);
+    if (reintegrated == 0) break;
+    result.reintegrated_intervals += reintegrated;
+  }
+  total.initial_cost = initial_cost;
+  result.solution.report = total;
+  result.solution.estimate = problem.estimate();
+  if (data.has_truth()) {
+    result.solution.accuracy =
+        EvaluateEstimate(result.solution.estimate, TruthAt(data, result.keyframes));
+  }
+  return result;
+}
+
+Dataset TruthAt(const Dataset& data, const std::vector<int>& states) {
+  Dataset truth;
+  truth.true_landmarks = data.true_landmarks;
+  truth.num_landmarks = data.num_landmarks;
+  for (int k : states) truth.true_states.push_back(data.true_states.at(k));
+  return truth;
+}
+
+Estimate EstimateAt(const Estimate& estimate, const std::vector<int>& states) {
+  Estimate out;
+  out.landmarks = estimate.landmarks;
+  for (int k : states) out.states.push_back(estimate.states.at(k));
+  return out;
+}
+
+}  // namespace lieslam::imu

@@ -1,0 +1,145 @@
+// Keyframe SLAM (lieslam/imu/keyframes.h): schedules and their bad forms,
+// the keyframe selection, exact recovery of noise-free data whose truth
+// follows the preintegrated model, the left- and right-invariant errors
+// reaching one optimum, and re-integration.
+#include <cmath>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+
+#include "lieslam/imu/keyframes.h"
+#include "lieslam/imu/simulator.h"
+
+namespace lieslam::imu {
+namespace {
+
+TEST(KeyframeSchedule, ParsesAndRefuses) {
+  EXPECT_EQ(ParseKeyframeSchedule("every:10").every, 10);
+  EXPECT_EQ(ParseKeyframeSchedule("dt:0.25").interval, 0.25);
+  EXPECT_EQ(ParseKeyframeSchedule("measurements").kind,
+            KeyframeSchedule::Kind::kMeasurements);
+  for (const char* bad : {"", "every", "every:", "every:0", "every:-3",
+                          "every:2.5", "dt:", "dt:0", "dt:-1", "dt:nan",
+                          "dt:inf", "dt:1x", "often", "measurement"}) {
+    EXPECT_THROW(ParseKeyframeSchedule(bad), std::invalid_argument) << bad;
+  }
+  EXPECT_EQ(KeyframeScheduleName(ParseKeyframeSchedule("dt:0.5")), "dt:0.5");
+}
+
+SimulationOptions ShortRun(double noise_scale) {
+  SimulationOptions options;
+  options.duration = 4.0;
+  options.noise_scale = noise_scale;
+  options.seed = 5;
+  return options;
+}
+
+TEST(KeyframeSelection, SchedulesAndMeasurementStates) {
+  Dataset data = Simulate(ShortRun(1.0));  // 100 Hz, measurements at 10 Hz
+  const std::vector<int> every = SelectKeyframes(data, ParseKeyframeSchedule("every:10"));
+  ASSERT_EQ(every.size(), 41u);
+  for (size_t i = 0; i < every.size(); ++i) EXPECT_EQ(every[i], 10 * static_cast<int>(i));
+  EXPECT_EQ(SelectKeyframes(data, ParseKeyframeSchedule("dt:0.1")), every);
+  EXPECT_EQ(SelectKeyframes(data, ParseKeyframeSchedule("measurements")), every);
+  // A measurement off the schedule adds its state; the last state is kept.
+  data.measurements.insert(data.measurements.begin() + 1,
+                           LandmarkMeasurement{5, 0, Eigen::Vector3d::Zero()});
+  const std::vector<int> with_extra =
+      SelectKeyframes(data, ParseKeyframeSchedule("every:30"));
+  EXPECT_TRUE(std::count(with_extra.begin(), with_extra.end(), 5) == 1);
+  EXPECT_EQ(with_extra.back(), data.num_states() - 1);
+  EXPECT_THROW(SelectKeyframes(data, ParseKeyframeSchedule("dt:0.005")),
+               std::invalid_argument);
+}
+
+// Noise-free data whose truth follows the preintegrated model exactly: the
+// thesis simulator's inputs, the truth re-integrated sample by sample with
+// the exact per-sample motion, the measurements recomputed from it.
+Dataset ExactNoiseFree() {
+  Dataset data = Simulate(ShortRun(0.0));
+  data.noise_density = ImuNoiseDensity{5e-3, 5e-3, 5e-4, 5e-4};
+  const ExtendedPoseBiasd x0 = data.true_states[0];
+  for (size_t k = 0; k < data.inputs.size(); ++k) {
+    ImuPreintegration p(x0.bias(epb::kGyro), x0.bias(epb::kAccel),
+                        *data.noise_density);
+    p.Integrate(data.inputs[k]);
+    data.true_states[k + 1] = p.Predict(data.true_states[k], data.gravity);
+  }
+  for (LandmarkMeasurement& m : data.measurements) {
+    const ExtendedPoseBiasd& x = data.true_states[m.state];
+    m.position = x.rotation().transpose() *
+                 (data.true_landmarks[m.landmark] - x.vector(epb::kPosition));
+  }
+  data.prior.mean = x0;
+  return data;
+}
+
+TEST(KeyframeSlam, RecoversNoiseFreeTruthInEveryFormulation) {
+  const Dataset data = ExactNoiseFree();
+  SolveOptions solve;
+  solve.solver = SolverKind::kGaussNewton;
+  for (int approach = 1; approach <= kNumApproaches; ++approach) {
+    for (const char* error : {"left", "right", "forster"}) {
+      KeyframeOptions options;
+      options.approach = approach;
+      options.schedule = ParseKeyframeSchedule("every:10");
+      options.error = ParsePreintegratedError(error);
+      const KeyframeSolution s = SolveKeyframes(data, options, solve);
+      const Accuracy& a = s.solution.accuracy;
+      // Forster's sums are first order in each 10 ms sample (rotation held
+      // at the sample's start): about 1e-4 m/s of velocity error per 0.1 s
+      // keyframe at these rates; the invariant forms are exact to rounding.
+      const bool forster = std::string(error) == "forster";
+      EXPECT_LT(a.position_rmse, forster ? 2e-2 : 1e-7)
+          << "approach " << approach << " " << error;
+      EXPECT_LT(a.attitude_rmse_deg, forster ? 0.1 : 1e-6)
+          << "approach " << approach << " " << error;
+    }
+  }
+}
+
+TEST(KeyframeSlam, InvariantErrorsReachOneOptimum) {
+  const Dataset data = Simulate(ShortRun(1.0));
+  SolveOptions solve;
+  solve.solver = SolverKind::kGaussNewton;
+  KeyframeOptions left;
+  left.approach = 1;
+  left.max_reintegration_rounds = 0;  // the same factors on both sides
+  KeyframeOptions right = left;
+  right.approach = 3;
+  const KeyframeSolution a = SolveKeyframes(data, left, solve);
+  const KeyframeSolution b = SolveKeyframes(data, right, solve);
+  EXPECT_EQ(a.error, PreintegratedError::kLeftInvariant);
+  EXPECT_EQ(b.error, PreintegratedError::kRightInvariant);
+  ASSERT_TRUE(a.solution.report.converged && b.solution.report.converged);
+  EXPECT_NEAR(a.solution.report.final_cost, b.solution.report.final_cost,
+              1e-6 * a.solution.report.final_cost);
+  EXPECT_LT(EstimateDistance(a.solution.estimate, b.solution.estimate), 1e-5);
+}
+
+TEST(KeyframeSlam, ReintegratesWhenTheBiasMovesFar) {
+  Dataset data = Simulate(ShortRun(1.0));
+  // A prior bias far from the truth: the solve moves it by ~0.1 and the
+  // first-order correction is no longer enough.
+  data.prior.mean.bias(epb::kAccel) += Eigen::Vector3d(0.2, -0.2, 0.2);
+  data.prior.sigma.tail<6>().setConstant(1.0);
+  SolveOptions solve;
+  solve.solver = SolverKind::kGaussNewton;
+  KeyframeOptions options;
+  const KeyframeSolution s = SolveKeyframes(data, options, solve);
+  EXPECT_GT(s.reintegrated_intervals, 0);
+  EXPECT_GE(s.solves, 2);
+  EXPECT_TRUE(s.solution.report.converged);
+}
+
+TEST(KeyframeSlam, RefusesBadSamples) {
+  Dataset data = Simulate(ShortRun(1.0));
+  data.inputs[7].dt = 0.0;
+  EXPECT_THROW(KeyframeProblem(data, KeyframeOptions{}), std::invalid_argument);
+  data.inputs[7].dt = 0.01;
+  data.inputs[9].accel.y() = std::nan("");
+  EXPECT_THROW(KeyframeProblem(data, KeyframeOptions{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lieslam::imu
