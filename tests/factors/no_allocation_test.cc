@@ -1,5 +1,6 @@
 // Evaluate() of the SE(3) gyro-velocity and stereo factors, of every factor
-// of the IMU batch SLAM (six approaches, both Jacobian modes), and the stereo
+// of the IMU batch SLAM (six approaches, both Jacobian modes) and of the
+// keyframe SLAM (three preintegrated errors, both perturbations), and the stereo
 // camera model with the pseudo-measurement, allocate nothing on the heap:
 // this binary counts calls to the global operator new while they run
 // (testing/allocation_counter.h).
@@ -13,6 +14,7 @@
 #include "lieslam/factors/se3_gyro_velocity_factor.h"
 #include "lieslam/factors/stereo_camera_factor.h"
 #include "lieslam/imu/batch_slam.h"
+#include "lieslam/imu/keyframes.h"
 #include "lieslam/imu/simulator.h"
 #include "lieslam/models/stereo_camera.h"
 #include "testing/allocation_counter.h"
@@ -103,14 +105,10 @@ TEST(FactorNoAllocation, StereoCameraModel) {
                             m.sqrt_information.sum()));
 }
 
-// Every residual block's cost function of the IMU batch SLAM evaluated with
+// Heap allocations while every residual block of `problem` is evaluated with
 // all its Jacobians; buffers and block lists are set up before counting.
-TEST(FactorNoAllocation, ImuSlamFactorsEvaluate) {
-  imu::SimulationOptions scenario;
-  scenario.duration = 0.5;
-  scenario.num_landmarks = 3;
-  const imu::Dataset data = imu::Simulate(scenario);
-  const imu::Estimate initial = imu::Initialize(data);
+// Sets *ok to whether every Evaluate succeeded.
+long ProblemEvaluateAllocations(ceres::Problem& problem, bool* ok) {
   struct Call {
     const ceres::CostFunction* cost = nullptr;
     std::vector<double*> parameters;
@@ -118,35 +116,67 @@ TEST(FactorNoAllocation, ImuSlamFactorsEvaluate) {
     std::vector<std::vector<double>> jacobians;
     std::vector<double*> jacobian_pointers;
   };
+  std::vector<ceres::ResidualBlockId> blocks;
+  problem.GetResidualBlocks(&blocks);
+  std::vector<Call> calls(blocks.size());
+  for (size_t i = 0; i < blocks.size(); ++i) {
+    Call& call = calls[i];
+    call.cost = problem.GetCostFunctionForResidualBlock(blocks[i]);
+    problem.GetParameterBlocksForResidualBlock(blocks[i], &call.parameters);
+    call.residuals.resize(call.cost->num_residuals());
+    for (int size : call.cost->parameter_block_sizes()) {
+      call.jacobians.emplace_back(size * call.cost->num_residuals());
+    }
+    for (std::vector<double>& j : call.jacobians) {
+      call.jacobian_pointers.push_back(j.data());
+    }
+  }
+  *ok = true;
+  const long before = AllocationCount();
+  for (Call& call : calls) {
+    *ok = call.cost->Evaluate(call.parameters.data(), call.residuals.data(),
+                              call.jacobian_pointers.data()) &&
+          *ok;
+  }
+  return AllocationCount() - before;
+}
+
+imu::Dataset ShortImuRun() {
+  imu::SimulationOptions scenario;
+  scenario.duration = 0.5;
+  scenario.num_landmarks = 3;
+  return imu::Simulate(scenario);
+}
+
+// Every factor of the IMU batch SLAM: six approaches, both Jacobian modes.
+TEST(FactorNoAllocation, ImuSlamFactorsEvaluate) {
+  const imu::Dataset data = ShortImuRun();
+  const imu::Estimate initial = imu::Initialize(data);
   for (JacobianMode mode :
        {JacobianMode::kExact, JacobianMode::kThesis}) {
     for (int approach = 1; approach <= imu::kNumApproaches; ++approach) {
       const auto slam = imu::BuildProblem(approach, mode, data, initial);
-      std::vector<ceres::ResidualBlockId> blocks;
-      slam->problem().GetResidualBlocks(&blocks);
-      std::vector<Call> calls(blocks.size());
-      for (size_t i = 0; i < blocks.size(); ++i) {
-        Call& call = calls[i];
-        call.cost = slam->problem().GetCostFunctionForResidualBlock(blocks[i]);
-        slam->problem().GetParameterBlocksForResidualBlock(blocks[i],
-                                                           &call.parameters);
-        call.residuals.resize(call.cost->num_residuals());
-        for (int size : call.cost->parameter_block_sizes()) {
-          call.jacobians.emplace_back(size * call.cost->num_residuals());
-        }
-        for (std::vector<double>& j : call.jacobians) {
-          call.jacobian_pointers.push_back(j.data());
-        }
-      }
-      bool ok = true;
-      const long before = AllocationCount();
-      for (Call& call : calls) {
-        ok = call.cost->Evaluate(call.parameters.data(), call.residuals.data(),
-                                 call.jacobian_pointers.data()) &&
-             ok;
-      }
-      EXPECT_EQ(AllocationCount() - before, 0)
+      bool ok = false;
+      EXPECT_EQ(ProblemEvaluateAllocations(slam->problem(), &ok), 0)
           << "approach " << approach << " " << JacobianModeName(mode);
+      EXPECT_TRUE(ok);
+    }
+  }
+}
+
+// Every factor of the keyframe SLAM: the three preintegrated errors on both
+// perturbations.
+TEST(FactorNoAllocation, KeyframeSlamFactorsEvaluate) {
+  const imu::Dataset data = ShortImuRun();
+  for (int approach : {1, 3}) {
+    for (const char* error : {"left", "right", "forster"}) {
+      imu::KeyframeOptions options;
+      options.approach = approach;
+      options.error = ParsePreintegratedError(error);
+      imu::KeyframeProblem problem(data, options);
+      bool ok = false;
+      EXPECT_EQ(ProblemEvaluateAllocations(problem.problem(), &ok), 0)
+          << "approach " << approach << " " << error;
       EXPECT_TRUE(ok);
     }
   }
