@@ -1,5 +1,7 @@
 #include "lieslam/imu/imu_log.h"
 
+#include <string>
+
 #include "lieslam/io/input_error.h"
 #include "src/io/log_records.h"
 
@@ -25,7 +27,8 @@ void WriteState(std::ostream& out, const ExtendedPoseBiasd& x) {
 
 Dataset ReadImuLog(std::istream& in, const std::string& name) {
   log_format::RecordReader reader(in, name);
-  const LogModel model = log_format::ReadLogHeader(reader).model;
+  const LogHeader log_header = log_format::ReadLogHeader(reader);
+  const LogModel model = log_header.model;
   if (model != LogModel::kImu) {
     throw InputError(name, reader.line_number(),
                      std::string("a ") + LogModelName(model) +
@@ -34,7 +37,7 @@ Dataset ReadImuLog(std::istream& in, const std::string& name) {
   Dataset data;
   log_format::HeaderTracker header(
       {"gravity", "noise", "prior", "landmarks", "start_time"},
-      {"imu", "relpos", "true_state", "true_landmark"});
+      {"imu", "relpos", "true_state", "true_landmark"}, {"noise_density"});
   double next_time = 0.0;
   while (reader.Next()) {
     const LineParser p = reader.record();
@@ -52,6 +55,19 @@ Dataset ReadImuLog(std::istream& in, const std::string& name) {
               data.noise.landmark > 0 && data.noise.position > 0)) {
           p.Fail("noise standard deviations must be positive");
         }
+      } else if (type == "noise_density") {
+        if (log_header.version < kImuLogNoiseDensityVersion) {
+          p.Fail("noise_density needs 'lieslam-log " +
+                 std::to_string(kImuLogNoiseDensityVersion) + "'");
+        }
+        p.ExpectCount(4);
+        const ImuNoiseDensity density{p.Double(1), p.Double(2), p.Double(3),
+                                      p.Double(4)};
+        if (!(density.gyro_density > 0 && density.accel_density > 0 &&
+              density.gyro_random_walk > 0 && density.accel_random_walk > 0)) {
+          p.Fail("noise_density values must be positive");
+        }
+        data.noise_density = density;
       } else if (type == "prior") {
         log_format::ReadPrior(p, 16, State, &data.prior);
       } else {
@@ -105,13 +121,22 @@ Dataset ReadImuLog(const std::string& path) {
 }
 
 void WriteImuLog(const Dataset& data, std::ostream& out) {
-  log_format::WriteLogHeader(out, {kImuLogWriteVersion, LogModel::kImu});
+  log_format::WriteLogHeader(
+      out, {data.noise_density ? kImuLogNoiseDensityVersion : kImuLogWriteVersion,
+            LogModel::kImu});
   out << "gravity";
   log_format::WriteVector(out, data.gravity);
   out << "\nnoise";
   log_format::WriteDoubles(out, {data.noise.gyro, data.noise.accel, data.noise.gyro_bias,
                      data.noise.accel_bias, data.noise.landmark,
                      data.noise.position});
+  if (data.noise_density) {
+    const ImuNoiseDensity& density = *data.noise_density;
+    out << "\nnoise_density";
+    log_format::WriteDoubles(out, {density.gyro_density, density.accel_density,
+                                   density.gyro_random_walk,
+                                   density.accel_random_walk});
+  }
   out << "\nprior";
   WriteState(out, data.prior.mean);
   for (int i = 0; i < epb::kDof; ++i) log_format::WriteDoubles(out, {data.prior.sigma(i)});

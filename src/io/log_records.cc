@@ -115,7 +115,8 @@ LogHeader ReadLogHeader(RecordReader& reader) {
   header.version = version.Int(1);
   if (header.version < 1 || header.version > kLatestLogVersion) {
     version.Fail("unsupported log version " + PrintableField(version.token(1)) +
-                 " (this reader: 1 to 3)");
+                 " (this reader: 1 to " + std::to_string(kLatestLogVersion) +
+                 ")");
   }
   if (header.version == 1) {
     header.model = LogModel::kImu;
@@ -165,11 +166,11 @@ void HeaderTracker::Data(const LineParser& p) {
     p.Fail("unknown record '" + PrintableField(p.type()) + "'");
   }
   if (in_body_) return;
-  for (bool seen : seen_) {
-    if (seen) continue;
+  for (size_t i = 0; i < num_required_; ++i) {
+    if (seen_[i]) continue;
     std::string names;
-    for (const std::string& type : types_) {
-      names += (names.empty() ? "" : ", ") + type;
+    for (size_t j = 0; j < num_required_; ++j) {
+      names += (names.empty() ? "" : ", ") + types_[j];
     }
     p.Fail("data record before the header (" + names + ") is complete");
   }

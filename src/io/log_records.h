@@ -88,16 +88,21 @@ class RecordReader {
 // follows it. Version 1 logs are IMU logs.
 LogHeader ReadLogHeader(RecordReader& reader);
 
-// Header records come first, each exactly once; then the data records. The
-// first data record requires the whole header; any other record type is
-// unknown.
+// Header records come first, each at most once; then the data records. The
+// first data record requires every one of `header_types` (the optional ones
+// may be absent); any other record type is unknown.
 class HeaderTracker {
  public:
   HeaderTracker(std::vector<std::string> header_types,
-                std::vector<std::string> data_types)
+                std::vector<std::string> data_types,
+                std::vector<std::string> optional_header_types = {})
       : types_(std::move(header_types)),
-        data_types_(std::move(data_types)),
-        seen_(types_.size(), false) {}
+        num_required_(types_.size()),
+        data_types_(std::move(data_types)) {
+    types_.insert(types_.end(), optional_header_types.begin(),
+                  optional_header_types.end());
+    seen_.assign(types_.size(), false);
+  }
 
   // True if the record is a header record (checked: not after data, not
   // twice); false for any other record.
@@ -108,7 +113,9 @@ class HeaderTracker {
   bool in_body() const { return in_body_; }
 
  private:
-  const std::vector<std::string> types_;
+  // The required types, then the optional ones.
+  std::vector<std::string> types_;
+  const size_t num_required_;
   const std::vector<std::string> data_types_;
   std::vector<bool> seen_;
   bool in_body_ = false;
@@ -214,7 +221,7 @@ void WriteQuaternion(std::ostream& out, const Eigen::Quaterniond& q);
 // spaces.
 SE3d ReadPose(const LineParser& p, size_t i);
 void WritePose(std::ostream& out, const SE3d& pose);
-// The version line (and, for version 2, the model record).
+// The version line (and, from version 2 on, the model record).
 void WriteLogHeader(std::ostream& out, const LogHeader& header);
 
 // The shared header records `landmarks N` and `start_time T`, each on its

@@ -1,5 +1,6 @@
-// The version-1 log format: bit-exact round trip, and one test per class of
-// bad input (message "FILE:LINE: ...", non-zero exit, no output file).
+// The version-1 log format (and version 4's noise_density record): bit-exact
+// round trip, and one test per class of bad input (message "FILE:LINE: ...",
+// non-zero exit, no output file).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -92,8 +93,8 @@ class ImuLogBadInput : public ::testing::Test {
 
 TEST_F(ImuLogBadInput, MissingOrWrongVersion) {
   EXPECT_EQ(ErrorOf(""), "bad.log: empty file (no 'lieslam-log' version)");
-  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 4")),
-            "bad.log:1: unsupported log version 4 (this reader: 1 to 3)");
+  EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 5")),
+            "bad.log:1: unsupported log version 5 (this reader: 1 to 4)");
   EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "")),
             "bad.log:1: first record must be 'lieslam-log VERSION'");
   EXPECT_EQ(ErrorOf(Edit(good_, "lieslam-log", "lieslam-log 2")),
@@ -116,6 +117,49 @@ TEST_F(ImuLogBadInput, MalformedValues) {
             "bad.log:7: quaternion is not unit");
   EXPECT_EQ(ErrorOf(Edit(good_, "start_time", "start_time 0\nbogus 1")),
             "bad.log:7: unknown record 'bogus'");
+}
+
+// The noise_density record (version 4): optional, once, before the data,
+// four positive finite values, and only in a version-4 log.
+TEST_F(ImuLogBadInput, NoiseDensityRecord) {
+  const std::string density = "noise_density 0.005 0.005 0.0005 0.0005";
+  // Version 1 with the record (line 4), and as version N (line 5).
+  const std::string v1_with_density =
+      Edit(good_, "noise ", "noise 0.05 0.05 0.005 0.005 0.05 0.001\n" + density);
+  const auto as_version = [](const std::string& text, int version) {
+    return Edit(text, "lieslam-log",
+                "lieslam-log " + std::to_string(version) + "\nmodel imu");
+  };
+  const std::string with_density = as_version(v1_with_density, 4);
+  std::istringstream in(with_density);
+  const Dataset read = ReadImuLog(in, "mem");
+  ASSERT_TRUE(read.noise_density.has_value());
+  EXPECT_EQ(read.noise_density->gyro_random_walk, 0.0005);
+  std::istringstream plain(as_version(good_, 4));
+  EXPECT_FALSE(ReadImuLog(plain, "mem").noise_density.has_value());
+
+  EXPECT_EQ(ErrorOf(v1_with_density),
+            "bad.log:4: noise_density needs 'lieslam-log 4'");
+  for (int version : {2, 3}) {
+    EXPECT_EQ(ErrorOf(as_version(v1_with_density, version)),
+              "bad.log:5: noise_density needs 'lieslam-log 4'");
+  }
+  EXPECT_EQ(ErrorOf(Edit(with_density, "noise_density",
+                         "noise_density 0.005 0 0.0005 0.0005")),
+            "bad.log:5: noise_density values must be positive");
+  EXPECT_EQ(ErrorOf(Edit(with_density, "noise_density",
+                         "noise_density 0.005 0.005 nan 0.0005")),
+            "bad.log:5: value 3 of 'noise_density' is not a finite number: "
+            "'nan'");
+  EXPECT_EQ(ErrorOf(Edit(with_density, "noise_density",
+                         "noise_density 0.005 0.005 0.0005")),
+            "bad.log:5: 'noise_density' needs 4 values, got 3");
+  EXPECT_EQ(ErrorOf(Edit(with_density, "noise_density",
+                         density + "\n" + density)),
+            "bad.log:6: duplicate 'noise_density' record");
+  EXPECT_EQ(ErrorOf(Edit(with_density, "relpos 0 0",
+                         density + "\nrelpos 0 0 1 2 3")),
+            "bad.log:10: header record 'noise_density' after data");
 }
 
 TEST_F(ImuLogBadInput, MissingDuplicatedOrMisplacedHeader) {

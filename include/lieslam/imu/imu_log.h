@@ -1,6 +1,7 @@
 // Reading and writing IMU + landmark problems in the lieslam log format
-// (docs/LOG_FORMAT.md): version 1, or version 2 with `model imu` (the same
-// records). Reading is strict: any malformed, missing,
+// (docs/LOG_FORMAT.md): version 1, or version 2 or 3 with `model imu` (the
+// same records), or version 4, which adds the optional `noise_density`
+// record (Dataset::noise_density). Reading is strict: any malformed, missing,
 // duplicated or out-of-order record throws InputError("FILE:LINE: ...").
 // Writing goes through AtomicFile and prints every double with 17 significant
 // digits, so that a written data set reads back bit for bit.
@@ -16,8 +17,10 @@
 
 namespace lieslam::imu {
 
-// IMU logs are written as version 1, which every reader reads.
+// IMU logs are written as version 1, which every reader reads, unless the
+// data set has noise densities: those need version 4 (with `model imu`).
 constexpr int kImuLogWriteVersion = 1;
+constexpr int kImuLogNoiseDensityVersion = 4;
 
 // `name` is the file name used in error messages.
 Dataset ReadImuLog(std::istream& in, const std::string& name);
