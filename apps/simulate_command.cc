@@ -1,7 +1,8 @@
 // lieslam simulate: writes a simulated IMU + landmark data set (or, with
 // --model=gyro_velocity, a gyro-velocity + stereo one) in the log format
-// (docs/LOG_FORMAT.md). Its IMU scenario flags are shared by slam, compare
-// and bench-slam.
+// (docs/LOG_FORMAT.md). Its IMU scenario flags, --simulator (thesis or
+// continuous) among them, are shared by slam, compare and bench-slam
+// (apps/imu_scenario.h).
 #include <gflags/gflags.h>
 
 #include <cmath>
@@ -41,6 +42,33 @@ DEFINE_double(sigma_accel_bias, 0.005, "accelerometer bias rate noise (m/s^3)");
 DEFINE_double(sigma_landmark, 0.05, "landmark sensor noise (m)");
 DEFINE_double(sigma_position, 1e-3,
               "position process noise per step (m), makes Q full rank");
+DEFINE_string(simulator, "thesis",
+              "IMU scenario: thesis (the truth drawn from the estimator's own "
+              "discrete model; noise from --sigma_*) | continuous (the truth "
+              "a continuous trajectory, samples its interval means; noise "
+              "from --gyro_density, --accel_density, --gyro_random_walk, "
+              "--accel_random_walk; also --substeps, --time_jitter, "
+              "--drop_probability)");
+DEFINE_double(gyro_density, 0.005,
+              "--simulator=continuous: gyro noise density (rad/s/sqrt(Hz))");
+DEFINE_double(accel_density, 0.005,
+              "--simulator=continuous: accelerometer noise density "
+              "(m/s^2/sqrt(Hz))");
+DEFINE_double(gyro_random_walk, 0.0005,
+              "--simulator=continuous: gyro bias random walk "
+              "(rad/s^2/sqrt(Hz))");
+DEFINE_double(accel_random_walk, 0.0005,
+              "--simulator=continuous: accelerometer bias random walk "
+              "(m/s^3/sqrt(Hz))");
+DEFINE_int32(substeps, 100,
+             "--simulator=continuous: integration sub-steps of the truth per "
+             "IMU sample");
+DEFINE_double(time_jitter, 0.0,
+              "--simulator=continuous: fraction of the IMU period by which "
+              "sample intervals vary, in [0, 0.5)");
+DEFINE_double(drop_probability, 0.0,
+              "--simulator=continuous: probability that an IMU sample (not "
+              "the first or last) is dropped, in [0, 1)");
 
 namespace lieslam::app {
 
@@ -52,6 +80,9 @@ int RunSimulateCommand(int /*argc*/, char** /*argv*/) {
     return 2;
   }
   try {
+    if (FLAGS_model != "imu" && FlagGiven("simulator")) {
+      throw std::invalid_argument("--simulator is for --model=imu");
+    }
     if (FLAGS_model == "gyro_velocity") {
       gyro_velocity::SimulationOptions options;
       options.duration = FLAGS_duration;
@@ -95,11 +126,12 @@ int RunSimulateCommand(int /*argc*/, char** /*argv*/) {
       throw std::invalid_argument("--model must be imu, gyro_velocity or se3_landmarks, got '" +
                                   FLAGS_model + "'");
     }
-    const imu::Dataset data = imu::Simulate(ScenarioFromFlags());
+    const imu::Dataset data = SimulateFromFlags();
     imu::WriteImuLog(data, FLAGS_out);
-    std::printf("simulate: %d states, %d landmarks, %zu measurements -> %s\n",
-                data.num_states(), data.num_landmarks, data.measurements.size(),
-                FLAGS_out.c_str());
+    std::printf("simulate: %s, %d states, %d landmarks, %zu measurements -> "
+                "%s\n",
+                FLAGS_simulator.c_str(), data.num_states(), data.num_landmarks,
+                data.measurements.size(), FLAGS_out.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "simulate: %s\n", e.what());
     return 1;
