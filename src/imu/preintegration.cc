@@ -23,25 +23,37 @@ struct Coefficients {
   double s2, s3, s4, g2, g3, g4;
 };
 
+// 1 / m! for m up to 2 * 10 + 4.
+constexpr double kInverseFactorial[25] = {
+    1.0, 1.0, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 720,
+    1.0 / 5040, 1.0 / 40320, 1.0 / 362880, 1.0 / 3628800,
+    1.0 / 39916800, 1.0 / 479001600, 1.0 / 6227020800.0,
+    1.0 / 87178291200.0, 1.0 / 1307674368000.0, 1.0 / 20922789888000.0,
+    1.0 / 355687428096000.0, 1.0 / 6402373705728000.0,
+    1.0 / 121645100408832000.0, 1.0 / 2432902008176640000.0,
+    1.0 / 51090942171709440000.0, 1.0 / 1124000727777607680000.0,
+    1.0 / 25852016738884976640000.0, 1.0 / 620448401733239439360000.0};
+
 Coefficients CoefficientsAt(double t2) {
   Coefficients c{};
   if (t2 < 1.0) {
-    double power = 1.0;  // t^(2n)
-    double sign = 1.0;
-    // factorial[m] = m!, m up to 2 * 10 + 4.
-    double factorial[25];
-    factorial[0] = 1.0;
-    for (int m = 1; m < 25; ++m) factorial[m] = factorial[m - 1] * m;
+    // Iteration n adds the t^(2n) terms of s_k and the t^(2n - 2) terms of
+    // g_k; once t^(2n) < 1e-18 every later term is below 1e-19 of the
+    // leading 1/k! terms.
+    double power = 1.0;           // t^(2n)
     double previous_power = 0.0;  // t^(2n - 2)
+    double sign = 1.0;
     for (int n = 0; n <= 10; ++n) {
-      c.s2 += sign * power / factorial[2 * n + 2];
-      c.s3 += sign * power / factorial[2 * n + 3];
-      c.s4 += sign * power / factorial[2 * n + 4];
+      c.s2 += sign * power * kInverseFactorial[2 * n + 2];
+      c.s3 += sign * power * kInverseFactorial[2 * n + 3];
+      c.s4 += sign * power * kInverseFactorial[2 * n + 4];
       if (n >= 1) {
-        c.g2 += sign * 2 * n * previous_power / factorial[2 * n + 2];
-        c.g3 += sign * 2 * n * previous_power / factorial[2 * n + 3];
-        c.g4 += sign * 2 * n * previous_power / factorial[2 * n + 4];
+        const double weight = sign * 2 * n * previous_power;
+        c.g2 += weight * kInverseFactorial[2 * n + 2];
+        c.g3 += weight * kInverseFactorial[2 * n + 3];
+        c.g4 += weight * kInverseFactorial[2 * n + 4];
       }
+      if (power < 1e-18) break;
       previous_power = power;
       power *= t2;
       sign = -sign;
@@ -73,40 +85,6 @@ Eigen::Matrix3d SeriesDerivative(const Eigen::Vector3d& theta,
          gamma * (theta * a.transpose() +
                   theta.dot(a) * Eigen::Matrix3d::Identity() -
                   2.0 * a * theta.transpose());
-}
-
-// The per-sample noise: white input noise of variance density^2 / dt on the
-// 6 inputs and the bias step of variance walk^2 dt on the 6 biases.
-Vector6 InputVariance(const ImuNoiseDensity& noise, double dt) {
-  Vector6 v;
-  v << Eigen::Vector3d::Constant(noise.GyroSampleVariance(dt)),
-      Eigen::Vector3d::Constant(noise.AccelSampleVariance(dt));
-  return v;
-}
-Vector6 BiasStepVariance(const ImuNoiseDensity& noise, double dt) {
-  Vector6 v;
-  v << Eigen::Vector3d::Constant(noise.GyroBiasStepVariance(dt)),
-      Eigen::Vector3d::Constant(noise.AccelBiasStepVariance(dt));
-  return v;
-}
-
-// One step of the shared recursion: zeta = [xi; db], F = [[A, G], [0, I]],
-//   P <- F P F^T + blkdiag(G N G^T, W),  J <- A J + G
-// (the bias adds to the input, so its drift enters as the input noise does).
-void PropagateCovarianceAndBiasJacobian(const Matrix9& a, const Matrix96& g,
-                                        const Vector6& input_variance,
-                                        const Vector6& bias_step_variance,
-                                        Matrix15& covariance,
-                                        Matrix96& bias_jacobian) {
-  Matrix15 f = Matrix15::Identity();
-  f.topLeftCorner<9, 9>() = a;
-  f.topRightCorner<9, 6>() = g;
-  Matrix15 next = f * covariance * f.transpose();
-  next.topLeftCorner<9, 9>().noalias() +=
-      g * input_variance.asDiagonal() * g.transpose();
-  next.bottomRightCorner<6, 6>().diagonal() += bias_step_variance;
-  covariance = 0.5 * (next + next.transpose());
-  bias_jacobian = a * bias_jacobian + g;
 }
 
 // Smallest standard deviation of a 3 x 3 covariance block.
@@ -161,6 +139,42 @@ Matrix15 SqrtInformation(const Matrix15& covariance) {
 
 }  // namespace
 
+void PreintegrationSums::Add(const Matrix96& m, double gyro_variance,
+                             double accel_variance, double gyro_step_variance,
+                             double accel_step_variance) {
+  const auto gyro = m.leftCols<3>();
+  const auto accel = m.rightCols<3>();
+  noise_.noalias() += gyro_variance * (gyro * gyro.transpose());
+  noise_.noalias() += accel_variance * (accel * accel.transpose());
+  sum_ += m;
+  drift_cross_.leftCols<3>() += gyro_step_variance * sum_.leftCols<3>();
+  drift_cross_.rightCols<3>() += accel_step_variance * sum_.rightCols<3>();
+  drift_.noalias() +=
+      gyro_step_variance * (sum_.leftCols<3>() * sum_.leftCols<3>().transpose());
+  drift_.noalias() += accel_step_variance *
+                      (sum_.rightCols<3>() * sum_.rightCols<3>().transpose());
+  step_variance_.head<3>().array() += gyro_step_variance;
+  step_variance_.tail<3>().array() += accel_step_variance;
+}
+
+// The drift term: the bias step w_m of sample m reaches the error through
+// the samples after it, (S - S_{m+1}) w_m, so its covariance is
+// S W S^T - S C^T - C S^T + D with W = sum W_m, C = sum S_{m+1} W_m,
+// D = sum S_{m+1} W_m S_{m+1}^T, and its covariance with the total drift
+// sum w_m is S W - C.
+Matrix15 PreintegrationSums::Covariance(const Matrix9& l) const {
+  const Matrix96 s_w = sum_ * step_variance_.asDiagonal();
+  const Matrix9 inner = noise_ + s_w * sum_.transpose() -
+                        sum_ * drift_cross_.transpose() -
+                        drift_cross_ * sum_.transpose() + drift_;
+  Matrix15 p = Matrix15::Zero();
+  p.topLeftCorner<9, 9>() = l * inner * l.transpose();
+  p.topRightCorner<9, 6>() = l * (s_w - drift_cross_);
+  p.bottomLeftCorner<6, 9>() = p.topRightCorner<9, 6>().transpose();
+  p.bottomRightCorner<6, 6>().diagonal() = step_variance_;
+  return 0.5 * (p + p.transpose());
+}
+
 void ValidateSample(const ImuInput& sample) {
   if (!(sample.dt > 0.0) || !std::isfinite(sample.dt)) {
     throw std::invalid_argument("sample dt must be positive and finite, got " +
@@ -197,8 +211,7 @@ ImuPreintegration::ImuPreintegration(const Eigen::Vector3d& gyro_bias,
 void ImuPreintegration::Reset() {
   elapsed_ = 0.0;
   delta_ = SE23d::Identity();
-  bias_jacobian_.setZero();
-  covariance_.setZero();
+  sums_ = PreintegrationSums();
 }
 
 void ImuPreintegration::Integrate(const ImuInput& sample) {
@@ -220,46 +233,68 @@ void ImuPreintegration::Step(const ImuInput& sample) {
   const Eigen::Vector3d theta = tau * (sample.gyro + gyro_bias_);
   const Eigen::Vector3d a = sample.accel + accel_bias_;
   const SampleIncrement inc = IncrementOf(theta, a);
+  const Eigen::Matrix3d r = delta_.rotation();  // R_k, before the sample
+  const Eigen::Vector3d v = delta_.vector(se23::kVelocity);
+  const Eigen::Vector3d next_v = v + tau * (r * inc.jl_a);
+  const Eigen::Vector3d next_p =
+      delta_.vector(se23::kPosition) + tau * v + tau * tau * (r * inc.h_a);
+  const double next_t = elapsed_ + tau;
+
+  // M_k = B_{-t_{k+1}} Ad(Upsilon_{k+1}) G_k, using R_{k+1} G's rows =
+  // R_k (tau J_l, tau^2 d(J_l a), tau^3 d(H a), tau J_l, tau^2 H) since
+  // R_{k+1} = R_k Exp(theta) and Exp(theta) J_r(theta) = J_l(theta).
+  const Eigen::Matrix3d x1 = tau * (r * inc.jl);
+  Matrix96 m;
+  m.block<3, 3>(se23::kRot, 0) = x1;
+  m.block<3, 3>(se23::kRot, 3).setZero();
+  m.block<3, 3>(se23::kVel, 0) =
+      Skew<double>(next_v) * x1 + tau * tau * (r * inc.d_jl_a);
+  m.block<3, 3>(se23::kVel, 3) = x1;
+  m.block<3, 3>(se23::kPos, 0) =
+      Skew<double>(next_p) * x1 + tau * tau * tau * (r * inc.d_h_a);
+  m.block<3, 3>(se23::kPos, 3) = tau * tau * (r * inc.h);
+  m.middleRows<3>(se23::kPos) -= next_t * m.middleRows<3>(se23::kVel);
+  sums_.Add(m, noise_.GyroSampleVariance(tau), noise_.AccelSampleVariance(tau),
+            noise_.GyroBiasStepVariance(tau), noise_.AccelBiasStepVariance(tau));
+
   SE23d::Vectors vectors;
-  vectors << tau * inc.jl_a, tau * tau * inc.h_a;
-  const SE23d step = SE23d::FromUnitQuaternionAndVectors(
-      rotation::ExpQuaternion<double>(theta), vectors);
+  vectors << next_v, next_p;
+  delta_ = SE23d::FromUnitQuaternionAndVectors(
+      (delta_.quaternion() * rotation::ExpQuaternion<double>(theta)).normalized(),
+      vectors);
+  elapsed_ = next_t;
+}
 
-  // G = d step / d(u1, u2) in step's right tangent: the rotation row is
-  // tau J_r(theta); the vector rows are dR^T times the derivatives of
-  // tau J_l a and tau^2 H a.
-  const Eigen::Matrix3d step_rt = step.rotation().transpose();
-  Matrix96 g = Matrix96::Zero();
-  g.block<3, 3>(se23::kRot, 0) =
-      tau * rotation::LeftJacobian<double>(Eigen::Vector3d(-theta));
-  g.block<3, 3>(se23::kVel, 0) = tau * tau * step_rt * inc.d_jl_a;
-  g.block<3, 3>(se23::kVel, 3) = tau * step_rt * inc.jl;
-  g.block<3, 3>(se23::kPos, 0) = tau * tau * tau * step_rt * inc.d_h_a;
-  g.block<3, 3>(se23::kPos, 3) = tau * tau * step_rt * inc.h;
+namespace {
 
-  // A = Ad(step^{-1}) B_tau.
-  Matrix9 a_matrix = step.Inverse().Adjoint();
-  a_matrix.middleCols<3>(se23::kVel) +=
-      tau * a_matrix.middleCols<3>(se23::kPos);
+// L_N = Ad(Upsilon_N^{-1}) B_{t_N}.
+Matrix9 InvariantEndTransform(const SE23d& delta, double elapsed) {
+  Matrix9 l = delta.Inverse().Adjoint();
+  l.middleCols<3>(se23::kVel) += elapsed * l.middleCols<3>(se23::kPos);
+  return l;
+}
 
-  PropagateCovarianceAndBiasJacobian(a_matrix, g, InputVariance(noise_, tau),
-                                     BiasStepVariance(noise_, tau), covariance_,
-                                     bias_jacobian_);
-  delta_ = GravityAndDrift(delta_, tau, Eigen::Vector3d::Zero()) * step;
-  elapsed_ += tau;
+}  // namespace
+
+Matrix96 ImuPreintegration::bias_jacobian() const {
+  return sums_.BiasJacobian(InvariantEndTransform(delta_, elapsed_));
+}
+
+Matrix15 ImuPreintegration::covariance() const {
+  return sums_.Covariance(InvariantEndTransform(delta_, elapsed_));
 }
 
 SE23d ImuPreintegration::CorrectedDelta(const Eigen::Vector3d& gyro_bias,
                                         const Eigen::Vector3d& accel_bias) const {
   const Vector6 d =
       BiasDifference(gyro_bias, accel_bias, gyro_bias_, accel_bias_);
-  return delta_ * SE23d::Exp(bias_jacobian_ * d);
+  return delta_ * SE23d::Exp(bias_jacobian() * d);
 }
 
 Matrix15 ImuPreintegration::LeftTangentCovariance() const {
   Matrix15 t = Matrix15::Identity();
   t.topLeftCorner<9, 9>() = delta_.Adjoint();
-  return t * covariance_ * t.transpose();
+  return t * covariance() * t.transpose();
 }
 
 bool ImuPreintegration::NeedsReintegration(const Eigen::Vector3d& gyro_bias,
@@ -267,7 +302,7 @@ bool ImuPreintegration::NeedsReintegration(const Eigen::Vector3d& gyro_bias,
                                            double fraction) const {
   const Vector6 d =
       BiasDifference(gyro_bias, accel_bias, gyro_bias_, accel_bias_);
-  return CorrectionTooLarge(bias_jacobian_ * d, covariance_, fraction);
+  return CorrectionTooLarge(bias_jacobian() * d, covariance(), fraction);
 }
 
 ExtendedPoseBiasd ImuPreintegration::Predict(
@@ -291,10 +326,10 @@ PreintegratedMotion ImuPreintegration::Motion(PreintegratedError error) const {
   PreintegratedMotion motion;
   motion.elapsed = elapsed_;
   motion.delta = delta_;
-  motion.bias_jacobian = bias_jacobian_;
+  motion.bias_jacobian = bias_jacobian();
   motion.gyro_bias = gyro_bias_;
   motion.accel_bias = accel_bias_;
-  motion.sqrt_information = SqrtInformation(t * covariance_ * t.transpose());
+  motion.sqrt_information = SqrtInformation(t * covariance() * t.transpose());
   return motion;
 }
 
@@ -311,8 +346,7 @@ void ForsterPreintegration::Reset() {
   delta_rotation_.setIdentity();
   delta_velocity_.setZero();
   delta_position_.setZero();
-  bias_jacobian_.setZero();
-  covariance_.setZero();
+  sums_ = PreintegrationSums();
 }
 
 void ForsterPreintegration::Integrate(const ImuInput& sample) {
@@ -333,31 +367,61 @@ void ForsterPreintegration::Step(const ImuInput& sample) {
   const double tau = sample.dt;
   const Eigen::Vector3d theta = tau * (sample.gyro + gyro_bias_);
   const Eigen::Vector3d a = sample.accel + accel_bias_;
-  const Eigen::Matrix3d step_rotation =
-      rotation::ExpQuaternion<double>(theta).toRotationMatrix();
-  const Eigen::Matrix3d& dr = delta_rotation_;
-  const Eigen::Matrix3d dr_a_hat = dr * Skew<double>(a);
+  const Eigen::Matrix3d r = delta_rotation_;  // dR_k, before the sample
+  const Eigen::Vector3d r_a = r * a;
+  const Eigen::Vector3d next_v = delta_velocity_ + tau * r_a;
+  const Eigen::Vector3d next_p =
+      delta_position_ + tau * delta_velocity_ + 0.5 * tau * tau * r_a;
+  const double next_t = elapsed_ + tau;
 
-  // Forster's A and G (his Appendix, GTSAM's CombinedImuFactor), on
-  // [dphi; ddv; ddp] and inputs (u1, u2).
-  Matrix9 a_matrix = Matrix9::Identity();
-  a_matrix.block<3, 3>(0, 0) = step_rotation.transpose();
-  a_matrix.block<3, 3>(3, 0) = -tau * dr_a_hat;
-  a_matrix.block<3, 3>(6, 0) = -0.5 * tau * tau * dr_a_hat;
-  a_matrix.block<3, 3>(6, 3) = tau * Eigen::Matrix3d::Identity();
-  Matrix96 g = Matrix96::Zero();
-  g.block<3, 3>(0, 0) =
-      tau * rotation::LeftJacobian<double>(Eigen::Vector3d(-theta));
-  g.block<3, 3>(3, 3) = tau * dr;
-  g.block<3, 3>(6, 3) = 0.5 * tau * tau * dr;
+  // Forster's A (his Appendix) in the coordinates [dR_k dphi; ddv; ddp]
+  // composes to F_N F_k^{-1}, F_k = [[I, 0, 0], [-dv_k^, I, 0],
+  // [-dp_k^, t_k I, I]]; his G there is [[tau dR_k J_l(theta), 0],
+  // [0, tau dR_k], [0, tau^2/2 dR_k]]. M_k = F_{k+1}^{-1} G_k with
+  // F^{-1} = [[I, 0, 0], [dv^, I, 0], [dp^ - t dv^, -t I, I]].
+  const Eigen::Matrix3d x1 =
+      tau * (r * rotation::LeftJacobian<double>(theta));
+  const Eigen::Matrix3d v_hat = Skew<double>(next_v);
+  Matrix96 m;
+  m.block<3, 3>(0, 0) = x1;
+  m.block<3, 3>(0, 3).setZero();
+  m.block<3, 3>(3, 0) = v_hat * x1;
+  m.block<3, 3>(3, 3) = tau * r;
+  m.block<3, 3>(6, 0) = (Skew<double>(next_p) - next_t * v_hat) * x1;
+  m.block<3, 3>(6, 3) = (0.5 * tau * tau - next_t * tau) * r;
+  sums_.Add(m, noise_.GyroSampleVariance(tau), noise_.AccelSampleVariance(tau),
+            noise_.GyroBiasStepVariance(tau), noise_.AccelBiasStepVariance(tau));
 
-  PropagateCovarianceAndBiasJacobian(a_matrix, g, InputVariance(noise_, tau),
-                                     BiasStepVariance(noise_, tau), covariance_,
-                                     bias_jacobian_);
-  delta_position_ += tau * delta_velocity_ + 0.5 * tau * tau * dr * a;
-  delta_velocity_ += tau * dr * a;
-  delta_rotation_ = dr * step_rotation;
-  elapsed_ += tau;
+  delta_position_ = next_p;
+  delta_velocity_ = next_v;
+  delta_rotation_ = r * rotation::ExpQuaternion<double>(theta).toRotationMatrix();
+  elapsed_ = next_t;
+}
+
+namespace {
+
+// L_N = blkdiag(dR_N^T, I, I) F_N.
+Matrix9 ForsterEndTransform(const Eigen::Matrix3d& rotation,
+                            const Eigen::Vector3d& velocity,
+                            const Eigen::Vector3d& position, double elapsed) {
+  Matrix9 l = Matrix9::Identity();
+  l.block<3, 3>(0, 0) = rotation.transpose();
+  l.block<3, 3>(3, 0) = -Skew<double>(velocity);
+  l.block<3, 3>(6, 0) = -Skew<double>(position);
+  l.block<3, 3>(6, 3) = elapsed * Eigen::Matrix3d::Identity();
+  return l;
+}
+
+}  // namespace
+
+Matrix96 ForsterPreintegration::bias_jacobian() const {
+  return sums_.BiasJacobian(ForsterEndTransform(
+      delta_rotation_, delta_velocity_, delta_position_, elapsed_));
+}
+
+Matrix15 ForsterPreintegration::covariance() const {
+  return sums_.Covariance(ForsterEndTransform(
+      delta_rotation_, delta_velocity_, delta_position_, elapsed_));
 }
 
 bool ForsterPreintegration::NeedsReintegration(
@@ -365,14 +429,14 @@ bool ForsterPreintegration::NeedsReintegration(
     double fraction) const {
   const Vector6 d =
       BiasDifference(gyro_bias, accel_bias, gyro_bias_, accel_bias_);
-  return CorrectionTooLarge(bias_jacobian_ * d, covariance_, fraction);
+  return CorrectionTooLarge(bias_jacobian() * d, covariance(), fraction);
 }
 
 ExtendedPoseBiasd ForsterPreintegration::Predict(
     const ExtendedPoseBiasd& x_i, const Eigen::Vector3d& gravity) const {
   const Vector6 d = BiasDifference(x_i.bias(epb::kGyro), x_i.bias(epb::kAccel),
                                    gyro_bias_, accel_bias_);
-  const Eigen::Matrix<double, 9, 1> c = bias_jacobian_ * d;
+  const Eigen::Matrix<double, 9, 1> c = bias_jacobian() * d;
   const Eigen::Matrix3d dr =
       delta_rotation_ *
       rotation::ExpQuaternion<double>(Eigen::Vector3d(c.head<3>()))
@@ -398,10 +462,10 @@ PreintegratedMotion ForsterPreintegration::Motion() const {
   vectors << delta_velocity_, delta_position_;
   motion.delta = SE23d::FromUnitQuaternionAndVectors(
       Eigen::Quaterniond(delta_rotation_).normalized(), vectors);
-  motion.bias_jacobian = bias_jacobian_;
+  motion.bias_jacobian = bias_jacobian();
   motion.gyro_bias = gyro_bias_;
   motion.accel_bias = accel_bias_;
-  motion.sqrt_information = SqrtInformation(covariance_);
+  motion.sqrt_information = SqrtInformation(covariance());
   return motion;
 }
 

@@ -72,6 +72,31 @@ struct SampleIncrement {
 };
 SampleIncrement IncrementOf(const Eigen::Vector3d& theta, const Eigen::Vector3d& a);
 
+// The sums over an interval's samples from which its covariance and bias
+// Jacobian follow in closed form (docs/THEORY.md 11.2): with the products of
+// the per-sample transitions written as L_N M_k, the error at the end is
+// zeta_N = L_N sum_k M_k u_k, u_k the sample's white noise plus the bias
+// drift, so the bias Jacobian is L_N S with S = sum_k M_k, and the covariance
+// needs S, sum_k M_k N_k M_k^T and the drift's sums below. Each sample costs a
+// few 9 x 6 products instead of a 15 x 15 congruence.
+class PreintegrationSums {
+ public:
+  // Adds M_k (9 x 6, columns gyro then accelerometer) with the sample's
+  // input variances and bias step variances (per axis).
+  void Add(const Matrix96& m, double gyro_variance, double accel_variance,
+           double gyro_step_variance, double accel_step_variance);
+  Matrix96 BiasJacobian(const Matrix9& l) const { return l * sum_; }
+  // Covariance of [error; b_j - b_i] with the error L_N sum_k M_k u_k.
+  Matrix15 Covariance(const Matrix9& l) const;
+
+ private:
+  Matrix96 sum_ = Matrix96::Zero();            // S
+  Matrix9 noise_ = Matrix9::Zero();            // sum M N M^T
+  Matrix96 drift_cross_ = Matrix96::Zero();    // sum S_{k+1} W_k
+  Matrix9 drift_ = Matrix9::Zero();            // sum S_{k+1} W_k S_{k+1}^T
+  Vector6 step_variance_ = Vector6::Zero();    // sum W_k
+};
+
 class ImuPreintegration {
  public:
   // Linearization biases (b_g, b_a) and the noise, which must be valid.
@@ -92,12 +117,12 @@ class ImuPreintegration {
   // Upsilon_ij at the linearization biases.
   const SE23d& delta() const { return delta_; }
   // d Upsilon / d (b_g, b_a), right tangent: Upsilon(b + d) ~ Upsilon Exp(J d).
-  const Matrix96& bias_jacobian() const { return bias_jacobian_; }
+  Matrix96 bias_jacobian() const;
   // Upsilon at other biases through the first-order correction.
   SE23d CorrectedDelta(const Eigen::Vector3d& gyro_bias,
                        const Eigen::Vector3d& accel_bias) const;
   // Covariance of [xi; b_j - b_i], xi in the right tangent of Upsilon.
-  const Matrix15& covariance() const { return covariance_; }
+  Matrix15 covariance() const;
   // The same with xi in the left tangent: Ad(Upsilon) applied to xi's rows
   // and columns.
   Matrix15 LeftTangentCovariance() const;
@@ -125,8 +150,7 @@ class ImuPreintegration {
   std::vector<ImuInput> samples_;
   double elapsed_ = 0.0;
   SE23d delta_;
-  Matrix96 bias_jacobian_;
-  Matrix15 covariance_;
+  PreintegrationSums sums_;
 };
 
 class ForsterPreintegration {
@@ -148,9 +172,9 @@ class ForsterPreintegration {
   const Eigen::Vector3d& delta_position() const { return delta_position_; }
   // Rows [dphi; ddv; ddp], columns [b_g, b_a]: dR(b + d) ~ dR Exp(J_phi d),
   // dv(b + d) ~ dv + J_v d, dp(b + d) ~ dp + J_p d.
-  const Matrix96& bias_jacobian() const { return bias_jacobian_; }
+  Matrix96 bias_jacobian() const;
   // Covariance of [dphi; ddv; ddp; b_j - b_i].
-  const Matrix15& covariance() const { return covariance_; }
+  Matrix15 covariance() const;
   bool NeedsReintegration(const Eigen::Vector3d& gyro_bias,
                           const Eigen::Vector3d& accel_bias,
                           double fraction = 0.1) const;
@@ -172,8 +196,7 @@ class ForsterPreintegration {
   Eigen::Matrix3d delta_rotation_;
   Eigen::Vector3d delta_velocity_;
   Eigen::Vector3d delta_position_;
-  Matrix96 bias_jacobian_;
-  Matrix15 covariance_;
+  PreintegrationSums sums_;
 };
 
 // The data's datasheet noise, or its per-sample noise at the median sample
