@@ -139,20 +139,37 @@ Matrix15 SqrtInformation(const Matrix15& covariance) {
 
 }  // namespace
 
+namespace {
+
+// lower += c a a^T on the lower triangle, for the 3 columns of `a` from
+// column `column` on, rows `first` to 8 (the accelerometer columns of M have
+// zero rotation rows). Half the products of a full update, and no GEMM
+// packing, which at these sizes costs more than the arithmetic.
+void AddLowerRankThree(const Matrix96& a, int column, int first, double c,
+                       Matrix9& lower) {
+  for (int j = first; j < 9; ++j) {
+    const double a0 = c * a(j, column);
+    const double a1 = c * a(j, column + 1);
+    const double a2 = c * a(j, column + 2);
+    for (int i = j; i < 9; ++i) {
+      lower(i, j) += a(i, column) * a0 + a(i, column + 1) * a1 +
+                     a(i, column + 2) * a2;
+    }
+  }
+}
+
+}  // namespace
+
 void PreintegrationSums::Add(const Matrix96& m, double gyro_variance,
                              double accel_variance, double gyro_step_variance,
                              double accel_step_variance) {
-  const auto gyro = m.leftCols<3>();
-  const auto accel = m.rightCols<3>();
-  noise_.noalias() += gyro_variance * (gyro * gyro.transpose());
-  noise_.noalias() += accel_variance * (accel * accel.transpose());
+  AddLowerRankThree(m, 0, 0, gyro_variance, noise_);
+  AddLowerRankThree(m, 3, 3, accel_variance, noise_);
   sum_ += m;
   drift_cross_.leftCols<3>() += gyro_step_variance * sum_.leftCols<3>();
   drift_cross_.rightCols<3>() += accel_step_variance * sum_.rightCols<3>();
-  drift_.noalias() +=
-      gyro_step_variance * (sum_.leftCols<3>() * sum_.leftCols<3>().transpose());
-  drift_.noalias() += accel_step_variance *
-                      (sum_.rightCols<3>() * sum_.rightCols<3>().transpose());
+  AddLowerRankThree(sum_, 0, 0, gyro_step_variance, drift_);
+  AddLowerRankThree(sum_, 3, 3, accel_step_variance, drift_);
   step_variance_.head<3>().array() += gyro_step_variance;
   step_variance_.tail<3>().array() += accel_step_variance;
 }
@@ -164,9 +181,11 @@ void PreintegrationSums::Add(const Matrix96& m, double gyro_variance,
 // sum w_m is S W - C.
 Matrix15 PreintegrationSums::Covariance(const Matrix9& l) const {
   const Matrix96 s_w = sum_ * step_variance_.asDiagonal();
-  const Matrix9 inner = noise_ + s_w * sum_.transpose() -
+  const Matrix9 lower = noise_ + drift_;
+  const Matrix9 inner = Matrix9(lower.selfadjointView<Eigen::Lower>()) +
+                        s_w * sum_.transpose() -
                         sum_ * drift_cross_.transpose() -
-                        drift_cross_ * sum_.transpose() + drift_;
+                        drift_cross_ * sum_.transpose();
   Matrix15 p = Matrix15::Zero();
   p.topLeftCorner<9, 9>() = l * inner * l.transpose();
   p.topRightCorner<9, 6>() = l * (s_w - drift_cross_);

@@ -91,9 +91,10 @@ class PreintegrationSums {
 
  private:
   Matrix96 sum_ = Matrix96::Zero();            // S
-  Matrix9 noise_ = Matrix9::Zero();            // sum M N M^T
+  // Lower triangles of sum M N M^T and of sum S_{k+1} W_k S_{k+1}^T.
+  Matrix9 noise_ = Matrix9::Zero();
   Matrix96 drift_cross_ = Matrix96::Zero();    // sum S_{k+1} W_k
-  Matrix9 drift_ = Matrix9::Zero();            // sum S_{k+1} W_k S_{k+1}^T
+  Matrix9 drift_ = Matrix9::Zero();
   Vector6 step_variance_ = Vector6::Zero();    // sum W_k
 };
 
