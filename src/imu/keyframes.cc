@@ -4,7 +4,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
 #include <stdexcept>
+#include <thread>
 #include <type_traits>
 
 #include <ceres/solver.h>
@@ -68,8 +70,10 @@ KeyframeSchedule ParseKeyframeSchedule(const std::string& text) {
   char* end = nullptr;
   if (kind == "every") {
     const long n = std::strtol(value.c_str(), &end, 10);
-    if (value.empty() || *end != '\0' || n < 1 || n > 1000000000) {
-      throw fail("every:N needs an integer N >= 1");
+    if (value.empty() || *end != '\0' || n < 2 || n > 1000000000) {
+      throw fail(
+          "every:N needs an integer N >= 2 (a keyframe interval needs two "
+          "samples; one state per sample is the run without --keyframes)");
     }
     schedule.kind = KeyframeSchedule::Kind::kEvery;
     schedule.every = static_cast<int>(n);
@@ -106,12 +110,10 @@ std::string KeyframeScheduleName(const KeyframeSchedule& schedule) {
 std::vector<int> SelectKeyframes(const Dataset& data,
                                  const KeyframeSchedule& schedule) {
   const int last = data.num_states() - 1;
-  std::vector<bool> chosen(data.num_states(), false);
-  chosen[0] = true;
-  chosen[last] = true;
-  for (const LandmarkMeasurement& m : data.measurements) {
-    if (m.state >= 0 && m.state <= last) chosen[m.state] = true;
+  if (last < 2) {
+    throw std::invalid_argument("keyframes need at least two IMU samples");
   }
+  std::vector<bool> chosen(data.num_states(), false);
   if (schedule.kind == KeyframeSchedule::Kind::kEvery) {
     for (int k = 0; k <= last; k += schedule.every) chosen[k] = true;
   } else if (schedule.kind == KeyframeSchedule::Kind::kInterval) {
@@ -136,9 +138,35 @@ std::vector<int> SelectKeyframes(const Dataset& data,
       }
     }
   }
-  std::vector<int> keyframes;
-  for (int k = 0; k <= last; ++k) {
-    if (chosen[k]) keyframes.push_back(k);
+  // A keyframe interval needs two samples: one sample's nine motion errors
+  // come from its six input noises, so its covariance has rank 12 of 15.
+  // Scheduled keyframes closer than that to the previous one (or to the last
+  // state) are skipped; measurement states are kept, and two of them one
+  // sample apart are refused.
+  std::vector<bool> forced(data.num_states(), false);
+  forced[0] = true;
+  forced[last] = true;
+  for (const LandmarkMeasurement& m : data.measurements) {
+    if (m.state >= 0 && m.state <= last) forced[m.state] = true;
+  }
+  std::vector<int> keyframes = {0};
+  for (int k = 1; k <= last; ++k) {
+    if (!chosen[k] && !forced[k]) continue;
+    if (!forced[k] && k - keyframes.back() < 2) continue;
+    if (forced[k] && k - keyframes.back() < 2 && !forced[keyframes.back()]) {
+      keyframes.pop_back();
+    }
+    keyframes.push_back(k);
+  }
+  for (size_t i = 1; i < keyframes.size(); ++i) {
+    if (keyframes[i] - keyframes[i - 1] < 2) {
+      throw std::invalid_argument(
+          "states " + std::to_string(keyframes[i - 1]) + " and " +
+          std::to_string(keyframes[i]) +
+          " both carry measurements one sample apart: a keyframe interval "
+          "needs at least two samples (one sample's preintegrated covariance "
+          "has rank 12 of 15)");
+    }
   }
   return keyframes;
 }
@@ -166,27 +194,43 @@ KeyframeProblem::KeyframeProblem(const Dataset& data,
   const Eigen::Vector3d bg = data.prior.mean.bias(epb::kGyro);
   const Eigen::Vector3d ba = data.prior.mean.bias(epb::kAccel);
   motions_.resize(intervals);
-  if (error_ == PreintegratedError::kForster) {
-    forster_.reserve(intervals);
+  const bool forster = error_ == PreintegratedError::kForster;
+  if (forster) {
+    forster_.assign(intervals, ForsterPreintegration(bg, ba, noise_));
   } else {
-    invariant_.reserve(intervals);
+    invariant_.assign(intervals, ImuPreintegration(bg, ba, noise_));
   }
-  for (int i = 0; i < intervals; ++i) {
-    if (error_ == PreintegratedError::kForster) {
-      forster_.emplace_back(bg, ba, noise_);
-    } else {
-      invariant_.emplace_back(bg, ba, noise_);
-    }
-    for (int k = keyframes_[i]; k < keyframes_[i + 1]; ++k) {
-      if (error_ == PreintegratedError::kForster) {
-        forster_.back().Integrate(data.inputs[k]);
-      } else {
-        invariant_.back().Integrate(data.inputs[k]);
+  // Intervals [first, end) of one thread; the threads write disjoint
+  // elements of the sized vectors.
+  const auto integrate = [&](int first, int end) {
+    for (int i = first; i < end; ++i) {
+      for (int k = keyframes_[i]; k < keyframes_[i + 1]; ++k) {
+        if (forster) {
+          forster_[i].Integrate(data.inputs[k]);
+        } else {
+          invariant_[i].Integrate(data.inputs[k]);
+        }
       }
+      motions_[i] = forster ? forster_[i].Motion() : invariant_[i].Motion(error_);
     }
-    motions_[i] = error_ == PreintegratedError::kForster
-                      ? forster_.back().Motion()
-                      : invariant_.back().Motion(error_);
+  };
+  const int threads = std::max(1, std::min(options.threads, intervals));
+  // A failure in a worker (a covariance that is not positive definite) is
+  // rethrown here, the first thread's first.
+  std::vector<std::exception_ptr> failures(threads);
+  const auto run = [&](int t) {
+    try {
+      integrate(intervals * t / threads, intervals * (t + 1) / threads);
+    } catch (...) {
+      failures[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(run, t);
+  run(0);
+  for (std::thread& worker : workers) worker.join();
+  for (const std::exception_ptr& failure : failures) {
+    if (failure) std::rethrow_exception(failure);
   }
   preintegration_time_ = SecondsSince(start);
 
@@ -321,7 +365,9 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
                                 const KeyframeOptions& options,
                                 const SolveOptions& solve) {
   const auto start = std::chrono::steady_clock::now();
-  KeyframeProblem problem(data, options);
+  KeyframeOptions with_threads = options;
+  with_threads.threads = std::max(options.threads, solve.threads);
+  KeyframeProblem problem(data, with_threads);
   KeyframeSolution result;
   result.build_time = SecondsSince(start);
   result.preintegration_time = problem.preintegration_time();

@@ -18,7 +18,7 @@ TEST(KeyframeSchedule, ParsesAndRefuses) {
   EXPECT_EQ(ParseKeyframeSchedule("dt:0.25").interval, 0.25);
   EXPECT_EQ(ParseKeyframeSchedule("measurements").kind,
             KeyframeSchedule::Kind::kMeasurements);
-  for (const char* bad : {"", "every", "every:", "every:0", "every:-3",
+  for (const char* bad : {"", "every", "every:", "every:0", "every:1", "every:-3",
                           "every:2.5", "dt:", "dt:0", "dt:-1", "dt:nan",
                           "dt:inf", "dt:1x", "often", "measurement"}) {
     EXPECT_THROW(ParseKeyframeSchedule(bad), std::invalid_argument) << bad;
@@ -50,6 +50,44 @@ TEST(KeyframeSelection, SchedulesAndMeasurementStates) {
   EXPECT_EQ(with_extra.back(), data.num_states() - 1);
   EXPECT_THROW(SelectKeyframes(data, ParseKeyframeSchedule("dt:0.005")),
                std::invalid_argument);
+  // Every interval holds two samples: a scheduled keyframe next to a
+  // measurement state (7 before 8) or the last state (399 before 400)
+  // gives way.
+  Dataset fresh = Simulate(ShortRun(1.0));
+  fresh.measurements.insert(fresh.measurements.begin() + 1,
+                            LandmarkMeasurement{8, 0, Eigen::Vector3d::Zero()});
+  const std::vector<int> spaced =
+      SelectKeyframes(fresh, ParseKeyframeSchedule("every:7"));
+  for (size_t i = 1; i < spaced.size(); ++i) {
+    EXPECT_GE(spaced[i] - spaced[i - 1], 2) << spaced[i];
+  }
+  EXPECT_EQ(std::count(spaced.begin(), spaced.end(), 7), 0);
+  EXPECT_EQ(std::count(spaced.begin(), spaced.end(), 8), 1);
+  EXPECT_EQ(std::count(spaced.begin(), spaced.end(), 399), 0);
+  EXPECT_EQ(spaced.back(), 400);
+}
+
+TEST(KeyframeSelection, RefusesMeasurementsOneSampleApart) {
+  Dataset data = Simulate(ShortRun(1.0));
+  data.measurements.insert(data.measurements.begin() + 1,
+                           LandmarkMeasurement{1, 0, Eigen::Vector3d::Zero()});
+  EXPECT_THROW(SelectKeyframes(data, ParseKeyframeSchedule("every:10")),
+               std::invalid_argument);
+}
+
+TEST(KeyframeSlam, ThreadsGiveTheSameProblem) {
+  const Dataset data = Simulate(ShortRun(1.0));
+  KeyframeOptions one;
+  KeyframeOptions two = one;
+  two.threads = 2;
+  KeyframeProblem a(data, one);
+  KeyframeProblem b(data, two);
+  double cost_a = 0.0, cost_b = 0.0;
+  a.problem().Evaluate(ceres::Problem::EvaluateOptions(), &cost_a, nullptr,
+                       nullptr, nullptr);
+  b.problem().Evaluate(ceres::Problem::EvaluateOptions(), &cost_b, nullptr,
+                       nullptr, nullptr);
+  EXPECT_EQ(cost_a, cost_b);
 }
 
 // Noise-free data whose truth follows the preintegrated model exactly: the

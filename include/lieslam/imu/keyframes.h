@@ -5,14 +5,18 @@
 // prior on state 0 and the landmark measurements of the keyframes.
 //
 // Keyframe schedules (`slam --keyframes`):
-//   every:N     every N-th sample (N >= 1; N = 1 is every sample)
+//   every:N     every N-th sample (N >= 2)
 //   dt:SECONDS  the first sample at or after each multiple of SECONDS since
 //               the start (SECONDS at least the median sample period)
 //   measurements  every sample with an aiding measurement
 // The first and last states are always keyframes, and so is every state with
-// a measurement: a measurement between two keyframes would otherwise need the
-// pose at its time extrapolated from the earlier keyframe through the same
-// samples the next factor uses, which correlates the two. A log's
+// a measurement; every interval holds at least two samples (one sample's
+// preintegrated covariance is singular: six input noises drive nine motion
+// errors), so a scheduled keyframe within one sample of the previous one is
+// skipped, and two measurement states one sample apart are refused. A
+// measurement state is a keyframe because a measurement between keyframes
+// would need the pose at its time extrapolated from the earlier keyframe
+// through the same samples the next factor uses, which correlates the two. A log's
 // measurements sit on sample times; data stamped between two samples is
 // placed by splitting that sample at the measurement's time (its input is
 // held constant over the sample, so both pieces are exact under the model).
@@ -76,6 +80,8 @@ struct KeyframeOptions {
   // most max_reintegration_rounds times.
   double reintegration_fraction = 0.1;
   int max_reintegration_rounds = 3;
+  // Threads that preintegrate the intervals (each interval is independent).
+  int threads = 1;
 };
 
 // Owns the preintegrations, the parameter blocks and the ceres::Problem.
