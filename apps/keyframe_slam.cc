@@ -19,7 +19,7 @@ DEFINE_string(preintegration, "",
 namespace lieslam::app {
 
 std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
-    const imu::InitializationOptions& options) {
+    const imu::InitializationOptions& options, InitStrategy init) {
   if (FLAGS_keyframes.empty()) {
     if (!FLAGS_preintegration.empty()) {
       throw std::invalid_argument("--preintegration needs --keyframes");
@@ -30,6 +30,15 @@ std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
   keyframes.approach = options.approach;
   keyframes.mode = options.mode;
   keyframes.schedule = imu::ParseKeyframeSchedule(FLAGS_keyframes);
+  if (init != InitStrategy::kDeadReckoning &&
+      init != InitStrategy::kIncremental && init != InitStrategy::kTruth) {
+    throw std::invalid_argument(
+        std::string("--keyframes starts from dead_reckoning, incremental or "
+                    "truth, not --init=") +
+        InitStrategyName(init));
+  }
+  keyframes.start = init;
+  keyframes.incremental = options.incremental;
   if (!FLAGS_preintegration.empty()) {
     keyframes.error = ParsePreintegratedError(FLAGS_preintegration);
   }
@@ -50,6 +59,12 @@ int RunKeyframeSlam(const imu::Dataset& data,
               PreintegratedErrorName(result.error),
               PerturbationName(imu::ApproachPerturbation(keyframes.approach)),
               data.inputs.size(), result.preintegration_time);
+  std::printf("init %s %.4f s", InitStrategyName(keyframes.start),
+              result.init_time);
+  if (keyframes.start == InitStrategy::kIncremental) {
+    std::printf(" (%d windows)", result.windows);
+  }
+  std::printf("\n");
   std::printf("final cost %.12g after %d iterations (%s), %.3f s "
               "(evaluation %.3f s, linear solver %.3f s); %d solves, %d "
               "intervals re-integrated\n",

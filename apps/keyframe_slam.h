@@ -17,11 +17,14 @@ DECLARE_string(preintegration);
 
 namespace lieslam::app {
 
-// The keyframe options when --keyframes is given (approach and mode from
-// `options`), else empty. Throws std::invalid_argument for a malformed
-// --keyframes or --preintegration, or --preintegration without --keyframes.
+// The keyframe options when --keyframes is given (approach, mode and the
+// incremental windows from `options`, the start `init`), else empty. Throws
+// std::invalid_argument for a malformed --keyframes or --preintegration,
+// --preintegration without --keyframes, or a start keyframes do not have
+// (filter, compare).
 std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
-    const imu::InitializationOptions& options);
+    const imu::InitializationOptions& options,
+    InitStrategy init = InitStrategy::kDeadReckoning);
 
 // Solves `data` on keyframes, prints the result, writes --output; returns the
 // exit status.

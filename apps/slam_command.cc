@@ -130,12 +130,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
     options.solve.record_iterations = true;
     std::optional<imu::KeyframeOptions> keyframes;
     try {
-      keyframes = KeyframeOptionsFromFlags(options);
-      if (keyframes && init != InitStrategy::kDeadReckoning) {
-        throw std::invalid_argument(
-            "--keyframes starts from dead reckoning through the "
-            "preintegrations: --init must be dead_reckoning");
-      }
+      keyframes = KeyframeOptionsFromFlags(options, init);
       if (keyframes && !FLAGS_sigma_output.empty()) {
         throw std::invalid_argument(
             "--sigma_output is not available with --keyframes");
@@ -146,9 +141,8 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
     }
     const imu::Dataset data = LoadOrSimulate();
     if (keyframes) {
-      imu::RejectUnconstrainedLandmarks(
-          data, options.approach, options.mode,
-          FLAGS_data.empty() ? "simulated data" : FLAGS_data);
+      imu::RejectUnmeasuredLandmarks(
+          data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
       return RunKeyframeSlam(data, *keyframes, options);
     }
     imu::RejectUnconstrainedLandmarks(

@@ -324,11 +324,22 @@ Solution Solve(SlamProblem& problem, const SolveOptions& options,
   return solution;
 }
 
-void RejectUnconstrainedLandmarks(const Dataset& data, int approach,
-                                  JacobianMode mode, const std::string& source) {
-  const std::unique_ptr<SlamProblem> problem =
-      BuildProblem(approach, mode, data, Initialize(data));
-  const std::vector<int> free = UnconstrainedLandmarks(*problem);
+void RejectUnconstrainedLandmarks(const Dataset& data, int /*approach*/,
+                                  JacobianMode /*mode*/, const std::string& source) {
+  RejectUnmeasuredLandmarks(data, source);
+}
+
+void RejectUnmeasuredLandmarks(const Dataset& data, const std::string& source) {
+  std::vector<bool> measured(data.num_landmarks, false);
+  for (const LandmarkMeasurement& m : data.measurements) {
+    if (m.landmark >= 0 && m.landmark < data.num_landmarks) {
+      measured[m.landmark] = true;
+    }
+  }
+  std::vector<int> free;
+  for (int j = 0; j < data.num_landmarks; ++j) {
+    if (!measured[j]) free.push_back(j);
+  }
   if (free.empty()) return;
   std::string list;
   for (size_t k = 0; k < free.size() && k < 5; ++k) {

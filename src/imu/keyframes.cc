@@ -15,6 +15,7 @@
 #include "lieslam/factors/landmark_factor.h"
 #include "lieslam/factors/prior_factor.h"
 #include "lieslam/solver/timing.h"
+#include "src/solver/held_block.h"
 
 namespace lieslam::imu {
 namespace {
@@ -190,6 +191,11 @@ KeyframeProblem::KeyframeProblem(const Dataset& data,
   if (intervals < 1) {
     throw std::invalid_argument("keyframes need at least two states");
   }
+  times_.resize(data.num_states());
+  times_[0] = data.start_time;
+  for (int k = 1; k < data.num_states(); ++k) {
+    times_[k] = times_[k - 1] + data.inputs[k - 1].dt;
+  }
   const auto start = std::chrono::steady_clock::now();
   const Eigen::Vector3d bg = data.prior.mean.bias(epb::kGyro);
   const Eigen::Vector3d ba = data.prior.mean.bias(epb::kAccel);
@@ -238,34 +244,40 @@ KeyframeProblem::KeyframeProblem(const Dataset& data,
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_ = std::make_unique<ceres::Problem>(problem_options);
+  residuals_ending_at_.resize(num_keyframes());
   const auto add = [&](auto side) {
     constexpr Perturbation kSide = decltype(side)::value;
     manifold_ = std::make_unique<PerturbationManifold<ExtendedPoseBiasd, kSide>>();
     const Matrix15 prior_sqrt_information =
         data.prior.sigma.cwiseInverse().asDiagonal();
-    problem_->AddResidualBlock(new PriorFactor<ExtendedPoseBiasd, kSide>(
-                                   data.prior.mean, prior_sqrt_information),
-                               nullptr, state(0));
+    const auto add_residual = [&](ceres::CostFunction* cost,
+                                  std::vector<double*> blocks, int first,
+                                  int last) {
+      problem_->AddResidualBlock(cost, nullptr, blocks);
+      residuals_ending_at_[last].push_back(static_cast<int>(residuals_.size()));
+      residuals_.push_back({cost, std::move(blocks), first, last});
+    };
+    add_residual(new PriorFactor<ExtendedPoseBiasd, kSide>(
+                     data.prior.mean, prior_sqrt_information),
+                 {state(0)}, 0, 0);
     for (int i = 0; i < intervals; ++i) {
-      problem_->AddResidualBlock(
+      add_residual(
           new PreintegratedImuFactor<kSide>(&motions_[i], error_, data.gravity),
-          nullptr, state(i), state(i + 1));
+          {state(i), state(i + 1)}, i, i + 1);
     }
     const double sigma = data.noise.landmark;
     const Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity() / sigma;
     const Eigen::Matrix3d covariance =
         Eigen::Matrix3d::Identity() * sigma * sigma;
     for (const LandmarkMeasurement& m : data.measurements) {
-      const int k = static_cast<int>(
-          std::lower_bound(keyframes_.begin(), keyframes_.end(), m.state) -
-          keyframes_.begin());
+      const int k = KeyframeOf(m);
       ceres::CostFunction* cost = nullptr;
       if (options.mode == JacobianMode::kThesis && options.approach >= 4) {
         cost = new InvariantLandmarkFactor<kSide>(m.position, covariance);
       } else {
         cost = new LandmarkFactor<kSide>(m.position, sqrt_information);
       }
-      problem_->AddResidualBlock(cost, nullptr, state(k), landmark(m.landmark));
+      add_residual(cost, {state(k), landmark(m.landmark)}, k, k);
     }
   };
   if (perturbation_ == Perturbation::kRight) {
@@ -292,23 +304,128 @@ Estimate KeyframeProblem::DeadReckoning() const {
   estimate.states.reserve(num_keyframes());
   estimate.states.push_back(data_.prior.mean);
   for (int i = 0; i + 1 < num_keyframes(); ++i) {
-    const ExtendedPoseBiasd& x = estimate.states.back();
-    estimate.states.push_back(error_ == PreintegratedError::kForster
-                                  ? forster_[i].Predict(x, data_.gravity)
-                                  : invariant_[i].Predict(x, data_.gravity));
+    estimate.states.push_back(PredictInterval(i, estimate.states.back()));
   }
   estimate.landmarks.assign(num_landmarks_, Eigen::Vector3d::Zero());
   std::vector<bool> seen(num_landmarks_, false);
   for (const LandmarkMeasurement& m : data_.measurements) {
     if (seen[m.landmark]) continue;
     seen[m.landmark] = true;
-    const int k = static_cast<int>(
-        std::lower_bound(keyframes_.begin(), keyframes_.end(), m.state) -
-        keyframes_.begin());
     estimate.landmarks[m.landmark] =
-        LandmarkFromMeasurement(estimate.states[k], m);
+        LandmarkFromMeasurement(estimate.states[KeyframeOf(m)], m);
   }
   return estimate;
+}
+
+ExtendedPoseBiasd KeyframeProblem::PredictInterval(
+    int interval, const ExtendedPoseBiasd& x) const {
+  return error_ == PreintegratedError::kForster
+             ? forster_[interval].Predict(x, data_.gravity)
+             : invariant_[interval].Predict(x, data_.gravity);
+}
+
+int KeyframeProblem::KeyframeOf(const LandmarkMeasurement& m) const {
+  return static_cast<int>(
+      std::lower_bound(keyframes_.begin(), keyframes_.end(), m.state) -
+      keyframes_.begin());
+}
+
+int KeyframeProblem::InitializeIncrementally(
+    const IncrementalOptions& incremental, const SolveOptions& solve) {
+  // The keyframe problem as an IncrementalProblem: a window problem holds
+  // the residual blocks whose keyframes all lie in the window (with the held
+  // keyframe before it), sharing the cost functions and the parameter memory
+  // of the whole problem, so that a window solve writes the estimate in
+  // place.
+  class Windows final : public IncrementalProblem {
+   public:
+    Windows(KeyframeProblem& p, const SolveOptions& solve,
+            int max_iterations)
+        : p_(p), first_seen_(p.num_landmarks_, p.num_keyframes()) {
+      solve_ = solve;
+      solve_.record_iterations = false;
+      solve_.max_iterations = std::min(solve.max_iterations, max_iterations);
+    }
+    int num_states() const override { return p_.num_keyframes(); }
+    double state_time(int k) const override { return p_.keyframe_time(k); }
+    void DeadReckon(int begin, int end) override {
+      for (int k = begin; k < end; ++k) {
+        const ExtendedPoseBiasd x =
+            k == 0 ? p_.data_.prior.mean
+                   : p_.PredictInterval(
+                         k - 1, ExtendedPoseBiasd(ExtendedPoseBiasd::ViewType<
+                                                  ConstMap>(p_.state(k - 1))));
+        x.ToArray(p_.state(k));
+      }
+    }
+    void InitializeLandmarks(int begin, int end) override {
+      // Measurements are sorted by state: those of keyframes begin..end-1.
+      const auto& all = p_.data_.measurements;
+      const auto before = [&](int state) {
+        return std::partition_point(
+            all.begin(), all.end(),
+            [state](const LandmarkMeasurement& m) { return m.state < state; });
+      };
+      const int last_state = p_.keyframes_[end - 1];
+      for (auto it = before(p_.keyframes_[begin]); it != before(last_state + 1);
+           ++it) {
+        const LandmarkMeasurement& m = *it;
+        const int k = p_.KeyframeOf(m);
+        if (first_seen_[m.landmark] < p_.num_keyframes()) continue;
+        first_seen_[m.landmark] = k;
+        const ExtendedPoseBiasd x{
+            ExtendedPoseBiasd::ViewType<ConstMap>(p_.state(k))};
+        Eigen::Map<Eigen::Vector3d>(p_.landmark(m.landmark)) =
+            LandmarkFromMeasurement(x, m);
+      }
+    }
+    void SelectStates(int first, int end) override {
+      first_ = first;
+      end_ = end;
+    }
+    void SolveCurrent() override {
+      const int cut_begin = first_ > 0 ? first_ - 1 : 0;
+      ceres::Problem::Options options;
+      options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      ceres::Problem window(options);
+      for (int k = cut_begin; k < end_; ++k) {
+        for (int index : p_.residuals_ending_at_[k]) {
+          const ResidualEntry& r = p_.residuals_[index];
+          if (r.first_keyframe < cut_begin) continue;
+          window.AddResidualBlock(r.cost, nullptr, r.blocks);
+        }
+      }
+      for (int k = cut_begin; k < end_; ++k) {
+        window.SetManifold(p_.state(k), p_.manifold_.get());
+      }
+      if (first_ > 0) HoldAtCurrentValue(window, p_.state(cut_begin));
+      // Landmarks first seen before the first free keyframe keep their
+      // values: they couple every keyframe of the window, and freeing them
+      // costs most of a window solve's factorization; the whole-problem
+      // solve refines them.
+      for (int j = 0; j < p_.num_landmarks_; ++j) {
+        if (first_seen_[j] < first_ && window.HasParameterBlock(p_.landmark(j))) {
+          window.SetParameterBlockConstant(p_.landmark(j));
+        }
+      }
+      ceres::Solver::Summary summary;
+      ceres::Solve(BatchSlamSolverOptions(solve_, window.NumParameters()),
+                   &window, &summary);
+    }
+
+   private:
+    KeyframeProblem& p_;
+    SolveOptions solve_;
+    // Keyframe of each landmark's first observation (num_keyframes() until
+    // seen).
+    std::vector<int> first_seen_;
+    int first_ = 0;
+    int end_ = 0;
+  };
+  Windows windows(*this, solve, incremental.window_max_iterations);
+  return lieslam::InitializeIncrementally(windows, incremental.window,
+                                          incremental.window_lag);
 }
 
 void KeyframeProblem::SetEstimate(const Estimate& estimate) {
@@ -373,6 +490,24 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
   result.preintegration_time = problem.preintegration_time();
   result.keyframes = problem.keyframes();
   result.error = problem.error();
+  const auto init_start = std::chrono::steady_clock::now();
+  if (options.start == InitStrategy::kIncremental) {
+    result.windows = problem.InitializeIncrementally(options.incremental, solve);
+  } else if (options.start == InitStrategy::kTruth) {
+    if (!data.has_truth()) {
+      throw std::invalid_argument("--init=truth: the data has no ground truth");
+    }
+    Estimate truth;
+    for (int k : result.keyframes) truth.states.push_back(data.true_states[k]);
+    truth.landmarks = data.true_landmarks;
+    problem.SetEstimate(truth);
+  } else if (options.start != InitStrategy::kDeadReckoning) {
+    throw std::invalid_argument(
+        std::string("keyframes start from dead_reckoning, incremental or "
+                    "truth, not ") +
+        InitStrategyName(options.start));
+  }
+  result.init_time = SecondsSince(init_start);
   const ceres::Solver::Options ceres_options =
       BatchSlamSolverOptions(solve, problem.problem().NumParameters());
   StopCallback stop(solve.should_stop);

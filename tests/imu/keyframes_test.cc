@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "lieslam/imu/keyframes.h"
+#include "lieslam/imu/continuous_simulator.h"
 #include "lieslam/imu/simulator.h"
 
 namespace lieslam::imu {
@@ -177,6 +178,44 @@ TEST(KeyframeSlam, RefusesBadSamples) {
   data.inputs[7].dt = 0.01;
   data.inputs[9].accel.y() = std::nan("");
   EXPECT_THROW(KeyframeProblem(data, KeyframeOptions{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace lieslam::imu
+
+namespace lieslam::imu {
+namespace {
+
+// The incremental start (windows of keyframes, lag 1, older landmarks held)
+// reaches the optimum the truth start reaches, in fewer iterations than
+// dead reckoning needs.
+TEST(KeyframeSlam, IncrementalStartReachesTheTruthOptimum) {
+  ContinuousSimulationOptions scenario;
+  scenario.duration = 20.0;
+  scenario.substeps = 10;
+  const Dataset data = SimulateContinuous(scenario);
+  SolveOptions solve;
+  solve.solver = SolverKind::kGaussNewton;
+  KeyframeOptions options;
+  options.schedule = ParseKeyframeSchedule("dt:0.1");
+  options.incremental.window_lag = 1;
+  double costs[3];
+  int iterations[3];
+  int i = 0;
+  for (InitStrategy start : {InitStrategy::kTruth, InitStrategy::kIncremental,
+                             InitStrategy::kDeadReckoning}) {
+    options.start = start;
+    const KeyframeSolution s = SolveKeyframes(data, options, solve);
+    ASSERT_TRUE(s.solution.report.converged) << InitStrategyName(start);
+    costs[i] = s.solution.report.final_cost;
+    iterations[i] = s.solution.report.iterations;
+    // 1 s windows [0, 1), ..., [19, 20) and the last keyframe at 20 s.
+    if (start == InitStrategy::kIncremental) EXPECT_EQ(s.windows, 21);
+    ++i;
+  }
+  EXPECT_NEAR(costs[1], costs[0], 1e-9 * costs[0]);
+  EXPECT_NEAR(costs[2], costs[0], 1e-9 * costs[0]);
+  EXPECT_LE(iterations[1], iterations[2]);
 }
 
 }  // namespace

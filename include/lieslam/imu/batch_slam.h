@@ -131,6 +131,10 @@ Solution RunApproach(int approach, JacobianMode mode, const Dataset& data,
 // `source` names the data (the log's path, or "simulated data").
 void RejectUnconstrainedLandmarks(const Dataset& data, int approach,
                                   JacobianMode mode, const std::string& source);
+// The same from the measurements alone, without building a problem (a
+// keyframe run may have millions of samples): every approach's problem has a
+// residual on a landmark exactly when the data measures it.
+void RejectUnmeasuredLandmarks(const Dataset& data, const std::string& source);
 
 // Landmarks that no residual of the problem involves (never measured) and
 // that are not held constant: their position is unconstrained, the problem

@@ -43,6 +43,8 @@
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/dataset.h"
 #include "lieslam/imu/preintegration.h"
+#include "lieslam/solver/incremental_initialization.h"
+#include "lieslam/solver/init_strategy.h"
 
 namespace lieslam::imu {
 
@@ -82,6 +84,12 @@ struct KeyframeOptions {
   int max_reintegration_rounds = 3;
   // Threads that preintegrate the intervals (each interval is independent).
   int threads = 1;
+  // The start: dead reckoning through the preintegrations, the incremental
+  // batch over windows of keyframes (lieslam/solver/incremental_
+  // initialization.h; each window warm-started by dead reckoning from the
+  // previous solution), or the ground truth at the keyframes.
+  InitStrategy start = InitStrategy::kDeadReckoning;
+  IncrementalOptions incremental;
 };
 
 // Owns the preintegrations, the parameter blocks and the ceres::Problem.
@@ -104,6 +112,14 @@ class KeyframeProblem {
   Estimate DeadReckoning() const;
   void SetEstimate(const Estimate& estimate);
   Estimate estimate() const;
+  // The incremental start: sets the estimate window by window (the last
+  // window is left for the whole-problem solve); returns the number of
+  // windows. Each window solve uses `solve` capped at
+  // incremental.window_max_iterations iterations.
+  int InitializeIncrementally(const IncrementalOptions& incremental,
+                              const SolveOptions& solve);
+  // Time of keyframe k, s.
+  double keyframe_time(int k) const { return times_[keyframes_[k]]; }
   // Re-integrates the intervals whose bias correction has grown too large
   // at the current estimate (see KeyframeOptions); returns how many.
   int ReintegrateWhereNeeded(double fraction);
@@ -113,6 +129,19 @@ class KeyframeProblem {
  private:
   void Preintegrate(int interval, const Eigen::Vector3d& gyro_bias,
                     const Eigen::Vector3d& accel_bias);
+  ExtendedPoseBiasd PredictInterval(int interval, const ExtendedPoseBiasd& x) const;
+  // Keyframe index of a measurement's state.
+  int KeyframeOf(const LandmarkMeasurement& m) const;
+
+  // Every residual block with the keyframes it involves, for the window
+  // problems of the incremental start (which share the cost functions and
+  // the parameter memory).
+  struct ResidualEntry {
+    ceres::CostFunction* cost = nullptr;
+    std::vector<double*> blocks;
+    int first_keyframe = 0;
+    int last_keyframe = 0;
+  };
 
   const Dataset& data_;
   const std::vector<int> keyframes_;
@@ -129,6 +158,10 @@ class KeyframeProblem {
   std::vector<double> parameters_;
   std::unique_ptr<ceres::Manifold> manifold_;
   std::unique_ptr<ceres::Problem> problem_;
+  std::vector<ResidualEntry> residuals_;
+  // Indices into residuals_ by their last keyframe.
+  std::vector<std::vector<int>> residuals_ending_at_;
+  std::vector<double> times_;  // of every state
   double preintegration_time_ = 0.0;
 };
 
@@ -138,6 +171,8 @@ struct KeyframeSolution {
   PreintegratedError error = PreintegratedError::kLeftInvariant;
   int reintegrated_intervals = 0;
   int solves = 0;
+  double init_time = 0.0;  // s, the start after the build
+  int windows = 0;         // of the incremental start
   double preintegration_time = 0.0;  // s
   double build_time = 0.0;           // s, preintegration included
 };
