@@ -15,6 +15,7 @@
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "apps/imu_scenario.h"
+#include "apps/keyframe_slam.h"
 #include "studies/monte_carlo.h"
 
 
@@ -83,6 +84,17 @@ int RunMonteCarloCommand(int argc, char** /*argv*/) {
     config.seed = FLAGS_seed;
     config.nees = FLAGS_nees;
     config.solve_every_approach = FLAGS_solve_every_approach;
+    if (FlagGiven("preintegration")) {
+      throw std::invalid_argument(
+          "montecarlo solves each approach with its own preintegrated error; "
+          "--preintegration is for slam");
+    }
+    if (!FLAGS_keyframes.empty()) {
+      config.keyframes = imu::ParseKeyframeSchedule(FLAGS_keyframes);
+      if (config.nees) {
+        throw std::invalid_argument("--nees is not available with --keyframes");
+      }
+    }
     imu::MonteCarloRunOptions options;
     options.out_dir = FLAGS_out;
     options.threads = FLAGS_threads;

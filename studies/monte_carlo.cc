@@ -52,8 +52,11 @@ double FinalStateNees(SlamProblem& problem, const Dataset& data) {
 // another. Thesis mode: the invariant measurement error of Approaches 4 to 6
 // only rotates the residual and its whitening by the same C_op, so their
 // whitened residuals and Jacobians equal those of 1 to 3 (docs/THEORY.md, section 4).
-int EquivalenceClass(JacobianMode mode, int approach) {
-  if (mode == JacobianMode::kExact) {
+int EquivalenceClass(JacobianMode mode, int approach, bool keyframes) {
+  // On keyframes thesis mode changes only the measurement factors, which
+  // whiten to the plain ones as above: the preintegrated error (the
+  // perturbation's) decides.
+  if (mode == JacobianMode::kExact || keyframes) {
     return ApproachPerturbation(approach) == Perturbation::kRight ? 0 : 1;
   }
   return (approach - 1) % 3;
@@ -62,10 +65,11 @@ int EquivalenceClass(JacobianMode mode, int approach) {
 // An earlier solve of `result` whose problem is equivalent to that of
 // (mode, approach), or null.
 const SolveResult* EquivalentSolve(const TrialResult& result, JacobianMode mode,
-                                   int approach) {
+                                   int approach, bool keyframes) {
   for (const SolveResult& solve : result.solves) {
-    if (solve.mode == mode && EquivalenceClass(mode, solve.approach) ==
-                                  EquivalenceClass(mode, approach)) {
+    if (solve.mode == mode &&
+        EquivalenceClass(mode, solve.approach, keyframes) ==
+            EquivalenceClass(mode, approach, keyframes)) {
       return &solve;
     }
   }
@@ -195,27 +199,38 @@ TrialResult RunTrial(const MonteCarloConfig& config, const PlannedTrial& trial) 
       // time included, unless every approach is to be solved.
       const SolveResult* same = config.solve_every_approach
                                     ? nullptr
-                                    : EquivalentSolve(result, mode, approach);
+                                    : EquivalentSolve(result, mode, approach,
+                                                      config.keyframes.has_value());
       if (same) {
         SolveResult copy = *same;
         copy.approach = approach;
         result.solves.push_back(std::move(copy));
         continue;
       }
-      const std::unique_ptr<SlamProblem> problem =
-          BuildProblem(approach, mode, data, Initialize(data));
-      const Solution solution = Solve(*problem, options, data);
-      const SolveReport& report = solution.report;
       SolveResult solve;
       solve.approach = approach;
       solve.mode = mode;
+      Solution solution;
+      if (config.keyframes) {
+        KeyframeOptions keyframes;
+        keyframes.approach = approach;
+        keyframes.mode = mode;
+        keyframes.schedule = *config.keyframes;
+        solution = SolveKeyframes(data, keyframes, options).solution;
+        solve.nees = std::numeric_limits<double>::quiet_NaN();
+      } else {
+        const std::unique_ptr<SlamProblem> problem =
+            BuildProblem(approach, mode, data, Initialize(data));
+        solution = Solve(*problem, options, data);
+        solve.nees = config.nees ? FinalStateNees(*problem, data)
+                                 : std::numeric_limits<double>::quiet_NaN();
+      }
+      const SolveReport& report = solution.report;
       solve.final_cost = report.final_cost;
       solve.iterations = report.iterations;
       solve.converged = report.converged && std::isfinite(report.final_cost);
       solve.time = report.wall_time;
       solve.accuracy = solution.accuracy;
-      solve.nees = config.nees ? FinalStateNees(*problem, data)
-                               : std::numeric_limits<double>::quiet_NaN();
       for (const IterationRecord& record : solution.history) {
         solve.history.push_back({record.cost, record.accuracy});
       }

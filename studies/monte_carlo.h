@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "lieslam/imu/batch_slam.h"
+#include "lieslam/imu/keyframes.h"
 #include "lieslam/imu/simulator.h"
 
 namespace lieslam::imu {
@@ -90,6 +91,9 @@ struct MonteCarloConfig {
   // approach already solved in the trial (by default their rows are copied;
   // docs/MONTE_CARLO.md, "Equivalent approaches").
   bool solve_every_approach = false;
+  // Solve on keyframes (lieslam/imu/keyframes.h) with each approach's own
+  // preintegrated error instead of one state per sample.
+  std::optional<KeyframeSchedule> keyframes;
 };
 
 struct PlannedTrial {

@@ -362,6 +362,9 @@ std::string RunJson(const MonteCarloConfig& config, size_t total_trials,
     << "  \"nees\": " << (config.nees ? "true" : "false") << ",\n"
     << "  \"solve_every_approach\": "
     << (config.solve_every_approach ? "true" : "false") << ",\n"
+    << (config.keyframes ? "  \"keyframes\": \"" +
+                               KeyframeScheduleName(*config.keyframes) + "\",\n"
+                         : std::string())
     << "  \"scenario\": {\"duration\": " << Number(s.duration)
     << ", \"imu_rate\": " << Number(s.imu_rate)
     << ", \"measurement_rate\": " << Number(s.measurement_rate)

@@ -9,6 +9,7 @@
 #include <thread>
 #include <type_traits>
 
+#include <ceres/iteration_callback.h>
 #include <ceres/solver.h>
 
 #include "lieslam/factors/invariant_landmark_factor.h"
@@ -51,6 +52,35 @@ void CheckData(const Dataset& data) {
 Perturbation SideOf(const KeyframeOptions& options) {
   return ApproachPerturbation(options.approach);
 }
+
+// With SolveOptions::record_iterations: the cost and, with ground truth,
+// the accuracy at the keyframes after every iteration; iteration 0 only in
+// the first of the solves (re-integration rounds continue the count).
+class KeyframeRecorder final : public ceres::IterationCallback {
+ public:
+  KeyframeRecorder(const KeyframeProblem& problem, const Dataset* truth,
+                   std::vector<IterationRecord>* history)
+      : problem_(problem), truth_(truth), history_(history) {}
+  ceres::CallbackReturnType operator()(
+      const ceres::IterationSummary& summary) override {
+    if (summary.iteration == 0 && !history_->empty()) {
+      return ceres::SOLVER_CONTINUE;
+    }
+    IterationRecord record;
+    record.iteration = static_cast<int>(history_->size());
+    record.cost = summary.cost;
+    if (truth_ != nullptr) {
+      record.accuracy = EvaluateEstimate(problem_.estimate(), *truth_);
+    }
+    history_->push_back(std::move(record));
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const KeyframeProblem& problem_;
+  const Dataset* truth_;
+  std::vector<IterationRecord>* history_;
+};
 
 }  // namespace
 
@@ -508,11 +538,18 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
         InitStrategyName(options.start));
   }
   result.init_time = SecondsSince(init_start);
-  const ceres::Solver::Options ceres_options =
+  ceres::Solver::Options with_stop =
       BatchSlamSolverOptions(solve, problem.problem().NumParameters());
   StopCallback stop(solve.should_stop);
-  ceres::Solver::Options with_stop = ceres_options;
   if (solve.should_stop) with_stop.callbacks.push_back(&stop);
+  const Dataset truth =
+      data.has_truth() ? TruthAt(data, result.keyframes) : Dataset();
+  KeyframeRecorder recorder(problem, data.has_truth() ? &truth : nullptr,
+                            &result.solution.history);
+  if (solve.record_iterations) {
+    with_stop.callbacks.push_back(&recorder);
+    with_stop.update_state_every_iteration = true;
+  }
   SolveReport total;
   double initial_cost = 0.0;
   for (int round = 0;; ++round) {
@@ -540,8 +577,7 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
   result.solution.report = total;
   result.solution.estimate = problem.estimate();
   if (data.has_truth()) {
-    result.solution.accuracy =
-        EvaluateEstimate(result.solution.estimate, TruthAt(data, result.keyframes));
+    result.solution.accuracy = EvaluateEstimate(result.solution.estimate, truth);
   }
   return result;
 }
