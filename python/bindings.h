@@ -21,6 +21,8 @@ namespace lieslam::python {
 
 void BindGroups(pybind11::module_& m);
 void BindPoseGraph(pybind11::module_& m);
+// Before BindSlam: the data sets and slam() name ImuNoiseDensity.
+void BindPreintegration(pybind11::module_& m);
 void BindSlam(pybind11::module_& m);
 void BindMonteCarlo(pybind11::module_& m);
 void BindFilters(pybind11::module_& m);

@@ -1,6 +1,8 @@
 // The compiled part of the Python package `lieslam`: the groups, the
-// pose-graph solve, batch SLAM with its data sets, the Monte Carlo runs and the filters. Reader errors become lieslam.InputError, a ValueError
-// with the command line's "FILE:LINE: what" message.
+// pose-graph solve, IMU preintegration, batch SLAM (per sample and on
+// keyframes) with its data sets, the Monte Carlo runs and the filters.
+// Reader errors become lieslam.InputError, a ValueError with the command
+// line's "FILE:LINE: what" message.
 #include <pybind11/pybind11.h>
 
 #include "lieslam/io/input_error.h"
@@ -14,6 +16,7 @@ PYBIND11_MODULE(_lieslam, m) {
   m.attr("__version__") = lieslam::VersionString();
   lieslam::python::BindGroups(m);
   lieslam::python::BindPoseGraph(m);
+  lieslam::python::BindPreintegration(m);
   lieslam::python::BindSlam(m);
   lieslam::python::BindMonteCarlo(m);
   lieslam::python::BindFilters(m);

@@ -5,14 +5,17 @@
 // ground truth. IMU data: the six approaches of thesis Chapter 5
 // (lieslam/imu/initialization.h); gyro-velocity data: the SE(3) stereo or
 // relative-landmark problem (lieslam/gyro_velocity/initialization.h), with
-// the pose marginals the command line prints. Solves run without the GIL and
-// stop at Ctrl-C with KeyboardInterrupt.
+// the pose marginals the command line prints. IMU data on keyframes
+// (keyframes=..., lieslam/imu/keyframes.h): the samples between keyframes
+// preintegrated, as `lieslam slam --keyframes`. Solves run without the GIL
+// and stop at Ctrl-C with KeyboardInterrupt.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -22,9 +25,12 @@
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/gyro_velocity/initialization.h"
 #include "lieslam/gyro_velocity/simulator.h"
+#include "lieslam/imu/continuous_simulator.h"
 #include "lieslam/imu/estimate_csv.h"
 #include "lieslam/imu/imu_log.h"
 #include "lieslam/imu/initialization.h"
+#include "lieslam/imu/keyframes.h"
+#include "lieslam/imu/preintegration.h"
 #include "lieslam/imu/simulator.h"
 #include "lieslam/io/log.h"
 #include "lieslam/io/sigma_csv.h"
@@ -80,6 +86,24 @@ struct ImuSlamResult {
   bool has_truth = false;
 };
 
+// What slam() returns for IMU data on keyframes: the fields DefSolveFigures
+// reads (one start, dead reckoning through the preintegrations) and the
+// keyframe solve's own.
+struct ImuKeyframeSlamResult {
+  imu::Solution solution;  // of the keyframe states
+  std::vector<StartRun> starts;
+  int kept = 0;
+  std::vector<double> times;  // of the keyframes
+  bool has_truth = false;
+  std::vector<int> keyframes;
+  PreintegratedError error = PreintegratedError::kLeftInvariant;
+  std::string schedule;
+  int reintegrated_intervals = 0;
+  int solves = 0;
+  double preintegration_time = 0.0;
+  double build_time = 0.0;
+};
+
 // What slam() returns for gyro-velocity data.
 struct GyroVelocitySlamResult {
   gyro_velocity::Solution solution;
@@ -94,6 +118,15 @@ struct GyroVelocitySlamResult {
   int num_measurements = 0;
   int num_dropped_measurements = 0;
 };
+
+// The time of every state of `data`.
+std::vector<double> StateTimes(const imu::Dataset& data) {
+  std::vector<double> times = {data.start_time};
+  for (const imu::ImuInput& input : data.inputs) {
+    times.push_back(times.back() + input.dt);
+  }
+  return times;
+}
 
 ImuSlamResult SolveImu(const imu::Dataset& data, const std::string& source,
                        int approach,
@@ -131,10 +164,54 @@ ImuSlamResult SolveImu(const imu::Dataset& data, const std::string& source,
     return solved;
   });
   result.has_truth = data.has_truth();
-  result.times = {data.start_time};
-  for (const imu::ImuInput& input : data.inputs) {
-    result.times.push_back(result.times.back() + input.dt);
+  result.times = StateTimes(data);
+  return result;
+}
+
+// As `lieslam slam --keyframes`: dead reckoning through the preintegrations,
+// then the solve with its re-integration rounds (imu::SolveKeyframes).
+ImuKeyframeSlamResult SolveImuKeyframes(
+    const imu::Dataset& data, const std::string& source, int approach,
+    const std::string& jacobians, const std::string& keyframes,
+    const std::optional<std::string>& preintegration, const std::string& solver,
+    const std::string& init, int max_iterations, int threads) {
+  if (approach < 1 || approach > 6) {
+    throw std::invalid_argument("approach must be 1..6, got " +
+                                std::to_string(approach));
   }
+  imu::KeyframeOptions options;
+  options.approach = approach;
+  options.mode = ParseJacobianMode(jacobians);
+  options.schedule = imu::ParseKeyframeSchedule(keyframes);
+  if (preintegration) options.error = ParsePreintegratedError(*preintegration);
+  const SolveOptions solve = SolveOptionsOf(solver, max_iterations, threads);
+  options.threads = threads;
+  if (ParseInitStrategy(init, imu::kImuStarts) != InitStrategy::kDeadReckoning) {
+    throw std::invalid_argument(
+        "keyframes starts from dead reckoning through the preintegrations: "
+        "init must be 'dead_reckoning'");
+  }
+  imu::RejectUnconstrainedLandmarks(data, options.approach, options.mode,
+                                    source);
+  imu::KeyframeSolution solved =
+      WithoutGil([&] { return imu::SolveKeyframes(data, options, solve); });
+  ImuKeyframeSlamResult result;
+  result.solution = std::move(solved.solution);
+  result.starts.resize(1);
+  result.starts[0].strategy = InitStrategy::kDeadReckoning;
+  result.starts[0].init_time = solved.build_time;
+  result.starts[0].report = result.solution.report;
+  result.starts[0].accuracy = result.solution.accuracy;
+  result.has_truth = data.has_truth();
+  result.keyframes = std::move(solved.keyframes);
+  const std::vector<double> times = StateTimes(data);
+  for (int k : result.keyframes) result.times.push_back(times[k]);
+  result.error = solved.error;
+  result.schedule = imu::KeyframeScheduleName(options.schedule);
+  result.reintegrated_intervals = solved.reintegrated_intervals;
+  result.solves = solved.solves;
+  result.preintegration_time = solved.preintegration_time;
+  result.build_time = solved.build_time;
   return result;
 }
 
@@ -234,7 +311,8 @@ py::object Slam(const py::object& data, const std::optional<int>& approach,
                 const std::optional<std::pair<int, int>>& window, bool marginals,
                 const std::string& solver, const std::string& init,
                 int max_iterations, int threads, const std::string& window_length,
-                int window_lag) {
+                int window_lag, const std::optional<std::string>& keyframes,
+                const std::optional<std::string>& preintegration) {
   py::object dataset = data;
   std::string source = "the data set";
   if (py::isinstance<py::str>(data)) {
@@ -251,6 +329,17 @@ py::object Slam(const py::object& data, const std::optional<int>& approach,
                  {"window", window.has_value()}},
                 "is for gyro-velocity data (an IMU approach fixes the "
                 "perturbation and the error)");
+    if (keyframes) {
+      return py::cast(SolveImuKeyframes(
+          dataset.cast<const imu::Dataset&>(), source, approach.value_or(1),
+          jacobians.value_or("exact"), *keyframes, preintegration, solver,
+          init, max_iterations, threads));
+    }
+    if (preintegration) {
+      throw std::invalid_argument(
+          "preintegration needs keyframes (the per-sample solve integrates "
+          "nothing)");
+    }
     return py::cast(SolveImu(dataset.cast<const imu::Dataset&>(), source,
                              approach.value_or(1), jacobians.value_or("exact"),
                              solver, init, max_iterations, threads,
@@ -260,6 +349,10 @@ py::object Slam(const py::object& data, const std::optional<int>& approach,
     RejectGiven({{"approach", approach.has_value()},
                  {"jacobians", jacobians.has_value()}},
                 "is for IMU data, not gyro-velocity data");
+    RejectGiven({{"keyframes", keyframes.has_value()},
+                 {"preintegration", preintegration.has_value()}},
+                "is for IMU data: gyro-velocity data is solved at every pose "
+                "(there is no IMU to preintegrate between keyframes)");
     return py::cast(SolveGyroVelocity(
         dataset.cast<const gyro_velocity::Dataset&>(),
         landmarks.value_or("known"), measurement.value_or("stereo"),
@@ -349,6 +442,31 @@ void BindDatasets(py::module_& m) {
       .def_property_readonly(
           "true_landmarks",
           [](const imu::Dataset& d) { return VectorRows<3>(d.true_landmarks); })
+      .def_property_readonly(
+          "noise_density",
+          [](const imu::Dataset& d) { return d.noise_density; },
+          "The IMU noise in datasheet units when the data states it "
+          "(simulate_continuous, a log with an imu_noise_density record); "
+          "None otherwise (noise_density_of derives it).")
+      .def_property_readonly(
+          "times", [](const imu::Dataset& d) { return StateTimes(d); },
+          "The time of every state (s).")
+      .def_property_readonly(
+          "inputs",
+          [](const imu::Dataset& d) {
+            const Eigen::Index n = static_cast<Eigen::Index>(d.inputs.size());
+            Eigen::VectorXd dt(n);
+            Rows<3> gyro(n, 3), accel(n, 3);
+            for (Eigen::Index k = 0; k < n; ++k) {
+              dt(k) = d.inputs[k].dt;
+              gyro.row(k) = d.inputs[k].gyro.transpose();
+              accel.row(k) = d.inputs[k].accel.transpose();
+            }
+            return py::make_tuple(dt, gyro, accel);
+          },
+          "The IMU samples as (dt (N-1,), gyro (N-1, 3), accel (N-1, 3)): "
+          "sample k drives state k to k + 1 (integrate_many takes them as "
+          "they are).")
       .def(
           "write",
           [](const imu::Dataset& d, const std::string& path) {
@@ -484,6 +602,64 @@ void BindResults(py::module_& m) {
                ")";
       });
 
+  py::class_<ImuKeyframeSlamResult> keyframe_result(
+      m, "ImuKeyframeSlamResult",
+      "The outcome of slam(..., keyframes=...) on IMU data: the estimate and "
+      "times of the keyframe states only.");
+  DefSolveFigures(keyframe_result);
+  keyframe_result
+      .def_property_readonly(
+          "states",
+          [](const ImuKeyframeSlamResult& r) {
+            return StorageRows(r.solution.estimate.states);
+          },
+          "Estimated keyframe states, K x 16 in ExtendedPoseBias storage.")
+      .def_readonly("keyframes", &ImuKeyframeSlamResult::keyframes,
+                    "The data set's state index of every keyframe, ascending "
+                    "from 0 to the last state.")
+      .def_property_readonly(
+          "accuracy",
+          [](const ImuKeyframeSlamResult& r) {
+            return r.has_truth ? std::optional<Accuracy>(r.solution.accuracy)
+                               : std::nullopt;
+          },
+          "Against the ground truth at the keyframes; None without it.")
+      .def_property_readonly(
+          "preintegration",
+          [](const ImuKeyframeSlamResult& r) {
+            return std::string(PreintegratedErrorName(r.error));
+          },
+          "The preintegrated error solved: left | right | forster.")
+      .def_readonly("schedule", &ImuKeyframeSlamResult::schedule,
+                    "The keyframe schedule, e.g. 'every:10'.")
+      .def_readonly("reintegrated_intervals",
+                    &ImuKeyframeSlamResult::reintegrated_intervals,
+                    "Intervals re-integrated at the estimated biases (over "
+                    "every round).")
+      .def_readonly("solves", &ImuKeyframeSlamResult::solves,
+                    "Ceres solves: 1 + the re-integration rounds.")
+      .def_readonly("preintegration_time",
+                    &ImuKeyframeSlamResult::preintegration_time,
+                    "Seconds preintegrating the samples.")
+      .def_readonly("build_time", &ImuKeyframeSlamResult::build_time,
+                    "Seconds building the problem, preintegration included.")
+      .def(
+          "write",
+          [](const ImuKeyframeSlamResult& r, const std::string& path) {
+            imu::WriteEstimateCsv(r.solution.estimate,
+                                  r.solution.report.converged, path);
+          },
+          py::arg("path"),
+          "Writes the estimate as `lieslam slam --keyframes --output`.")
+      .def("__repr__", [](const ImuKeyframeSlamResult& r) {
+        return "ImuKeyframeSlamResult(keyframes=" +
+               std::to_string(r.keyframes.size()) + ", preintegration=" +
+               PreintegratedErrorName(r.error) +
+               ", final_cost=" + std::to_string(r.solution.report.final_cost) +
+               ", converged=" + (r.solution.report.converged ? "True" : "False") +
+               ")";
+      });
+
   py::class_<GyroVelocitySlamResult> gv_result(
       m, "GyroVelocitySlamResult", "The outcome of slam() on gyro-velocity data.");
   DefSolveFigures(gv_result);
@@ -573,6 +749,53 @@ void BindSlam(py::module_& m) {
       "The IMU + landmark scenario of `lieslam simulate` (the same "
       "options and seed give the same data).");
   m.def(
+      "simulate_continuous",
+      [](double duration, double imu_rate, double measurement_rate,
+         int num_landmarks, double max_range,
+         const std::optional<imu::ImuNoiseDensity>& noise_density,
+         double sigma_landmark, double noise_scale,
+         const Eigen::Vector3d& gravity, double pose_prior_sigma,
+         double bias_prior_sigma, int substeps, double time_jitter,
+         double drop_probability, std::uint64_t seed) {
+        imu::ContinuousSimulationOptions options;
+        options.duration = duration;
+        options.imu_rate = imu_rate;
+        options.measurement_rate = measurement_rate;
+        options.num_landmarks = num_landmarks;
+        options.max_range = max_range;
+        if (noise_density) options.noise_density = *noise_density;
+        options.sigma_landmark = sigma_landmark;
+        options.noise_scale = noise_scale;
+        options.gravity = gravity;
+        options.pose_prior_sigma = pose_prior_sigma;
+        options.bias_prior_sigma = bias_prior_sigma;
+        options.substeps = substeps;
+        options.time_jitter = time_jitter;
+        options.drop_probability = drop_probability;
+        options.seed = seed;
+        py::gil_scoped_release release;
+        return imu::SimulateContinuous(options);
+      },
+      py::kw_only(), py::arg("duration") = 10.0, py::arg("imu_rate") = 100.0,
+      py::arg("measurement_rate") = 10.0, py::arg("num_landmarks") = 10,
+      py::arg("max_range") = 0.0, py::arg("noise_density") = py::none(),
+      py::arg("sigma_landmark") = 0.05, py::arg("noise_scale") = 1.0,
+      py::arg("gravity") = Eigen::Vector3d(0.0, 0.0, -9.81),
+      py::arg("pose_prior_sigma") = 1e-3, py::arg("bias_prior_sigma") = 0.01,
+      py::arg("substeps") = 100, py::arg("time_jitter") = 0.0,
+      py::arg("drop_probability") = 0.0, py::arg("seed") = 1,
+      "The IMU + landmark scenario of `lieslam simulate "
+      "--simulator=continuous` (lieslam/imu/continuous_simulator.h): the "
+      "truth a continuous trajectory, the samples its interval means with "
+      "datasheet noise (noise_density, an ImuNoiseDensity; None: 0.005, "
+      "0.005, 0.0005, 0.0005), optional time jitter and dropped samples. "
+      "The same options and seed give the same data; ValueError for "
+      "inconsistent options.");
+  m.def("noise_density_of", &imu::NoiseDensityOf, py::arg("data"),
+        "The data set's datasheet noise (ImuDataset.noise_density), or its "
+        "per-sample noise at the median sample period as densities: what the "
+        "keyframe solve weighs the preintegrations with.");
+  m.def(
       "simulate_gyro_velocity",
       [](double duration, double rate, int num_landmarks, double noise_scale,
          std::uint64_t seed) {
@@ -598,7 +821,8 @@ void BindSlam(py::module_& m) {
         py::arg("solver") = "lm", py::arg("init") = "dead_reckoning",
         py::arg("max_iterations") = 100, py::arg("threads") = 1,
         py::arg("window_length") = kDefaultWindowLength,
-        py::arg("window_lag") = kAllWindows,
+        py::arg("window_lag") = kAllWindows, py::arg("keyframes") = py::none(),
+        py::arg("preintegration") = py::none(),
         "Batch SLAM with the options of `lieslam slam` on a log path or a "
         "data set. IMU data: approach (1..6, default 1) and jacobians "
         "(exact | thesis); gyro-velocity data: landmarks (known | "
@@ -606,7 +830,11 @@ void BindSlam(py::module_& m) {
         "robust, robust_width, window (K1, K2) and marginals. Both: solver "
         "(lm | dogleg | gauss_newton), init (dead_reckoning | incremental | "
         "filter | truth | compare), max_iterations, threads, window_length, "
-        "window_lag. Returns an ImuSlamResult or a GyroVelocitySlamResult; "
+        "window_lag. IMU data on keyframes: keyframes (every:N | dt:SECONDS "
+        "| measurements, as `lieslam slam --keyframes`; init must be "
+        "dead_reckoning) and preintegration (left | right | forster; None: "
+        "the approach's error). Returns an ImuSlamResult, an "
+        "ImuKeyframeSlamResult (with keyframes) or a GyroVelocitySlamResult; "
         "raises lieslam.InputError for bad data, ValueError for a bad "
         "option, KeyboardInterrupt at Ctrl-C.");
 }

@@ -3,9 +3,12 @@
 The groups (SO2, SE2, SO3, SE3, SE23, ExtendedPoseBias) with numpy arrays in
 the project's storage and tangent order; the g2o pose-graph solve
 (optimize_g2o) with the options of `lieslam pgo`; batch SLAM (slam) on logs
-(read_log) and simulated data (simulate, simulate_gyro_velocity) with the
-options of `lieslam slam`; and the Monte Carlo noise sweeps (montecarlo) of
-`lieslam montecarlo`, read back as numpy record arrays; the SE(3) filters
+(read_log) and simulated data (simulate, simulate_continuous,
+simulate_gyro_velocity) with the options of `lieslam slam`, per sample or on
+keyframes (keyframes=, preintegration=); IMU preintegration (ImuNoiseDensity,
+ImuPreintegration, ForsterPreintegration, noise_density_of); and the Monte
+Carlo noise sweeps (montecarlo) of `lieslam montecarlo`, read back as numpy
+record arrays; the SE(3) filters
 (Se3Filter) and `lieslam filter`'s pass over a log (filter_log; the Section 4.2
 stereo filters over a gyro_velocity log: stereo_filter_log).
 """
@@ -21,6 +24,9 @@ from ._lieslam import (SE2, SE3, SE23, SO2, SO3, Accuracy, Certificate,
                        stereo_filter_log,
                        GyroVelocityDataset, GyroVelocitySlamResult,
                        ImuDataset, ImuSlamResult, InputError, MonteCarloRun,
+                       ForsterPreintegration, ImuKeyframeSlamResult,
+                       ImuNoiseDensity, ImuPreintegration, noise_density_of,
+                       simulate_continuous,
                        PoseGraphResult, Start, __version__, montecarlo_merge,
                        optimize_g2o, read_log, run_montecarlo, simulate,
                        simulate_gyro_velocity, slam)
@@ -60,7 +66,9 @@ __all__ = ["SO2", "SE2", "SO3", "SE3", "SE23", "ExtendedPoseBias",
            "InputError", "PoseGraphResult", "Certificate", "optimize_g2o", "ImuDataset",
            "GyroVelocityDataset", "Accuracy", "Start", "ImuSlamResult",
            "GyroVelocitySlamResult", "read_log", "simulate",
-           "simulate_gyro_velocity", "slam", "MonteCarloRun",
+           "simulate_continuous", "simulate_gyro_velocity", "slam",
+           "ImuKeyframeSlamResult", "ImuNoiseDensity", "ImuPreintegration",
+           "ForsterPreintegration", "noise_density_of", "MonteCarloRun",
            "MonteCarloResult", "run_montecarlo", "montecarlo",
            "montecarlo_merge", "read_csv_records", "Se3Filter",
            "FilterLogResult", "filter_log", "PseudoMeasurementNoise", "StereoCamera",

@@ -1,6 +1,6 @@
 # Type stubs of the extension module (python/*.cc) for editors and mypy. Arrays are float64 numpy arrays: storage and tangent
 # vectors of the groups' sizes, N x size for the batch functions.
-from typing import List, Optional, Tuple, Union, overload
+from typing import Any, Dict, List, Optional, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -130,6 +130,63 @@ def optimize_g2o(path: str, *, perturbation: str = ..., error: str = ...,
                  inlier_probability: float = ...,
                  certify: bool = ...) -> PoseGraphResult: ...
 
+class ImuNoiseDensity:
+    gyro_density: float
+    accel_density: float
+    gyro_random_walk: float
+    accel_random_walk: float
+    def __init__(self, gyro_density: float, accel_density: float,
+                 gyro_random_walk: float, accel_random_walk: float) -> None: ...
+    @staticmethod
+    def from_per_sample(gyro: float, accel: float, gyro_bias: float,
+                        accel_bias: float, dt: float) -> ImuNoiseDensity: ...
+    def gyro_sample_variance(self, dt: float) -> float: ...
+    def accel_sample_variance(self, dt: float) -> float: ...
+    def gyro_bias_step_variance(self, dt: float) -> float: ...
+    def accel_bias_step_variance(self, dt: float) -> float: ...
+
+class _Preintegration:
+    elapsed: float
+    num_samples: int
+    gyro_bias: Array
+    accel_bias: Array
+    covariance: Array
+    bias_jacobian: Array
+    def integrate(self, dt: float, gyro: npt.ArrayLike,
+                  accel: npt.ArrayLike) -> None: ...
+    def integrate_many(self, dt: npt.ArrayLike, gyro: npt.ArrayLike,
+                       accel: npt.ArrayLike) -> None: ...
+    def reintegrate(self, gyro_bias: npt.ArrayLike,
+                    accel_bias: npt.ArrayLike) -> None: ...
+    def needs_reintegration(self, gyro_bias: npt.ArrayLike,
+                            accel_bias: npt.ArrayLike,
+                            fraction: float = ...) -> bool: ...
+    @overload
+    def predict(self, state: ExtendedPoseBias,
+                gravity: npt.ArrayLike = ...) -> ExtendedPoseBias: ...
+    @overload
+    def predict(self, state: npt.ArrayLike,
+                gravity: npt.ArrayLike = ...) -> Array: ...
+
+class ImuPreintegration(_Preintegration):
+    delta: SE23
+    def __init__(self, gyro_bias: npt.ArrayLike, accel_bias: npt.ArrayLike,
+                 noise: ImuNoiseDensity) -> None: ...
+    def corrected_delta(self, gyro_bias: npt.ArrayLike,
+                        accel_bias: npt.ArrayLike) -> SE23: ...
+    def left_tangent_covariance(self) -> Array: ...
+    def __copy__(self) -> ImuPreintegration: ...
+    def __deepcopy__(self, memo: Dict[Any, Any]) -> ImuPreintegration: ...
+
+class ForsterPreintegration(_Preintegration):
+    delta_rotation: Array
+    delta_velocity: Array
+    delta_position: Array
+    def __init__(self, gyro_bias: npt.ArrayLike, accel_bias: npt.ArrayLike,
+                 noise: ImuNoiseDensity) -> None: ...
+    def __copy__(self) -> ForsterPreintegration: ...
+    def __deepcopy__(self, memo: Dict[Any, Any]) -> ForsterPreintegration: ...
+
 class ImuDataset:
     num_states: int
     num_landmarks: int
@@ -137,6 +194,9 @@ class ImuDataset:
     has_truth: bool
     true_states: Array
     true_landmarks: Array
+    noise_density: Optional[ImuNoiseDensity]
+    times: List[float]
+    inputs: Tuple[Array, Array, Array]
     def write(self, path: str) -> None: ...
 
 class GyroVelocityDataset:
@@ -190,6 +250,17 @@ class ImuSlamResult(_SlamResult):
     iteration_costs: List[float]
     def write(self, path: str) -> None: ...
 
+class ImuKeyframeSlamResult(_SlamResult):
+    keyframes: List[int]
+    accuracy: Optional[Accuracy]
+    preintegration: str
+    schedule: str
+    reintegrated_intervals: int
+    solves: int
+    preintegration_time: float
+    build_time: float
+    def write(self, path: str) -> None: ...
+
 class GyroVelocitySlamResult(_SlamResult):
     sigmas: Array
     accuracy: Optional[Accuracy]
@@ -210,6 +281,19 @@ def simulate(*, duration: float = ..., imu_rate: float = ...,
              sigma_landmark: float = ..., sigma_position: float = ...,
              seed: int = ...) -> ImuDataset: ...
 
+def simulate_continuous(*, duration: float = ..., imu_rate: float = ...,
+                        measurement_rate: float = ..., num_landmarks: int = ...,
+                        max_range: float = ...,
+                        noise_density: Optional[ImuNoiseDensity] = ...,
+                        sigma_landmark: float = ..., noise_scale: float = ...,
+                        gravity: npt.ArrayLike = ...,
+                        pose_prior_sigma: float = ...,
+                        bias_prior_sigma: float = ..., substeps: int = ...,
+                        time_jitter: float = ..., drop_probability: float = ...,
+                        seed: int = ...) -> ImuDataset: ...
+
+def noise_density_of(data: ImuDataset) -> ImuNoiseDensity: ...
+
 def simulate_gyro_velocity(*, duration: float = ..., rate: float = ...,
                            num_landmarks: int = ..., noise_scale: float = ...,
                            seed: int = ...) -> GyroVelocityDataset: ...
@@ -223,7 +307,21 @@ def slam(data: ImuDataset, *,
          window: Optional[Tuple[int, int]] = ..., marginals: bool = ...,
          solver: str = ..., init: str = ..., max_iterations: int = ...,
          threads: int = ..., window_length: str = ...,
-         window_lag: int = ...) -> ImuSlamResult: ...
+         window_lag: int = ...,
+         keyframes: None = ...,
+         preintegration: None = ...) -> ImuSlamResult: ...
+@overload
+def slam(data: Union[ImuDataset, str], *,
+         approach: Optional[int] = ..., jacobians: Optional[str] = ...,
+         landmarks: Optional[str] = ..., measurement: Optional[str] = ...,
+         perturbation: Optional[str] = ..., error: Optional[str] = ...,
+         robust: Optional[str] = ..., robust_width: Optional[float] = ...,
+         window: Optional[Tuple[int, int]] = ..., marginals: bool = ...,
+         solver: str = ..., init: str = ..., max_iterations: int = ...,
+         threads: int = ..., window_length: str = ...,
+         window_lag: int = ...,
+         keyframes: str,
+         preintegration: Optional[str] = ...) -> ImuKeyframeSlamResult: ...
 @overload
 def slam(data: GyroVelocityDataset, *,
          approach: Optional[int] = ..., jacobians: Optional[str] = ...,
@@ -233,7 +331,9 @@ def slam(data: GyroVelocityDataset, *,
          window: Optional[Tuple[int, int]] = ..., marginals: bool = ...,
          solver: str = ..., init: str = ..., max_iterations: int = ...,
          threads: int = ..., window_length: str = ...,
-         window_lag: int = ...) -> GyroVelocitySlamResult: ...
+         window_lag: int = ...,
+         keyframes: None = ...,
+         preintegration: None = ...) -> GyroVelocitySlamResult: ...
 @overload
 def slam(data: str, *,
          approach: Optional[int] = ..., jacobians: Optional[str] = ...,
@@ -243,7 +343,11 @@ def slam(data: str, *,
          window: Optional[Tuple[int, int]] = ..., marginals: bool = ...,
          solver: str = ..., init: str = ..., max_iterations: int = ...,
          threads: int = ..., window_length: str = ...,
-         window_lag: int = ...) -> Union[ImuSlamResult, GyroVelocitySlamResult]: ...
+         window_lag: int = ...,
+         keyframes: Optional[str] = ...,
+         preintegration: Optional[str] = ...
+         ) -> Union[ImuSlamResult, ImuKeyframeSlamResult,
+                    GyroVelocitySlamResult]: ...
 
 class MonteCarloRun:
     finished: bool
