@@ -196,6 +196,11 @@ std::string Format(const char* format, double value) {
   return buffer;
 }
 
+// Two decimals, as the bands; small values (the noise-free runs) in %.3g.
+std::string NeesText(double nees) {
+  return Format(nees >= 1.0 ? "%.2f" : "%.3g", nees);
+}
+
 }  // namespace
 
 ImuNoiseDensity NominalPreintegrationNoise() {
@@ -371,12 +376,14 @@ std::string PreintegrationTable(const std::vector<PreintegrationRow>& rows) {
     const std::string inside15 =
         r.mean_nees15 >= r.band15_low && r.mean_nees15 <= r.band15_high ? "" : " *";
     std::snprintf(line, sizeof line,
-                  "| %s | %s | %.3g%s | %.2f-%.2f | %.1f%% | %.3g%s | %.2f-%.2f | "
-                  "%.1f%% | %.3g / %.3g | %.3g / %.3g |\n",
-                  level.c_str(), r.form.c_str(), r.mean_nees9, inside9.c_str(),
-                  r.band9_low, r.band9_high, 100.0 * r.above9, r.mean_nees15,
-                  inside15.c_str(), r.band15_low, r.band15_high,
-                  100.0 * r.above15, r.median_nees9, r.median_nees15,
+                  "| %s | %s | %s%s | %.2f-%.2f | %.1f%% | %s%s | %.2f-%.2f | "
+                  "%.1f%% | %s / %s | %.3g / %.3g |\n",
+                  level.c_str(), r.form.c_str(), NeesText(r.mean_nees9).c_str(),
+                  inside9.c_str(), r.band9_low, r.band9_high, 100.0 * r.above9,
+                  NeesText(r.mean_nees15).c_str(), inside15.c_str(), r.band15_low,
+                  r.band15_high, 100.0 * r.above15,
+                  NeesText(r.median_nees9).c_str(),
+                  NeesText(r.median_nees15).c_str(),
                   r.rotation_error_rms, r.rotation_sigma);
     out << line;
   }
