@@ -145,9 +145,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
           data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
       return RunKeyframeSlam(data, *keyframes, options);
     }
-    imu::RejectUnconstrainedLandmarks(
-        data, options.approach, options.mode,
-        FLAGS_data.empty() ? "simulated data" : FLAGS_data);
+    imu::RejectUnmeasuredLandmarks(data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
     if (init == InitStrategy::kTruth && !data.has_truth()) {
       throw std::invalid_argument("--init=truth: the data has no ground truth");
     }

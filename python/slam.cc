@@ -147,8 +147,7 @@ ImuSlamResult SolveImu(const imu::Dataset& data, const std::string& source,
   if (strategy == InitStrategy::kTruth && !data.has_truth()) {
     throw std::invalid_argument("init='truth': the data has no ground truth");
   }
-  imu::RejectUnconstrainedLandmarks(data, options.approach, options.mode,
-                                    source);
+  imu::RejectUnmeasuredLandmarks(data, source);
   ImuSlamResult result = WithoutGil([&] {
     ImuSlamResult solved;
     if (strategy == InitStrategy::kCompare) {
@@ -168,13 +167,15 @@ ImuSlamResult SolveImu(const imu::Dataset& data, const std::string& source,
   return result;
 }
 
-// As `lieslam slam --keyframes`: dead reckoning through the preintegrations,
-// then the solve with its re-integration rounds (imu::SolveKeyframes).
+// As `lieslam slam --keyframes`: the start (dead reckoning through the
+// preintegrations, incremental windows of keyframes, or the truth), then the
+// solve with its re-integration rounds (imu::SolveKeyframes).
 ImuKeyframeSlamResult SolveImuKeyframes(
     const imu::Dataset& data, const std::string& source, int approach,
     const std::string& jacobians, const std::string& keyframes,
     const std::optional<std::string>& preintegration, const std::string& solver,
-    const std::string& init, int max_iterations, int threads) {
+    const std::string& init, int max_iterations, int threads,
+    const std::string& window_length, int window_lag) {
   if (approach < 1 || approach > 6) {
     throw std::invalid_argument("approach must be 1..6, got " +
                                 std::to_string(approach));
@@ -186,20 +187,24 @@ ImuKeyframeSlamResult SolveImuKeyframes(
   if (preintegration) options.error = ParsePreintegratedError(*preintegration);
   const SolveOptions solve = SolveOptionsOf(solver, max_iterations, threads);
   options.threads = threads;
-  if (ParseInitStrategy(init, imu::kImuStarts) != InitStrategy::kDeadReckoning) {
+  options.start = ParseInitStrategy(init, imu::kImuStarts);
+  if (options.start != InitStrategy::kDeadReckoning &&
+      options.start != InitStrategy::kIncremental &&
+      options.start != InitStrategy::kTruth) {
     throw std::invalid_argument(
-        "keyframes starts from dead reckoning through the preintegrations: "
-        "init must be 'dead_reckoning'");
+        "keyframes start from 'dead_reckoning', 'incremental' or 'truth', "
+        "not init='" + init + "'");
   }
-  imu::RejectUnconstrainedLandmarks(data, options.approach, options.mode,
-                                    source);
+  options.incremental = IncrementalOptionsOf(window_length, window_lag);
+  imu::RejectUnmeasuredLandmarks(data, source);
   imu::KeyframeSolution solved =
       WithoutGil([&] { return imu::SolveKeyframes(data, options, solve); });
   ImuKeyframeSlamResult result;
   result.solution = std::move(solved.solution);
   result.starts.resize(1);
-  result.starts[0].strategy = InitStrategy::kDeadReckoning;
-  result.starts[0].init_time = solved.build_time;
+  result.starts[0].strategy = options.start;
+  result.starts[0].init_time = solved.build_time + solved.init_time;
+  result.starts[0].windows = solved.windows;
   result.starts[0].report = result.solution.report;
   result.starts[0].accuracy = result.solution.accuracy;
   result.has_truth = data.has_truth();
@@ -333,7 +338,7 @@ py::object Slam(const py::object& data, const std::optional<int>& approach,
       return py::cast(SolveImuKeyframes(
           dataset.cast<const imu::Dataset&>(), source, approach.value_or(1),
           jacobians.value_or("exact"), *keyframes, preintegration, solver,
-          init, max_iterations, threads));
+          init, max_iterations, threads, window_length, window_lag));
     }
     if (preintegration) {
       throw std::invalid_argument(

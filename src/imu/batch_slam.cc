@@ -324,11 +324,6 @@ Solution Solve(SlamProblem& problem, const SolveOptions& options,
   return solution;
 }
 
-void RejectUnconstrainedLandmarks(const Dataset& data, int /*approach*/,
-                                  JacobianMode /*mode*/, const std::string& source) {
-  RejectUnmeasuredLandmarks(data, source);
-}
-
 void RejectUnmeasuredLandmarks(const Dataset& data, const std::string& source) {
   std::vector<bool> measured(data.num_landmarks, false);
   for (const LandmarkMeasurement& m : data.measurements) {

@@ -248,12 +248,11 @@ TEST(BatchSlamSolverOptions, ChoosesTheLibraryBySizeAndBothAgree) {
 
 // A landmark nothing measures makes the problem singular: refused before the
 // solve, in words naming the data and the landmarks.
-TEST(RejectUnconstrainedLandmarks, NamesTheDataAndTheUnmeasuredLandmarks) {
+TEST(RejectUnmeasuredLandmarks, NamesTheDataAndTheUnmeasuredLandmarks) {
   SimulationOptions scenario;
   scenario.duration = 1.0;
   Dataset data = Simulate(scenario);
-  EXPECT_NO_THROW(RejectUnconstrainedLandmarks(data, 1, JacobianMode::kExact,
-                                               "simulated data"));
+  EXPECT_NO_THROW(RejectUnmeasuredLandmarks(data, "simulated data"));
   data.measurements.erase(
       std::remove_if(data.measurements.begin(), data.measurements.end(),
                      [](const LandmarkMeasurement& m) {
@@ -261,7 +260,7 @@ TEST(RejectUnconstrainedLandmarks, NamesTheDataAndTheUnmeasuredLandmarks) {
                      }),
       data.measurements.end());
   try {
-    RejectUnconstrainedLandmarks(data, 3, JacobianMode::kThesis, "run.log");
+    RejectUnmeasuredLandmarks(data, "run.log");
     FAIL() << "accepted unmeasured landmarks";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), ::testing::StartsWith(

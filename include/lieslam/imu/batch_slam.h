@@ -127,13 +127,9 @@ Solution RunApproach(int approach, JacobianMode mode, const Dataset& data,
 
 // Throws InputError ("SOURCE: N of M landmarks have no measurement (...)")
 // when some landmark of `data` has no measurement: its position is
-// unconstrained and the problem singular, so it is refused before solving.
+// unconstrained and the problem singular (for every approach, per sample or on
+// keyframes), so it is refused before solving, from the measurements alone.
 // `source` names the data (the log's path, or "simulated data").
-void RejectUnconstrainedLandmarks(const Dataset& data, int approach,
-                                  JacobianMode mode, const std::string& source);
-// The same from the measurements alone, without building a problem (a
-// keyframe run may have millions of samples): every approach's problem has a
-// residual on a landmark exactly when the data measures it.
 void RejectUnmeasuredLandmarks(const Dataset& data, const std::string& source);
 
 // Landmarks that no residual of the problem involves (never measured) and
