@@ -48,7 +48,9 @@ Vector9 InvariantError(const PreintegratedMotion& motion, bool left_invariant,
 
   const Matrix9 jr_inv = SE23d::JrInv(e);
   const Matrix9 jl_inv = SE23d::JlInv(e);
-  const Matrix96 j_c = SE23d::Jr(correction) * motion.bias_jacobian;
+  // Coefficient-based products throughout: at 9 x 9 Eigen's GEMM path
+  // spends more on packing than on arithmetic.
+  const Matrix96 j_c = SE23d::Jr(correction).lazyProduct(motion.bias_jacobian);
   // Phi_T(P_i) without gravity: the automorphism whose differential is B_T.
   const SE23d phi_i = GravityAndDrift(pose_i, motion.elapsed,
                                       Eigen::Vector3d::Zero());
@@ -59,15 +61,15 @@ Vector9 InvariantError(const PreintegratedMotion& motion, bool left_invariant,
     side_j = pose_j.Inverse().Adjoint();
   }
   if (left_invariant) {
-    const Matrix9 ad_u_inv = u.Inverse().Adjoint();
-    jac->pose_i = TimesDrift(jr_inv * ad_u_inv * side_i, motion.elapsed);
-    jac->bias_i = jr_inv * j_c;
-    jac->pose_j = -jl_inv * side_j;
+    const Matrix9 jr_inv_ad = jr_inv.lazyProduct(u.Inverse().Adjoint());
+    jac->pose_i = TimesDrift(jr_inv_ad.lazyProduct(side_i), motion.elapsed);
+    jac->bias_i = jr_inv.lazyProduct(j_c);
+    jac->pose_j = -jl_inv.lazyProduct(side_j);
   } else {
-    const Matrix9 ad_u = u.Adjoint();
-    jac->pose_i = TimesDrift(jr_inv * side_i, motion.elapsed);
-    jac->bias_i = jl_inv * ad_u * j_c;
-    jac->pose_j = -jl_inv * ad_u * side_j;
+    const Matrix9 jl_inv_ad = jl_inv.lazyProduct(u.Adjoint());
+    jac->pose_i = TimesDrift(jr_inv.lazyProduct(side_i), motion.elapsed);
+    jac->bias_i = jl_inv_ad.lazyProduct(j_c);
+    jac->pose_j = -jl_inv_ad.lazyProduct(side_j);
   }
   return e;
 }
@@ -138,8 +140,8 @@ Vector9 ForsterError(const PreintegratedMotion& motion,
     }
     return m;
   };
-  jac->pose_i = phys_i * to_tangent(x_i);
-  jac->pose_j = phys_j * to_tangent(x_j);
+  jac->pose_i = phys_i.lazyProduct(to_tangent(x_i));
+  jac->pose_j = phys_j.lazyProduct(to_tangent(x_j));
   // dR_c(b + d) = dR_c Exp(J_r(c_phi) J_phi d): the rotation row as the
   // dtheta_i one with dR_c^T's frame; the vector rows are -J_nu, -J_rho.
   jac->bias_i.topRows<3>() =
@@ -206,10 +208,12 @@ bool PreintegratedImuFactor<kSide>::Evaluate(double const* const* parameters,
   const Matrix15& s = motion_->sqrt_information;
   Eigen::Map<Vector15>{residuals} = s * error;
   if (want_i) {
-    Manifold::template TangentToAmbient<15>(x_i, s * jacobian_i, jacobians[0]);
+    Manifold::template TangentToAmbient<15>(
+        x_i, Matrix15(s.lazyProduct(jacobian_i)), jacobians[0]);
   }
   if (want_j) {
-    Manifold::template TangentToAmbient<15>(x_j, s * jacobian_j, jacobians[1]);
+    Manifold::template TangentToAmbient<15>(
+        x_j, Matrix15(s.lazyProduct(jacobian_j)), jacobians[1]);
   }
   return true;
 }

@@ -98,12 +98,10 @@ double SmallestSigma(const Eigen::Matrix3d& block) {
 // |c_b|^2 / 2 in each block b of the tangent (rotation, velocity, position);
 // true when that exceeds `fraction` of the block's smallest sigma.
 bool CorrectionTooLarge(const Eigen::Matrix<double, 9, 1>& correction,
-                        const Matrix15& covariance, double fraction) {
+                        const Eigen::Vector3d& smallest_sigma, double fraction) {
   for (int block = 0; block < 3; ++block) {
     const double size = 0.5 * correction.segment<3>(3 * block).squaredNorm();
-    const double sigma =
-        SmallestSigma(covariance.block<3, 3>(3 * block, 3 * block));
-    if (size > fraction * sigma) return true;
+    if (size > fraction * smallest_sigma(block)) return true;
   }
   return false;
 }
@@ -179,19 +177,28 @@ void PreintegrationSums::Add(const Matrix96& m, double gyro_variance,
 // S W S^T - S C^T - C S^T + D with W = sum W_m, C = sum S_{m+1} W_m,
 // D = sum S_{m+1} W_m S_{m+1}^T, and its covariance with the total drift
 // sum w_m is S W - C.
-Matrix15 PreintegrationSums::Covariance(const Matrix9& l) const {
+PreintegrationResult PreintegrationSums::Result(const Matrix9& l) const {
   const Matrix96 s_w = sum_ * step_variance_.asDiagonal();
   const Matrix9 lower = noise_ + drift_;
   const Matrix9 inner = Matrix9(lower.selfadjointView<Eigen::Lower>()) +
-                        s_w * sum_.transpose() -
-                        sum_ * drift_cross_.transpose() -
-                        drift_cross_ * sum_.transpose();
-  Matrix15 p = Matrix15::Zero();
-  p.topLeftCorner<9, 9>() = l * inner * l.transpose();
-  p.topRightCorner<9, 6>() = l * (s_w - drift_cross_);
+                        s_w.lazyProduct(sum_.transpose()) -
+                        sum_.lazyProduct(drift_cross_.transpose()) -
+                        drift_cross_.lazyProduct(sum_.transpose());
+  PreintegrationResult result;
+  Matrix15& p = result.covariance;
+  const Matrix9 l_inner = l.lazyProduct(inner);
+  p.topLeftCorner<9, 9>() = l_inner.lazyProduct(l.transpose());
+  p.topRightCorner<9, 6>() = l.lazyProduct(s_w - drift_cross_);
   p.bottomLeftCorner<6, 9>() = p.topRightCorner<9, 6>().transpose();
+  p.bottomRightCorner<6, 6>().setZero();
   p.bottomRightCorner<6, 6>().diagonal() = step_variance_;
-  return 0.5 * (p + p.transpose());
+  p = 0.5 * (p + p.transpose()).eval();
+  result.bias_jacobian = l.lazyProduct(sum_);
+  for (int block = 0; block < 3; ++block) {
+    result.smallest_sigma(block) =
+        SmallestSigma(p.block<3, 3>(3 * block, 3 * block));
+  }
+  return result;
 }
 
 void ValidateSample(const ImuInput& sample) {
@@ -231,6 +238,7 @@ void ImuPreintegration::Reset() {
   elapsed_ = 0.0;
   delta_ = SE23d::Identity();
   sums_ = PreintegrationSums();
+  result_.reset();
 }
 
 void ImuPreintegration::Integrate(const ImuInput& sample) {
@@ -248,6 +256,7 @@ void ImuPreintegration::Reintegrate(const Eigen::Vector3d& gyro_bias,
 }
 
 void ImuPreintegration::Step(const ImuInput& sample) {
+  result_.reset();
   const double tau = sample.dt;
   const Eigen::Vector3d theta = tau * (sample.gyro + gyro_bias_);
   const Eigen::Vector3d a = sample.accel + accel_bias_;
@@ -295,12 +304,9 @@ Matrix9 InvariantEndTransform(const SE23d& delta, double elapsed) {
 
 }  // namespace
 
-Matrix96 ImuPreintegration::bias_jacobian() const {
-  return sums_.BiasJacobian(InvariantEndTransform(delta_, elapsed_));
-}
-
-Matrix15 ImuPreintegration::covariance() const {
-  return sums_.Covariance(InvariantEndTransform(delta_, elapsed_));
+const PreintegrationResult& ImuPreintegration::Result() const {
+  if (!result_) result_ = sums_.Result(InvariantEndTransform(delta_, elapsed_));
+  return *result_;
 }
 
 SE23d ImuPreintegration::CorrectedDelta(const Eigen::Vector3d& gyro_bias,
@@ -321,7 +327,8 @@ bool ImuPreintegration::NeedsReintegration(const Eigen::Vector3d& gyro_bias,
                                            double fraction) const {
   const Vector6 d =
       BiasDifference(gyro_bias, accel_bias, gyro_bias_, accel_bias_);
-  return CorrectionTooLarge(bias_jacobian() * d, covariance(), fraction);
+  return CorrectionTooLarge(bias_jacobian() * d, Result().smallest_sigma,
+                            fraction);
 }
 
 ExtendedPoseBiasd ImuPreintegration::Predict(
@@ -342,13 +349,15 @@ PreintegratedMotion ImuPreintegration::Motion(PreintegratedError error) const {
   t.topLeftCorner<9, 9>() = error == PreintegratedError::kLeftInvariant
                                 ? Matrix9(-Matrix9::Identity())
                                 : Matrix9(-delta_.Adjoint());
+  const Matrix15 t_covariance = t.lazyProduct(covariance());
+  const Matrix15 residual_covariance = t_covariance.lazyProduct(t.transpose());
   PreintegratedMotion motion;
   motion.elapsed = elapsed_;
   motion.delta = delta_;
   motion.bias_jacobian = bias_jacobian();
   motion.gyro_bias = gyro_bias_;
   motion.accel_bias = accel_bias_;
-  motion.sqrt_information = SqrtInformation(t * covariance() * t.transpose());
+  motion.sqrt_information = SqrtInformation(residual_covariance);
   return motion;
 }
 
@@ -366,6 +375,7 @@ void ForsterPreintegration::Reset() {
   delta_velocity_.setZero();
   delta_position_.setZero();
   sums_ = PreintegrationSums();
+  result_.reset();
 }
 
 void ForsterPreintegration::Integrate(const ImuInput& sample) {
@@ -383,6 +393,7 @@ void ForsterPreintegration::Reintegrate(const Eigen::Vector3d& gyro_bias,
 }
 
 void ForsterPreintegration::Step(const ImuInput& sample) {
+  result_.reset();
   const double tau = sample.dt;
   const Eigen::Vector3d theta = tau * (sample.gyro + gyro_bias_);
   const Eigen::Vector3d a = sample.accel + accel_bias_;
@@ -433,14 +444,12 @@ Matrix9 ForsterEndTransform(const Eigen::Matrix3d& rotation,
 
 }  // namespace
 
-Matrix96 ForsterPreintegration::bias_jacobian() const {
-  return sums_.BiasJacobian(ForsterEndTransform(
-      delta_rotation_, delta_velocity_, delta_position_, elapsed_));
-}
-
-Matrix15 ForsterPreintegration::covariance() const {
-  return sums_.Covariance(ForsterEndTransform(
-      delta_rotation_, delta_velocity_, delta_position_, elapsed_));
+const PreintegrationResult& ForsterPreintegration::Result() const {
+  if (!result_) {
+    result_ = sums_.Result(ForsterEndTransform(
+        delta_rotation_, delta_velocity_, delta_position_, elapsed_));
+  }
+  return *result_;
 }
 
 bool ForsterPreintegration::NeedsReintegration(
@@ -448,7 +457,8 @@ bool ForsterPreintegration::NeedsReintegration(
     double fraction) const {
   const Vector6 d =
       BiasDifference(gyro_bias, accel_bias, gyro_bias_, accel_bias_);
-  return CorrectionTooLarge(bias_jacobian() * d, covariance(), fraction);
+  return CorrectionTooLarge(bias_jacobian() * d, Result().smallest_sigma,
+                            fraction);
 }
 
 ExtendedPoseBiasd ForsterPreintegration::Predict(

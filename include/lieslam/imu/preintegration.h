@@ -39,6 +39,7 @@
 #ifndef LIESLAM_IMU_PREINTEGRATION_H_
 #define LIESLAM_IMU_PREINTEGRATION_H_
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -79,15 +80,24 @@ SampleIncrement IncrementOf(const Eigen::Vector3d& theta, const Eigen::Vector3d&
 // drift, so the bias Jacobian is L_N S with S = sum_k M_k, and the covariance
 // needs S, sum_k M_k N_k M_k^T and the drift's sums below. Each sample costs a
 // few 9 x 6 products instead of a 15 x 15 congruence.
+// What a preintegration derives from its sums at the end of its samples.
+struct PreintegrationResult {
+  Matrix96 bias_jacobian = Matrix96::Zero();
+  Matrix15 covariance = Matrix15::Zero();
+  // Smallest standard deviation of the rotation, velocity and position
+  // blocks of the covariance (the re-integration threshold's scale).
+  Eigen::Vector3d smallest_sigma = Eigen::Vector3d::Zero();
+};
+
 class PreintegrationSums {
  public:
   // Adds M_k (9 x 6, columns gyro then accelerometer) with the sample's
   // input variances and bias step variances (per axis).
   void Add(const Matrix96& m, double gyro_variance, double accel_variance,
            double gyro_step_variance, double accel_step_variance);
-  Matrix96 BiasJacobian(const Matrix9& l) const { return l * sum_; }
-  // Covariance of [error; b_j - b_i] with the error L_N sum_k M_k u_k.
-  Matrix15 Covariance(const Matrix9& l) const;
+  // The bias Jacobian L_N S and the covariance of [error; b_j - b_i] with
+  // the error L_N sum_k M_k u_k.
+  PreintegrationResult Result(const Matrix9& l) const;
 
  private:
   Matrix96 sum_ = Matrix96::Zero();            // S
@@ -118,12 +128,12 @@ class ImuPreintegration {
   // Upsilon_ij at the linearization biases.
   const SE23d& delta() const { return delta_; }
   // d Upsilon / d (b_g, b_a), right tangent: Upsilon(b + d) ~ Upsilon Exp(J d).
-  Matrix96 bias_jacobian() const;
+  const Matrix96& bias_jacobian() const { return Result().bias_jacobian; }
   // Upsilon at other biases through the first-order correction.
   SE23d CorrectedDelta(const Eigen::Vector3d& gyro_bias,
                        const Eigen::Vector3d& accel_bias) const;
   // Covariance of [xi; b_j - b_i], xi in the right tangent of Upsilon.
-  Matrix15 covariance() const;
+  const Matrix15& covariance() const { return Result().covariance; }
   // The same with xi in the left tangent: Ad(Upsilon) applied to xi's rows
   // and columns.
   Matrix15 LeftTangentCovariance() const;
@@ -152,6 +162,11 @@ class ImuPreintegration {
   double elapsed_ = 0.0;
   SE23d delta_;
   PreintegrationSums sums_;
+  // The result at the current samples, derived when first asked for (a
+  // sample clears it): the keyframe problem asks several times per
+  // interval, a sample loop never.
+  const PreintegrationResult& Result() const;
+  mutable std::optional<PreintegrationResult> result_;
 };
 
 class ForsterPreintegration {
@@ -173,9 +188,9 @@ class ForsterPreintegration {
   const Eigen::Vector3d& delta_position() const { return delta_position_; }
   // Rows [dphi; ddv; ddp], columns [b_g, b_a]: dR(b + d) ~ dR Exp(J_phi d),
   // dv(b + d) ~ dv + J_v d, dp(b + d) ~ dp + J_p d.
-  Matrix96 bias_jacobian() const;
+  const Matrix96& bias_jacobian() const { return Result().bias_jacobian; }
   // Covariance of [dphi; ddv; ddp; b_j - b_i].
-  Matrix15 covariance() const;
+  const Matrix15& covariance() const { return Result().covariance; }
   bool NeedsReintegration(const Eigen::Vector3d& gyro_bias,
                           const Eigen::Vector3d& accel_bias,
                           double fraction = 0.1) const;
@@ -198,6 +213,9 @@ class ForsterPreintegration {
   Eigen::Vector3d delta_velocity_;
   Eigen::Vector3d delta_position_;
   PreintegrationSums sums_;
+  // As ImuPreintegration's.
+  const PreintegrationResult& Result() const;
+  mutable std::optional<PreintegrationResult> result_;
 };
 
 // The data's datasheet noise, or its per-sample noise at the median sample
