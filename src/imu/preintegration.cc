@@ -106,15 +106,6 @@ bool CorrectionTooLarge(const Eigen::Matrix<double, 9, 1>& correction,
   return false;
 }
 
-Vector6 BiasDifference(const Eigen::Vector3d& gyro_bias,
-                       const Eigen::Vector3d& accel_bias,
-                       const Eigen::Vector3d& gyro_reference,
-                       const Eigen::Vector3d& accel_reference) {
-  Vector6 d;
-  d << gyro_bias - gyro_reference, accel_bias - accel_reference;
-  return d;
-}
-
 ExtendedPoseBiasd WithBiases(const SE23d& pose, const ExtendedPoseBiasd& x) {
   ExtendedPoseBiasd out = x;
   out.quaternion().coeffs() = pose.quaternion().coeffs();
@@ -226,47 +217,91 @@ SampleIncrement IncrementOf(const Eigen::Vector3d& theta,
   return out;
 }
 
-ImuPreintegration::ImuPreintegration(const Eigen::Vector3d& gyro_bias,
-                                     const Eigen::Vector3d& accel_bias,
-                                     const ImuNoiseDensity& noise)
+Preintegration::Preintegration(const Eigen::Vector3d& gyro_bias,
+                               const Eigen::Vector3d& accel_bias,
+                               const ImuNoiseDensity& noise)
     : gyro_bias_(gyro_bias), accel_bias_(accel_bias), noise_(noise) {
   ValidateNoiseDensity(noise);
-  Reset();
 }
 
-void ImuPreintegration::Reset() {
+void Preintegration::Reset() {
   elapsed_ = 0.0;
-  delta_ = SE23d::Identity();
   sums_ = PreintegrationSums();
   result_.reset();
+  ResetMotion();
 }
 
-void ImuPreintegration::Integrate(const ImuInput& sample) {
+void Preintegration::Advance(const ImuInput& sample) {
+  result_.reset();
+  Step(sample);
+  elapsed_ += sample.dt;
+}
+
+void Preintegration::Integrate(const ImuInput& sample) {
   ValidateSample(sample);
   samples_.push_back(sample);
-  Step(sample);
+  Advance(sample);
 }
 
-void ImuPreintegration::Reintegrate(const Eigen::Vector3d& gyro_bias,
-                                    const Eigen::Vector3d& accel_bias) {
+void Preintegration::Reintegrate(const Eigen::Vector3d& gyro_bias,
+                                 const Eigen::Vector3d& accel_bias) {
   gyro_bias_ = gyro_bias;
   accel_bias_ = accel_bias;
   Reset();
-  for (const ImuInput& sample : samples_) Step(sample);
+  for (const ImuInput& sample : samples_) Advance(sample);
 }
 
+const PreintegrationResult& Preintegration::Result() const {
+  if (!result_) result_ = sums_.Result(EndTransform());
+  return *result_;
+}
+
+Vector6 Preintegration::BiasOffset(const Eigen::Vector3d& gyro_bias,
+                                   const Eigen::Vector3d& accel_bias) const {
+  Vector6 d;
+  d << gyro_bias - gyro_bias_, accel_bias - accel_bias_;
+  return d;
+}
+
+bool Preintegration::NeedsReintegration(const Eigen::Vector3d& gyro_bias,
+                                        const Eigen::Vector3d& accel_bias,
+                                        double fraction) const {
+  return CorrectionTooLarge(bias_jacobian() * BiasOffset(gyro_bias, accel_bias),
+                            Result().smallest_sigma, fraction);
+}
+
+PreintegratedMotion Preintegration::MotionOf(
+    const SE23d& delta, const Matrix15& residual_covariance) const {
+  PreintegratedMotion motion;
+  motion.elapsed = elapsed_;
+  motion.delta = delta;
+  motion.bias_jacobian = bias_jacobian();
+  motion.gyro_bias = gyro_bias_;
+  motion.accel_bias = accel_bias_;
+  motion.sqrt_information = SqrtInformation(residual_covariance);
+  return motion;
+}
+
+ImuPreintegration::ImuPreintegration(const Eigen::Vector3d& gyro_bias,
+                                     const Eigen::Vector3d& accel_bias,
+                                     const ImuNoiseDensity& noise)
+    : Preintegration(gyro_bias, accel_bias, noise) {
+  ResetMotion();
+}
+
+void ImuPreintegration::ResetMotion() { delta_ = SE23d::Identity(); }
+
 void ImuPreintegration::Step(const ImuInput& sample) {
-  result_.reset();
   const double tau = sample.dt;
-  const Eigen::Vector3d theta = tau * (sample.gyro + gyro_bias_);
-  const Eigen::Vector3d a = sample.accel + accel_bias_;
+  const Eigen::Vector3d theta = tau * (sample.gyro + gyro_bias());
+  const Eigen::Vector3d a = sample.accel + accel_bias();
   const SampleIncrement inc = IncrementOf(theta, a);
   const Eigen::Matrix3d r = delta_.rotation();  // R_k, before the sample
   const Eigen::Vector3d v = delta_.vector(se23::kVelocity);
   const Eigen::Vector3d next_v = v + tau * (r * inc.jl_a);
   const Eigen::Vector3d next_p =
       delta_.vector(se23::kPosition) + tau * v + tau * tau * (r * inc.h_a);
-  const double next_t = elapsed_ + tau;
+  const double next_t = elapsed() + tau;
 
   // M_k = B_{-t_{k+1}} Ad(Upsilon_{k+1}) G_k, using R_{k+1} G's rows =
   // R_k (tau J_l, tau^2 d(J_l a), tau^3 d(H a), tau J_l, tau^2 H) since
@@ -282,38 +317,28 @@ void ImuPreintegration::Step(const ImuInput& sample) {
       Skew<double>(next_p) * x1 + tau * tau * tau * (r * inc.d_h_a);
   m.block<3, 3>(se23::kPos, 3) = tau * tau * (r * inc.h);
   m.middleRows<3>(se23::kPos) -= next_t * m.middleRows<3>(se23::kVel);
-  sums_.Add(m, noise_.GyroSampleVariance(tau), noise_.AccelSampleVariance(tau),
-            noise_.GyroBiasStepVariance(tau), noise_.AccelBiasStepVariance(tau));
+  sums().Add(m, noise().GyroSampleVariance(tau),
+             noise().AccelSampleVariance(tau),
+             noise().GyroBiasStepVariance(tau),
+             noise().AccelBiasStepVariance(tau));
 
   SE23d::Vectors vectors;
   vectors << next_v, next_p;
   delta_ = SE23d::FromUnitQuaternionAndVectors(
       (delta_.quaternion() * rotation::ExpQuaternion<double>(theta)).normalized(),
       vectors);
-  elapsed_ = next_t;
 }
-
-namespace {
 
 // L_N = Ad(Upsilon_N^{-1}) B_{t_N}.
-Matrix9 InvariantEndTransform(const SE23d& delta, double elapsed) {
-  Matrix9 l = delta.Inverse().Adjoint();
-  l.middleCols<3>(se23::kVel) += elapsed * l.middleCols<3>(se23::kPos);
+Matrix9 ImuPreintegration::EndTransform() const {
+  Matrix9 l = delta_.Inverse().Adjoint();
+  l.middleCols<3>(se23::kVel) += elapsed() * l.middleCols<3>(se23::kPos);
   return l;
-}
-
-}  // namespace
-
-const PreintegrationResult& ImuPreintegration::Result() const {
-  if (!result_) result_ = sums_.Result(InvariantEndTransform(delta_, elapsed_));
-  return *result_;
 }
 
 SE23d ImuPreintegration::CorrectedDelta(const Eigen::Vector3d& gyro_bias,
                                         const Eigen::Vector3d& accel_bias) const {
-  const Vector6 d =
-      BiasDifference(gyro_bias, accel_bias, gyro_bias_, accel_bias_);
-  return delta_ * SE23d::Exp(bias_jacobian() * d);
+  return delta_ * SE23d::Exp(bias_jacobian() * BiasOffset(gyro_bias, accel_bias));
 }
 
 Matrix15 ImuPreintegration::LeftTangentCovariance() const {
@@ -322,19 +347,10 @@ Matrix15 ImuPreintegration::LeftTangentCovariance() const {
   return t * covariance() * t.transpose();
 }
 
-bool ImuPreintegration::NeedsReintegration(const Eigen::Vector3d& gyro_bias,
-                                           const Eigen::Vector3d& accel_bias,
-                                           double fraction) const {
-  const Vector6 d =
-      BiasDifference(gyro_bias, accel_bias, gyro_bias_, accel_bias_);
-  return CorrectionTooLarge(bias_jacobian() * d, Result().smallest_sigma,
-                            fraction);
-}
-
 ExtendedPoseBiasd ImuPreintegration::Predict(
     const ExtendedPoseBiasd& x_i, const Eigen::Vector3d& gravity) const {
   const SE23d pose =
-      GravityAndDrift(PoseOf(x_i), elapsed_, gravity) *
+      GravityAndDrift(PoseOf(x_i), elapsed(), gravity) *
       CorrectedDelta(x_i.bias(epb::kGyro), x_i.bias(epb::kAccel));
   return WithBiases(pose, x_i);
 }
@@ -350,59 +366,32 @@ PreintegratedMotion ImuPreintegration::Motion(PreintegratedError error) const {
                                 ? Matrix9(-Matrix9::Identity())
                                 : Matrix9(-delta_.Adjoint());
   const Matrix15 t_covariance = t.lazyProduct(covariance());
-  const Matrix15 residual_covariance = t_covariance.lazyProduct(t.transpose());
-  PreintegratedMotion motion;
-  motion.elapsed = elapsed_;
-  motion.delta = delta_;
-  motion.bias_jacobian = bias_jacobian();
-  motion.gyro_bias = gyro_bias_;
-  motion.accel_bias = accel_bias_;
-  motion.sqrt_information = SqrtInformation(residual_covariance);
-  return motion;
+  return MotionOf(delta_, t_covariance.lazyProduct(t.transpose()));
 }
 
 ForsterPreintegration::ForsterPreintegration(const Eigen::Vector3d& gyro_bias,
                                              const Eigen::Vector3d& accel_bias,
                                              const ImuNoiseDensity& noise)
-    : gyro_bias_(gyro_bias), accel_bias_(accel_bias), noise_(noise) {
-  ValidateNoiseDensity(noise);
-  Reset();
+    : Preintegration(gyro_bias, accel_bias, noise) {
+  ResetMotion();
 }
 
-void ForsterPreintegration::Reset() {
-  elapsed_ = 0.0;
+void ForsterPreintegration::ResetMotion() {
   delta_rotation_.setIdentity();
   delta_velocity_.setZero();
   delta_position_.setZero();
-  sums_ = PreintegrationSums();
-  result_.reset();
-}
-
-void ForsterPreintegration::Integrate(const ImuInput& sample) {
-  ValidateSample(sample);
-  samples_.push_back(sample);
-  Step(sample);
-}
-
-void ForsterPreintegration::Reintegrate(const Eigen::Vector3d& gyro_bias,
-                                        const Eigen::Vector3d& accel_bias) {
-  gyro_bias_ = gyro_bias;
-  accel_bias_ = accel_bias;
-  Reset();
-  for (const ImuInput& sample : samples_) Step(sample);
 }
 
 void ForsterPreintegration::Step(const ImuInput& sample) {
-  result_.reset();
   const double tau = sample.dt;
-  const Eigen::Vector3d theta = tau * (sample.gyro + gyro_bias_);
-  const Eigen::Vector3d a = sample.accel + accel_bias_;
+  const Eigen::Vector3d theta = tau * (sample.gyro + gyro_bias());
+  const Eigen::Vector3d a = sample.accel + accel_bias();
   const Eigen::Matrix3d r = delta_rotation_;  // dR_k, before the sample
   const Eigen::Vector3d r_a = r * a;
   const Eigen::Vector3d next_v = delta_velocity_ + tau * r_a;
   const Eigen::Vector3d next_p =
       delta_position_ + tau * delta_velocity_ + 0.5 * tau * tau * r_a;
-  const double next_t = elapsed_ + tau;
+  const double next_t = elapsed() + tau;
 
   // Forster's A (his Appendix) in the coordinates [dR_k dphi; ddv; ddp]
   // composes to F_N F_k^{-1}, F_k = [[I, 0, 0], [-dv_k^, I, 0],
@@ -419,53 +408,31 @@ void ForsterPreintegration::Step(const ImuInput& sample) {
   m.block<3, 3>(3, 3) = tau * r;
   m.block<3, 3>(6, 0) = (Skew<double>(next_p) - next_t * v_hat) * x1;
   m.block<3, 3>(6, 3) = (0.5 * tau * tau - next_t * tau) * r;
-  sums_.Add(m, noise_.GyroSampleVariance(tau), noise_.AccelSampleVariance(tau),
-            noise_.GyroBiasStepVariance(tau), noise_.AccelBiasStepVariance(tau));
+  sums().Add(m, noise().GyroSampleVariance(tau),
+             noise().AccelSampleVariance(tau),
+             noise().GyroBiasStepVariance(tau),
+             noise().AccelBiasStepVariance(tau));
 
   delta_position_ = next_p;
   delta_velocity_ = next_v;
   delta_rotation_ = r * rotation::ExpQuaternion<double>(theta).toRotationMatrix();
-  elapsed_ = next_t;
 }
-
-namespace {
 
 // L_N = blkdiag(dR_N^T, I, I) F_N.
-Matrix9 ForsterEndTransform(const Eigen::Matrix3d& rotation,
-                            const Eigen::Vector3d& velocity,
-                            const Eigen::Vector3d& position, double elapsed) {
+Matrix9 ForsterPreintegration::EndTransform() const {
   Matrix9 l = Matrix9::Identity();
-  l.block<3, 3>(0, 0) = rotation.transpose();
-  l.block<3, 3>(3, 0) = -Skew<double>(velocity);
-  l.block<3, 3>(6, 0) = -Skew<double>(position);
-  l.block<3, 3>(6, 3) = elapsed * Eigen::Matrix3d::Identity();
+  l.block<3, 3>(0, 0) = delta_rotation_.transpose();
+  l.block<3, 3>(3, 0) = -Skew<double>(delta_velocity_);
+  l.block<3, 3>(6, 0) = -Skew<double>(delta_position_);
+  l.block<3, 3>(6, 3) = elapsed() * Eigen::Matrix3d::Identity();
   return l;
-}
-
-}  // namespace
-
-const PreintegrationResult& ForsterPreintegration::Result() const {
-  if (!result_) {
-    result_ = sums_.Result(ForsterEndTransform(
-        delta_rotation_, delta_velocity_, delta_position_, elapsed_));
-  }
-  return *result_;
-}
-
-bool ForsterPreintegration::NeedsReintegration(
-    const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& accel_bias,
-    double fraction) const {
-  const Vector6 d =
-      BiasDifference(gyro_bias, accel_bias, gyro_bias_, accel_bias_);
-  return CorrectionTooLarge(bias_jacobian() * d, Result().smallest_sigma,
-                            fraction);
 }
 
 ExtendedPoseBiasd ForsterPreintegration::Predict(
     const ExtendedPoseBiasd& x_i, const Eigen::Vector3d& gravity) const {
-  const Vector6 d = BiasDifference(x_i.bias(epb::kGyro), x_i.bias(epb::kAccel),
-                                   gyro_bias_, accel_bias_);
-  const Eigen::Matrix<double, 9, 1> c = bias_jacobian() * d;
+  const Eigen::Matrix<double, 9, 1> c =
+      bias_jacobian() *
+      BiasOffset(x_i.bias(epb::kGyro), x_i.bias(epb::kAccel));
   const Eigen::Matrix3d dr =
       delta_rotation_ *
       rotation::ExpQuaternion<double>(Eigen::Vector3d(c.head<3>()))
@@ -473,7 +440,7 @@ ExtendedPoseBiasd ForsterPreintegration::Predict(
   const Eigen::Vector3d dv = delta_velocity_ + c.segment<3>(3);
   const Eigen::Vector3d dp = delta_position_ + c.segment<3>(6);
   const Eigen::Matrix3d ci = x_i.rotation();
-  const double t = elapsed_;
+  const double t = elapsed();
   ExtendedPoseBiasd out = x_i;
   out.quaternion() = Eigen::Quaterniond(ci * dr).normalized();
   out.vector(epb::kVelocity) = x_i.vector(epb::kVelocity) + gravity * t + ci * dv;
@@ -485,17 +452,11 @@ ExtendedPoseBiasd ForsterPreintegration::Predict(
 
 PreintegratedMotion ForsterPreintegration::Motion() const {
   // Forster's residual at the truth is [dphi; ddv; ddp; b_j - b_i] itself.
-  PreintegratedMotion motion;
-  motion.elapsed = elapsed_;
   SE23d::Vectors vectors;
   vectors << delta_velocity_, delta_position_;
-  motion.delta = SE23d::FromUnitQuaternionAndVectors(
-      Eigen::Quaterniond(delta_rotation_).normalized(), vectors);
-  motion.bias_jacobian = bias_jacobian();
-  motion.gyro_bias = gyro_bias_;
-  motion.accel_bias = accel_bias_;
-  motion.sqrt_information = SqrtInformation(covariance());
-  return motion;
+  return MotionOf(SE23d::FromUnitQuaternionAndVectors(
+                      Eigen::Quaterniond(delta_rotation_).normalized(), vectors),
+                  covariance());
 }
 
 ImuNoiseDensity NoiseDensityOf(const Dataset& data) {

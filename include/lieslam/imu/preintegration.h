@@ -108,14 +108,16 @@ class PreintegrationSums {
   Vector6 step_variance_ = Vector6::Zero();    // sum W_k
 };
 
-class ImuPreintegration {
+// What both forms share: the interval's samples, the linearization biases,
+// the noise, the elapsed time and the sums, and what follows from them. A
+// form supplies its own motion (ResetMotion, the per-sample Step that adds
+// M_k to the sums and advances the motion) and L_N (EndTransform).
+class Preintegration {
  public:
-  // Linearization biases (b_g, b_a) and the noise, which must be valid.
-  ImuPreintegration(const Eigen::Vector3d& gyro_bias,
-                    const Eigen::Vector3d& accel_bias,
-                    const ImuNoiseDensity& noise);
+  virtual ~Preintegration() = default;
 
-  // Adds one sample (throws std::invalid_argument, see ValidateSample).
+  // Adds one sample (throws std::invalid_argument, see ValidateSample;
+  // nothing changes then).
   void Integrate(const ImuInput& sample);
   // Recomputes from the stored samples at new linearization biases.
   void Reintegrate(const Eigen::Vector3d& gyro_bias,
@@ -125,97 +127,121 @@ class ImuPreintegration {
   int num_samples() const { return static_cast<int>(samples_.size()); }
   const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
   const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
-  // Upsilon_ij at the linearization biases.
-  const SE23d& delta() const { return delta_; }
-  // d Upsilon / d (b_g, b_a), right tangent: Upsilon(b + d) ~ Upsilon Exp(J d).
+  const std::vector<ImuInput>& samples() const { return samples_; }
+  const ImuNoiseDensity& noise() const { return noise_; }
+  // The bias Jacobian (rows in the form's error coordinates, columns
+  // [b_g, b_a]) and the covariance of [error; b_j - b_i].
   const Matrix96& bias_jacobian() const { return Result().bias_jacobian; }
-  // Upsilon at other biases through the first-order correction.
-  SE23d CorrectedDelta(const Eigen::Vector3d& gyro_bias,
-                       const Eigen::Vector3d& accel_bias) const;
-  // Covariance of [xi; b_j - b_i], xi in the right tangent of Upsilon.
   const Matrix15& covariance() const { return Result().covariance; }
-  // The same with xi in the left tangent: Ad(Upsilon) applied to xi's rows
-  // and columns.
-  Matrix15 LeftTangentCovariance() const;
   // Whether the first-order bias correction at (b_g, b_a) neglects a term
   // larger than `fraction` of a preintegration sigma (docs/THEORY.md 11.4).
   bool NeedsReintegration(const Eigen::Vector3d& gyro_bias,
                           const Eigen::Vector3d& accel_bias,
                           double fraction = 0.1) const;
+
+ protected:
+  // Linearization biases (b_g, b_a) and the noise, which must be valid
+  // (throws std::invalid_argument otherwise).
+  Preintegration(const Eigen::Vector3d& gyro_bias,
+                 const Eigen::Vector3d& accel_bias,
+                 const ImuNoiseDensity& noise);
+  Preintegration(const Preintegration&) = default;
+  Preintegration& operator=(const Preintegration&) = default;
+
+  // The motion at zero samples.
+  virtual void ResetMotion() = 0;
+  // Adds M_k of `sample` to sums() and advances the motion; elapsed() is
+  // still the time before the sample.
+  virtual void Step(const ImuInput& sample) = 0;
+  // L_N at the current motion and elapsed().
+  virtual Matrix9 EndTransform() const = 0;
+
+  PreintegrationSums& sums() { return sums_; }
+  // The bias offset (b_g, b_a) - the linearization biases.
+  Vector6 BiasOffset(const Eigen::Vector3d& gyro_bias,
+                     const Eigen::Vector3d& accel_bias) const;
+  // A factor's PreintegratedMotion with this motion `delta` and the
+  // covariance of its residual at the truth.
+  PreintegratedMotion MotionOf(const SE23d& delta,
+                               const Matrix15& residual_covariance) const;
+
+ private:
+  void Reset();
+  void Advance(const ImuInput& sample);
+  // The result at the current samples, derived when first asked for (a
+  // sample clears it): the keyframe problem asks several times per
+  // interval, a sample loop never.
+  const PreintegrationResult& Result() const;
+
+  Eigen::Vector3d gyro_bias_;
+  Eigen::Vector3d accel_bias_;
+  ImuNoiseDensity noise_;
+  std::vector<ImuInput> samples_;
+  double elapsed_ = 0.0;
+  PreintegrationSums sums_;
+  mutable std::optional<PreintegrationResult> result_;
+};
+
+class ImuPreintegration final : public Preintegration {
+ public:
+  ImuPreintegration(const Eigen::Vector3d& gyro_bias,
+                    const Eigen::Vector3d& accel_bias,
+                    const ImuNoiseDensity& noise);
+  ImuPreintegration(const ImuPreintegration&) = default;
+  ImuPreintegration& operator=(const ImuPreintegration&) = default;
+
+  // Upsilon_ij at the linearization biases. bias_jacobian() is in its right
+  // tangent: Upsilon(b + d) ~ Upsilon Exp(J d); covariance() has xi in the
+  // right tangent of Upsilon.
+  const SE23d& delta() const { return delta_; }
+  // Upsilon at other biases through the first-order correction.
+  SE23d CorrectedDelta(const Eigen::Vector3d& gyro_bias,
+                       const Eigen::Vector3d& accel_bias) const;
+  // covariance() with xi in the left tangent: Ad(Upsilon) applied to xi's
+  // rows and columns.
+  Matrix15 LeftTangentCovariance() const;
   // X_j predicted from X_i: Gamma Phi_T(X_i) Upsilon(b_i), biases of X_i.
   ExtendedPoseBiasd Predict(const ExtendedPoseBiasd& x_i,
                             const Eigen::Vector3d& gravity) const;
-  const std::vector<ImuInput>& samples() const { return samples_; }
-  const ImuNoiseDensity& noise() const { return noise_; }
   // What PreintegratedImuFactor needs for the left- or right-invariant error
   // (throws std::invalid_argument for kForster).
   PreintegratedMotion Motion(PreintegratedError error) const;
 
  private:
-  void Reset();
-  void Step(const ImuInput& sample);
+  void ResetMotion() override;
+  void Step(const ImuInput& sample) override;
+  Matrix9 EndTransform() const override;
 
-  Eigen::Vector3d gyro_bias_;
-  Eigen::Vector3d accel_bias_;
-  ImuNoiseDensity noise_;
-  std::vector<ImuInput> samples_;
-  double elapsed_ = 0.0;
   SE23d delta_;
-  PreintegrationSums sums_;
-  // The result at the current samples, derived when first asked for (a
-  // sample clears it): the keyframe problem asks several times per
-  // interval, a sample loop never.
-  const PreintegrationResult& Result() const;
-  mutable std::optional<PreintegrationResult> result_;
 };
 
-class ForsterPreintegration {
+class ForsterPreintegration final : public Preintegration {
  public:
   ForsterPreintegration(const Eigen::Vector3d& gyro_bias,
                         const Eigen::Vector3d& accel_bias,
                         const ImuNoiseDensity& noise);
+  ForsterPreintegration(const ForsterPreintegration&) = default;
+  ForsterPreintegration& operator=(const ForsterPreintegration&) = default;
 
-  void Integrate(const ImuInput& sample);
-  void Reintegrate(const Eigen::Vector3d& gyro_bias,
-                   const Eigen::Vector3d& accel_bias);
-
-  double elapsed() const { return elapsed_; }
-  int num_samples() const { return static_cast<int>(samples_.size()); }
-  const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
-  const Eigen::Vector3d& accel_bias() const { return accel_bias_; }
+  // Forster's deltas. bias_jacobian() has rows [dphi; ddv; ddp]:
+  // dR(b + d) ~ dR Exp(J_phi d), dv(b + d) ~ dv + J_v d, dp(b + d) ~ dp + J_p d;
+  // covariance() is that of [dphi; ddv; ddp; b_j - b_i].
   const Eigen::Matrix3d& delta_rotation() const { return delta_rotation_; }
   const Eigen::Vector3d& delta_velocity() const { return delta_velocity_; }
   const Eigen::Vector3d& delta_position() const { return delta_position_; }
-  // Rows [dphi; ddv; ddp], columns [b_g, b_a]: dR(b + d) ~ dR Exp(J_phi d),
-  // dv(b + d) ~ dv + J_v d, dp(b + d) ~ dp + J_p d.
-  const Matrix96& bias_jacobian() const { return Result().bias_jacobian; }
-  // Covariance of [dphi; ddv; ddp; b_j - b_i].
-  const Matrix15& covariance() const { return Result().covariance; }
-  bool NeedsReintegration(const Eigen::Vector3d& gyro_bias,
-                          const Eigen::Vector3d& accel_bias,
-                          double fraction = 0.1) const;
   ExtendedPoseBiasd Predict(const ExtendedPoseBiasd& x_i,
                             const Eigen::Vector3d& gravity) const;
-  const std::vector<ImuInput>& samples() const { return samples_; }
   // What PreintegratedImuFactor needs for Forster's error.
   PreintegratedMotion Motion() const;
 
  private:
-  void Reset();
-  void Step(const ImuInput& sample);
+  void ResetMotion() override;
+  void Step(const ImuInput& sample) override;
+  Matrix9 EndTransform() const override;
 
-  Eigen::Vector3d gyro_bias_;
-  Eigen::Vector3d accel_bias_;
-  ImuNoiseDensity noise_;
-  std::vector<ImuInput> samples_;
-  double elapsed_ = 0.0;
   Eigen::Matrix3d delta_rotation_;
   Eigen::Vector3d delta_velocity_;
   Eigen::Vector3d delta_position_;
-  PreintegrationSums sums_;
-  // As ImuPreintegration's.
-  const PreintegrationResult& Result() const;
-  mutable std::optional<PreintegrationResult> result_;
 };
 
 // The data's datasheet noise, or its per-sample noise at the median sample
