@@ -258,17 +258,22 @@ std::vector<Vector15> StateSigmas(SlamProblem& problem) {
 }
 
 Estimate SlamProblem::estimate() const {
+  return EstimateFromParameters(parameters_.data(), num_states_, num_landmarks_);
+}
+
+Estimate EstimateFromParameters(const double* parameters, int num_states,
+                                int num_landmarks) {
   Estimate estimate;
-  estimate.states.reserve(num_states_);
-  for (int k = 0; k < num_states_; ++k) {
-    ExtendedPoseBiasd x{ExtendedPoseBiasd::ViewType<ConstMap>(
-        parameters_.data() + kStateSize * k)};
+  estimate.states.reserve(num_states);
+  for (int k = 0; k < num_states; ++k) {
+    ExtendedPoseBiasd x{
+        ExtendedPoseBiasd::ViewType<ConstMap>(parameters + kStateSize * k)};
     x.Normalize();
     estimate.states.push_back(x);
   }
-  for (int j = 0; j < num_landmarks_; ++j) {
+  for (int j = 0; j < num_landmarks; ++j) {
     estimate.landmarks.emplace_back(Eigen::Map<const Eigen::Vector3d>(
-        parameters_.data() + kStateSize * num_states_ + 3 * j));
+        parameters + kStateSize * num_states + 3 * j));
   }
   return estimate;
 }

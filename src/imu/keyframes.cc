@@ -466,19 +466,8 @@ void KeyframeProblem::SetEstimate(const Estimate& estimate) {
 }
 
 Estimate KeyframeProblem::estimate() const {
-  Estimate estimate;
-  estimate.states.reserve(num_keyframes());
-  for (int k = 0; k < num_keyframes(); ++k) {
-    ExtendedPoseBiasd x{ExtendedPoseBiasd::ViewType<ConstMap>(
-        parameters_.data() + kStateSize * k)};
-    x.Normalize();
-    estimate.states.push_back(x);
-  }
-  for (int j = 0; j < num_landmarks_; ++j) {
-    estimate.landmarks.emplace_back(Eigen::Map<const Eigen::Vector3d>(
-        parameters_.data() + kStateSize * num_keyframes() + 3 * j));
-  }
-  return estimate;
+  return EstimateFromParameters(parameters_.data(), num_keyframes(),
+                                num_landmarks_);
 }
 
 int KeyframeProblem::ReintegrateWhereNeeded(double fraction) {

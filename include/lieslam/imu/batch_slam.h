@@ -76,6 +76,12 @@ class SlamProblem {
   std::unique_ptr<ceres::Problem> problem_;
 };
 
+// The estimate held in a parameter array laid out as SlamProblem's (and the
+// keyframe problem's): `num_states` states of 16 values, then `num_landmarks`
+// 3-vectors; quaternions renormalized.
+Estimate EstimateFromParameters(const double* parameters, int num_states,
+                                int num_landmarks);
+
 // Throws std::invalid_argument for an approach outside 1..6 or data with
 // measurements of unknown landmarks.
 std::unique_ptr<SlamProblem> BuildProblem(int approach, JacobianMode mode,
