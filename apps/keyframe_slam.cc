@@ -2,10 +2,12 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "lieslam/imu/estimate_csv.h"
+#include "lieslam/io/sigma_csv.h"
 
 DEFINE_string(keyframes, "",
               "IMU solves on keyframes: every:N | dt:SECONDS | measurements "
@@ -47,7 +49,8 @@ std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
 
 int RunKeyframeSlam(const imu::Dataset& data,
                     const imu::KeyframeOptions& keyframes,
-                    const imu::InitializationOptions& options) {
+                    const imu::InitializationOptions& options,
+                    const std::string& sigma_output) {
   const imu::KeyframeSolution result =
       imu::SolveKeyframes(data, keyframes, options.solve);
   const imu::Solution& solution = result.solution;
@@ -80,9 +83,32 @@ int RunKeyframeSlam(const imu::Dataset& data,
                 e.attitude_rmse_deg, e.velocity_rmse, e.position_rmse,
                 e.gyro_bias_rmse, e.accel_bias_rmse, e.landmark_rmse);
   }
+  if (keyframes.marginals) {
+    if (result.sigmas.empty()) {
+      std::printf("marginal covariance: not computable (%s)\n",
+                  result.marginals_error.c_str());
+    } else {
+      std::printf("marginal covariance of %zu keyframes: %.3f s",
+                  result.sigmas.size(), result.marginals_time);
+      if (data.has_truth()) {
+        std::printf("; errors within 3 sigma: %.2f%% of the axes",
+                    100.0 * solution.accuracy.within_3_sigma);
+      }
+      std::printf("\n");
+    }
+  }
   std::printf("converged: %s\n", report.converged ? "yes" : "no");
   if (!FLAGS_output.empty()) {
     imu::WriteEstimateCsv(solution.estimate, report.converged, FLAGS_output);
+  }
+  if (!sigma_output.empty() && !result.sigmas.empty()) {
+    std::vector<double> stamps = {data.start_time};
+    for (const imu::ImuInput& input : data.inputs) {
+      stamps.push_back(stamps.back() + input.dt);
+    }
+    std::vector<double> keyframe_stamps;
+    for (int k : result.keyframes) keyframe_stamps.push_back(stamps[k]);
+    WriteStateSigmas(sigma_output, keyframe_stamps, result.sigmas);
   }
   return SolveExitStatus("slam", report.converged, report.termination,
                          report.iterations,

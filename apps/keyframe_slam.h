@@ -5,6 +5,7 @@
 #define LIESLAM_APPS_KEYFRAME_SLAM_H_
 
 #include <optional>
+#include <string>
 
 #include <gflags/gflags.h>
 
@@ -26,11 +27,13 @@ std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
     const imu::InitializationOptions& options,
     InitStrategy init = InitStrategy::kDeadReckoning);
 
-// Solves `data` on keyframes, prints the result, writes --output; returns the
-// exit status.
+// Solves `data` on keyframes, prints the result, writes --output and, when
+// `sigma_output` is not empty (keyframes.marginals), the keyframes' marginal
+// sigmas; returns the exit status.
 int RunKeyframeSlam(const imu::Dataset& data,
                     const imu::KeyframeOptions& keyframes,
-                    const imu::InitializationOptions& options);
+                    const imu::InitializationOptions& options,
+                    const std::string& sigma_output);
 
 }  // namespace lieslam::app
 

@@ -131,10 +131,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
     std::optional<imu::KeyframeOptions> keyframes;
     try {
       keyframes = KeyframeOptionsFromFlags(options, init);
-      if (keyframes && !FLAGS_sigma_output.empty()) {
-        throw std::invalid_argument(
-            "--sigma_output is not available with --keyframes");
-      }
+      if (keyframes) keyframes->marginals = !FLAGS_sigma_output.empty();
     } catch (const std::invalid_argument& e) {
       std::fprintf(stderr, "slam: %s\n", e.what());
       return kExitUsage;
@@ -143,7 +140,7 @@ int RunSlamCommand(int /*argc*/, char** /*argv*/) {
     if (keyframes) {
       imu::RejectUnmeasuredLandmarks(
           data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
-      return RunKeyframeSlam(data, *keyframes, options);
+      return RunKeyframeSlam(data, *keyframes, options, FLAGS_sigma_output);
     }
     imu::RejectUnmeasuredLandmarks(data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
     if (init == InitStrategy::kTruth && !data.has_truth()) {

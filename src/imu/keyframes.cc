@@ -15,6 +15,8 @@
 #include "lieslam/factors/invariant_landmark_factor.h"
 #include "lieslam/factors/landmark_factor.h"
 #include "lieslam/factors/prior_factor.h"
+#include "lieslam/lie/pose_axes.h"
+#include "lieslam/solver/marginals.h"
 #include "lieslam/solver/timing.h"
 #include "src/solver/held_block.h"
 
@@ -567,6 +569,37 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
   result.solution.estimate = problem.estimate();
   if (data.has_truth()) {
     result.solution.accuracy = EvaluateEstimate(result.solution.estimate, truth);
+  }
+  if (options.marginals) {
+    const auto marginals_start = std::chrono::steady_clock::now();
+    std::vector<const double*> blocks;
+    for (int k = 0; k < problem.num_keyframes(); ++k) {
+      blocks.push_back(problem.state(k));
+    }
+    try {
+      const std::vector<Eigen::MatrixXd> covariances =
+          CovarianceBlocks(problem.problem(), blocks);
+      for (int k = 0; k < problem.num_keyframes(); ++k) {
+        const Matrix15 a = TangentToPoseAxes(result.solution.estimate.states[k],
+                                             problem.perturbation());
+        result.sigmas.push_back(
+            (a * covariances[k] * a.transpose()).diagonal().cwiseSqrt());
+      }
+    } catch (const SingularInformationError& error) {
+      result.marginals_error = error.what();
+    }
+    result.marginals_time = SecondsSince(marginals_start);
+    if (data.has_truth() && !result.sigmas.empty()) {
+      long inside = 0;
+      for (size_t k = 0; k < result.sigmas.size(); ++k) {
+        const Vector15 error = PoseAxesError(result.solution.estimate.states[k],
+                                             truth.true_states[k]);
+        inside += (error.cwiseAbs().array() <= 3.0 * result.sigmas[k].array())
+                      .count();
+      }
+      result.solution.accuracy.within_3_sigma =
+          static_cast<double>(inside) / (15.0 * result.sigmas.size());
+    }
   }
   return result;
 }

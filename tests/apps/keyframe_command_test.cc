@@ -3,6 +3,7 @@
 // input of the keyframe path: a malformed or too fine schedule, a sample
 // with dt <= 0 or NaN, a non-positive noise density, each one line on
 // stderr, a non-zero exit and no output file.
+#include <algorithm>
 #include <sstream>
 #include <string>
 
@@ -42,6 +43,21 @@ TEST(KeyframeCommand, SolvesALogOnKeyframesAndWritesTheEstimate) {
     EXPECT_NE(r.out.find("converged: yes"), std::string::npos);
     EXPECT_TRUE(FileExists(out));
   }
+}
+
+TEST(KeyframeCommand, WritesTheKeyframesMarginalSigmas) {
+  const std::string dir = MakeTestDirectory();
+  const std::string sigmas = dir + "/sigmas.csv";
+  const testing::CommandResult r = RunLieslam(
+      "slam --simulator=continuous --duration=3 --substeps=10 "
+      "--keyframes=every:10 --sigma_output=" + sigmas, dir);
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("marginal covariance of 31 keyframes"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("errors within 3 sigma"), std::string::npos);
+  const std::string text = testing::ReadText(sigmas);
+  // The comment and column lines, then one row per keyframe.
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2 + 31) << text.substr(0, 200);
 }
 
 TEST(KeyframeCommand, IncrementalStartAndCompare) {

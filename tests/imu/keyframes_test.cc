@@ -218,5 +218,31 @@ TEST(KeyframeSlam, IncrementalStartReachesTheTruthOptimum) {
   EXPECT_LE(iterations[1], iterations[2]);
 }
 
+
+// The keyframes' marginal sigmas are consistent with the errors: on the
+// continuous simulator's data nearly every per-axis error lies within three
+// sigma (99.7% for Gaussian errors; 25 keyframes x 15 axes per trial, so a
+// few percent of spread).
+TEST(KeyframeSlam, MarginalSigmasCoverTheErrors) {
+  ContinuousSimulationOptions scenario;
+  scenario.duration = 5.0;
+  scenario.substeps = 10;
+  const Dataset data = SimulateContinuous(scenario);
+  SolveOptions solve;
+  solve.solver = SolverKind::kGaussNewton;
+  for (int approach : {1, 3}) {
+    KeyframeOptions options;
+    options.approach = approach;
+    options.schedule = ParseKeyframeSchedule("every:20");
+    options.marginals = true;
+    const KeyframeSolution s = SolveKeyframes(data, options, solve);
+    ASSERT_EQ(s.sigmas.size(), s.keyframes.size()) << s.marginals_error;
+    for (const Vector15& sigma : s.sigmas) {
+      EXPECT_TRUE((sigma.array() > 0.0).all());
+    }
+    EXPECT_GT(s.solution.accuracy.within_3_sigma, 0.95) << approach;
+  }
+}
+
 }  // namespace
 }  // namespace lieslam::imu

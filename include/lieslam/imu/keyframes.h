@@ -90,6 +90,9 @@ struct KeyframeOptions {
   // previous solution), or the ground truth at the keyframes.
   InitStrategy start = InitStrategy::kDeadReckoning;
   IncrementalOptions incremental;
+  // Also the marginal sigmas of every keyframe at the solution
+  // (KeyframeSolution::sigmas).
+  bool marginals = false;
 };
 
 // Owns the preintegrations, the parameter blocks and the ceres::Problem.
@@ -173,6 +176,16 @@ struct KeyframeSolution {
   int solves = 0;
   double init_time = 0.0;  // s, the start after the build
   int windows = 0;         // of the incremental start
+  // With KeyframeOptions::marginals: each keyframe's marginal standard
+  // deviations in the pose axes of lieslam/lie/pose_axes.h (attitude about
+  // the body axes, velocity and position along the world axes, biases),
+  // from lieslam/solver/marginals.h, the landmarks marginalized; empty when
+  // the information is singular (marginals_error says why). With ground
+  // truth, solution.accuracy.within_3_sigma is the share of the per-axis
+  // errors inside three of them.
+  std::vector<Vector15> sigmas;
+  std::string marginals_error;
+  double marginals_time = 0.0;  // s
   double preintegration_time = 0.0;  // s
   double build_time = 0.0;           // s, preintegration included
 };
