@@ -184,6 +184,8 @@ int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
           gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
     }
     RejectUnusedCommonFlags();
+    RejectGivenFlags({"keyframes", "preintegration"},
+                     "is for slam, compare, montecarlo and bench-keyframes");
     InitializationOptionsFromFlags();
     BenchInitStrategy();
     if (FLAGS_scaling) {

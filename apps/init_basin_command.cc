@@ -32,6 +32,8 @@ int RunInitBasinCommand(int argc, char** /*argv*/) {
   KeepSolverBuffersMapped();
   try {
     RejectUnusedCommonFlags();
+    RejectGivenFlags({"keyframes", "preintegration"},
+                     "is for slam, compare, montecarlo and bench-keyframes");
     if (argc > 1) throw std::invalid_argument("unexpected positional argument");
     if (!FLAGS_data.empty()) {
       throw std::invalid_argument("--data: the basin study simulates its data");
