@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <exception>
 #include <stdexcept>
+#include <string>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -29,18 +30,26 @@ DECLARE_double(imu_rate);
 namespace lieslam::app {
 namespace {
 
+// "0.879", or "-" against a zero per-sample error (noise-free data).
+std::string Ratio(double value, double base) {
+  if (!(base > 0.0)) return "-";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%5.3f", value / base);
+  return text;
+}
+
 void PrintAccuracyRow(const FormulationResult& row, const FormulationResult& base) {
   const Accuracy& a = row.mean_accuracy;
   const Accuracy& b = base.mean_accuracy;
-  std::printf("%-10s %7d %9.4f %9.4f %9.4f %9.4f %9.4f  %5.3f %5.3f %5.3f %5.3f %5.3f\n",
+  std::printf("%-10s %7d %9.4f %9.4f %9.4f %9.4f %9.4f  %5s %5s %5s %5s %5s\n",
               row.name.c_str(), row.states, a.attitude_rmse_deg,
               1e3 * a.velocity_rmse, 1e3 * a.position_rmse,
               1e3 * a.gyro_bias_rmse, 1e3 * a.accel_bias_rmse,
-              a.attitude_rmse_deg / b.attitude_rmse_deg,
-              a.velocity_rmse / b.velocity_rmse,
-              a.position_rmse / b.position_rmse,
-              a.gyro_bias_rmse / b.gyro_bias_rmse,
-              a.accel_bias_rmse / b.accel_bias_rmse);
+              Ratio(a.attitude_rmse_deg, b.attitude_rmse_deg).c_str(),
+              Ratio(a.velocity_rmse, b.velocity_rmse).c_str(),
+              Ratio(a.position_rmse, b.position_rmse).c_str(),
+              Ratio(a.gyro_bias_rmse, b.gyro_bias_rmse).c_str(),
+              Ratio(a.accel_bias_rmse, b.accel_bias_rmse).c_str());
 }
 
 // The scenario of trial `trial`: the simulator's seed mixed with the trial

@@ -18,7 +18,7 @@ struct MotionJacobians {
   Matrix9 pose_j;
 };
 
-// J_r of SO(3) (the Forster rows need it apart from SE_2(3)'s).
+// J_r^{-1} of SO(3) (the Forster rows need it apart from SE_2(3)'s).
 Eigen::Matrix3d RotationJrInv(const Eigen::Vector3d& phi) {
   return rotation::LeftJacobianInverse<double>(Eigen::Vector3d(-phi));
 }

@@ -187,14 +187,15 @@ void DefCommon(py::class_<P>& c) {
           [](P& p, const Eigen::Ref<const Eigen::VectorXd>& dt,
              const Eigen::Ref<const Rows<3>>& gyro,
              const Eigen::Ref<const Rows<3>>& accel) {
+            // Holding the GIL: the object is Python's, and another thread
+            // must not see it half integrated (0.3 us a sample).
             const std::vector<imu::ImuInput> samples = SamplesOf(dt, gyro, accel);
-            py::gil_scoped_release release;
             for (const imu::ImuInput& sample : samples) p.Integrate(sample);
           },
           py::arg("dt"), py::arg("gyro"), py::arg("accel"),
           "Adds the samples of dt (n,), gyro (n, 3) and accel (n, 3) in "
           "order, as integrate() on each row (the same result), in one C++ "
-          "loop without the GIL. Every row is checked first: ValueError "
+          "loop. Every row is checked first: ValueError "
           "naming the first bad row, nothing added.")
       .def("reintegrate", &P::Reintegrate, py::arg("gyro_bias"),
            py::arg("accel_bias"),
@@ -208,8 +209,11 @@ void DefCommon(py::class_<P>& c) {
       .def_property_readonly(
           "accel_bias",
           [](const P& p) -> Eigen::Vector3d { return p.accel_bias(); })
-      .def_property_readonly("covariance", &P::covariance)
-      .def_property_readonly("bias_jacobian", &P::bias_jacobian)
+      .def_property_readonly(
+          "covariance", [](const P& p) -> imu::Matrix15 { return p.covariance(); })
+      .def_property_readonly(
+          "bias_jacobian",
+          [](const P& p) -> imu::Matrix96 { return p.bias_jacobian(); })
       .def("needs_reintegration", &P::NeedsReintegration, py::arg("gyro_bias"),
            py::arg("accel_bias"), py::arg("fraction") = 0.1,
            "Whether the first-order bias correction to (gyro_bias, "

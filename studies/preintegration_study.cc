@@ -282,7 +282,14 @@ std::vector<PreintegrationRow> RunPreintegrationStudy(
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < options.threads; ++t) pool.emplace_back(work);
+  try {
+    for (int t = 1; t < options.threads; ++t) pool.emplace_back(work);
+  } catch (...) {
+    // A thread that could not start: the started ones finish first.
+    failed = true;
+    for (std::thread& t : pool) t.join();
+    throw;
+  }
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);

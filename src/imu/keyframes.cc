@@ -25,15 +25,6 @@ namespace {
 
 constexpr int kStateSize = ExtendedPoseBiasd::kNumParameters;
 
-double MedianPeriod(const Dataset& data) {
-  std::vector<double> periods;
-  for (const ImuInput& u : data.inputs) periods.push_back(u.dt);
-  if (periods.empty()) throw std::invalid_argument("the data has no IMU samples");
-  std::nth_element(periods.begin(), periods.begin() + periods.size() / 2,
-                   periods.end());
-  return periods[periods.size() / 2];
-}
-
 void CheckData(const Dataset& data) {
   for (size_t k = 0; k < data.inputs.size(); ++k) {
     try {
@@ -150,7 +141,7 @@ std::vector<int> SelectKeyframes(const Dataset& data,
   if (schedule.kind == KeyframeSchedule::Kind::kEvery) {
     for (int k = 0; k <= last; k += schedule.every) chosen[k] = true;
   } else if (schedule.kind == KeyframeSchedule::Kind::kInterval) {
-    const double period = MedianPeriod(data);
+    const double period = MedianSamplePeriod(data);
     if (schedule.interval < period * (1.0 - 1e-9)) {
       throw std::invalid_argument(
           "--keyframes=" + KeyframeScheduleName(schedule) +
@@ -167,7 +158,9 @@ std::vector<int> SelectKeyframes(const Dataset& data,
       // on a sample up to rounding takes that sample.
       if (t >= next - 1e-9) {
         chosen[k] = true;
-        while (next <= t + 1e-9) next += schedule.interval;
+        // The first multiple after t, in one step across a long gap.
+        next = (std::floor((t + 1e-9) / schedule.interval) + 1.0) *
+               schedule.interval;
       }
     }
   }
@@ -264,7 +257,13 @@ KeyframeProblem::KeyframeProblem(const Dataset& data,
     }
   };
   std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(run, t);
+  try {
+    for (int t = 1; t < threads; ++t) workers.emplace_back(run, t);
+  } catch (...) {
+    // A thread that could not start: the started ones finish first.
+    for (std::thread& worker : workers) worker.join();
+    throw;
+  }
   run(0);
   for (std::thread& worker : workers) worker.join();
   for (const std::exception_ptr& failure : failures) {
@@ -515,8 +514,12 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
   if (options.start == InitStrategy::kIncremental) {
     result.windows = problem.InitializeIncrementally(options.incremental, solve);
   } else if (options.start == InitStrategy::kTruth) {
-    if (!data.has_truth()) {
-      throw std::invalid_argument("--init=truth: the data has no ground truth");
+    if (!data.has_truth() ||
+        static_cast<int>(data.true_states.size()) != data.num_states() ||
+        static_cast<int>(data.true_landmarks.size()) != data.num_landmarks) {
+      throw std::invalid_argument(
+          "--init=truth: the data has no ground truth of every state and "
+          "landmark");
     }
     Estimate truth;
     for (int k : result.keyframes) truth.states.push_back(data.true_states[k]);

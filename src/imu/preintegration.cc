@@ -94,14 +94,23 @@ double SmallestSigma(const Eigen::Matrix3d& block) {
   return std::sqrt(std::max(solver.eigenvalues()(0), 0.0));
 }
 
-// The second-order term a first-order correction c neglects is of the size
-// |c_b|^2 / 2 in each block b of the tangent (rotation, velocity, position);
-// true when that exceeds `fraction` of the block's smallest sigma.
+// The terms a first-order correction c = J_b d neglects are second order in
+// the rotation it implies: the rotation block's is about |c_phi|^2 / 2 (rad);
+// the velocity and position are linear in b_a at a fixed rotation, so theirs
+// come from the rotation acting on their own correction and on the motion,
+// about |c_phi| (|c_nu| + |c_phi| |dv| / 2) (m/s) and likewise for the
+// position (m). True when one exceeds `fraction` of its block's smallest
+// sigma (each in its own unit).
 bool CorrectionTooLarge(const Eigen::Matrix<double, 9, 1>& correction,
+                        const Eigen::Vector2d& motion_size,
                         const Eigen::Vector3d& smallest_sigma, double fraction) {
+  const double phi = correction.head<3>().norm();
+  const double sizes[3] = {
+      0.5 * phi * phi,
+      phi * (correction.segment<3>(3).norm() + 0.5 * phi * motion_size(0)),
+      phi * (correction.segment<3>(6).norm() + 0.5 * phi * motion_size(1))};
   for (int block = 0; block < 3; ++block) {
-    const double size = 0.5 * correction.segment<3>(3 * block).squaredNorm();
-    if (size > fraction * smallest_sigma(block)) return true;
+    if (sizes[block] > fraction * smallest_sigma(block)) return true;
   }
   return false;
 }
@@ -267,7 +276,7 @@ bool Preintegration::NeedsReintegration(const Eigen::Vector3d& gyro_bias,
                                         const Eigen::Vector3d& accel_bias,
                                         double fraction) const {
   return CorrectionTooLarge(bias_jacobian() * BiasOffset(gyro_bias, accel_bias),
-                            Result().smallest_sigma, fraction);
+                            MotionSize(), Result().smallest_sigma, fraction);
 }
 
 PreintegratedMotion Preintegration::MotionOf(
@@ -334,6 +343,11 @@ Matrix9 ImuPreintegration::EndTransform() const {
   Matrix9 l = delta_.Inverse().Adjoint();
   l.middleCols<3>(se23::kVel) += elapsed() * l.middleCols<3>(se23::kPos);
   return l;
+}
+
+Eigen::Vector2d ImuPreintegration::MotionSize() const {
+  return {delta_.vector(se23::kVelocity).norm(),
+          delta_.vector(se23::kPosition).norm()};
 }
 
 SE23d ImuPreintegration::CorrectedDelta(const Eigen::Vector3d& gyro_bias,
@@ -428,6 +442,10 @@ Matrix9 ForsterPreintegration::EndTransform() const {
   return l;
 }
 
+Eigen::Vector2d ForsterPreintegration::MotionSize() const {
+  return {delta_velocity_.norm(), delta_position_.norm()};
+}
+
 ExtendedPoseBiasd ForsterPreintegration::Predict(
     const ExtendedPoseBiasd& x_i, const Eigen::Vector3d& gravity) const {
   const Eigen::Matrix<double, 9, 1> c =
@@ -459,8 +477,7 @@ PreintegratedMotion ForsterPreintegration::Motion() const {
                   covariance());
 }
 
-ImuNoiseDensity NoiseDensityOf(const Dataset& data) {
-  if (data.noise_density) return *data.noise_density;
+double MedianSamplePeriod(const Dataset& data) {
   std::vector<double> periods;
   periods.reserve(data.inputs.size());
   for (const ImuInput& input : data.inputs) periods.push_back(input.dt);
@@ -469,8 +486,12 @@ ImuNoiseDensity NoiseDensityOf(const Dataset& data) {
   }
   std::nth_element(periods.begin(), periods.begin() + periods.size() / 2,
                    periods.end());
-  return ImuNoiseDensity::FromPerSample(data.noise,
-                                        periods[periods.size() / 2]);
+  return periods[periods.size() / 2];
+}
+
+ImuNoiseDensity NoiseDensityOf(const Dataset& data) {
+  if (data.noise_density) return *data.noise_density;
+  return ImuNoiseDensity::FromPerSample(data.noise, MedianSamplePeriod(data));
 }
 
 }  // namespace lieslam::imu

@@ -3,6 +3,7 @@
 // follows the preintegrated model, the left- and right-invariant errors
 // reaching one optimum, and re-integration.
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -158,9 +159,10 @@ TEST(KeyframeSlam, InvariantErrorsReachOneOptimum) {
 
 TEST(KeyframeSlam, ReintegratesWhenTheBiasMovesFar) {
   Dataset data = Simulate(ShortRun(1.0));
-  // A prior bias far from the truth: the solve moves it by ~0.1 and the
+  // A prior gyro bias far from the truth: the solve moves it by ~0.09 rad/s
+  // (0.009 rad of rotation correction per 0.1 s interval), and the
   // first-order correction is no longer enough.
-  data.prior.mean.bias(epb::kAccel) += Eigen::Vector3d(0.2, -0.2, 0.2);
+  data.prior.mean.bias(epb::kGyro) += Eigen::Vector3d(0.05, -0.05, 0.05);
   data.prior.sigma.tail<6>().setConstant(1.0);
   SolveOptions solve;
   solve.solver = SolverKind::kGaussNewton;
@@ -169,6 +171,25 @@ TEST(KeyframeSlam, ReintegratesWhenTheBiasMovesFar) {
   EXPECT_GT(s.reintegrated_intervals, 0);
   EXPECT_GE(s.solves, 2);
   EXPECT_TRUE(s.solution.report.converged);
+}
+
+// The accelerometer bias enters the motion linearly at a fixed rotation:
+// however far it moves, the first-order correction stays exact.
+TEST(KeyframeSlam, AnAccelerometerBiasAloneNeedsNoReintegration) {
+  std::mt19937 rng(3);
+  ImuPreintegration p(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                      ImuNoiseDensity{5e-3, 5e-3, 5e-4, 5e-4});
+  for (int k = 0; k < 20; ++k) {
+    ImuInput u;
+    u.dt = 0.005;
+    u.gyro = Eigen::Vector3d(0.3, -0.2, 1.0);
+    u.accel = Eigen::Vector3d(0.5, 0.1, 9.81);
+    p.Integrate(u);
+  }
+  EXPECT_FALSE(p.NeedsReintegration(Eigen::Vector3d::Zero(),
+                                    Eigen::Vector3d(1.0, -1.0, 1.0)));
+  EXPECT_TRUE(p.NeedsReintegration(Eigen::Vector3d(0.2, 0.0, 0.0),
+                                   Eigen::Vector3d::Zero()));
 }
 
 TEST(KeyframeSlam, RefusesBadSamples) {

@@ -475,3 +475,15 @@ def test_keyframe_slam_incremental_start_reaches_the_truth_optimum():
                         window_lag=1).starts[0].windows == 7
     for init in ("incremental", "dead_reckoning"):
         assert abs(costs[init] - costs["truth"]) <= 1e-9 * costs["truth"]
+
+
+def test_array_properties_are_copies():
+    p = lieslam.ImuPreintegration(np.zeros(3), np.zeros(3), NOISE)
+    dt, gyro, accel = samples(4)
+    p.integrate_many(dt[:3], gyro[:3], accel[:3])
+    covariance, jacobian = p.covariance, p.bias_jacobian
+    before = covariance.copy(), jacobian.copy()
+    p.integrate(dt[3], gyro[3], accel[3])
+    assert np.array_equal(covariance, before[0])
+    assert np.array_equal(jacobian, before[1])
+    assert not np.array_equal(p.covariance, covariance)

@@ -16,10 +16,11 @@
 // skipped, and two measurement states one sample apart are refused. A
 // measurement state is a keyframe because a measurement between keyframes
 // would need the pose at its time extrapolated from the earlier keyframe
-// through the same samples the next factor uses, which correlates the two. A log's
-// measurements sit on sample times; data stamped between two samples is
-// placed by splitting that sample at the measurement's time (its input is
-// held constant over the sample, so both pieces are exact under the model).
+// through the same samples the next factor uses, which correlates the two.
+// lieslam's logs put every measurement on a sample time; data stamped
+// between two samples is to be placed by splitting that sample at the
+// measurement's time (its input held constant over the sample, both pieces
+// are exact under the model), which no reader needs yet.
 //
 // The six approaches map as on samples (lieslam/imu/batch_slam.h): 1, 2, 4, 5
 // take the left-invariant error on the right perturbation, 3 and 6 the

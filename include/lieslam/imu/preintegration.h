@@ -73,13 +73,6 @@ struct SampleIncrement {
 };
 SampleIncrement IncrementOf(const Eigen::Vector3d& theta, const Eigen::Vector3d& a);
 
-// The sums over an interval's samples from which its covariance and bias
-// Jacobian follow in closed form (docs/THEORY.md 11.2): with the products of
-// the per-sample transitions written as L_N M_k, the error at the end is
-// zeta_N = L_N sum_k M_k u_k, u_k the sample's white noise plus the bias
-// drift, so the bias Jacobian is L_N S with S = sum_k M_k, and the covariance
-// needs S, sum_k M_k N_k M_k^T and the drift's sums below. Each sample costs a
-// few 9 x 6 products instead of a 15 x 15 congruence.
 // What a preintegration derives from its sums at the end of its samples.
 struct PreintegrationResult {
   Matrix96 bias_jacobian = Matrix96::Zero();
@@ -89,6 +82,13 @@ struct PreintegrationResult {
   Eigen::Vector3d smallest_sigma = Eigen::Vector3d::Zero();
 };
 
+// The sums over an interval's samples from which its covariance and bias
+// Jacobian follow in closed form (docs/THEORY.md 11.2): with the products of
+// the per-sample transitions written as L_N M_k, the error at the end is
+// zeta_N = L_N sum_k M_k u_k, u_k the sample's white noise plus the bias
+// drift, so the bias Jacobian is L_N S with S = sum_k M_k, and the covariance
+// needs S, sum_k M_k N_k M_k^T and the drift's sums below. Each sample costs a
+// few 9 x 6 products instead of a 15 x 15 congruence.
 class PreintegrationSums {
  public:
   // Adds M_k (9 x 6, columns gyro then accelerometer) with the sample's
@@ -138,6 +138,10 @@ class Preintegration {
   bool NeedsReintegration(const Eigen::Vector3d& gyro_bias,
                           const Eigen::Vector3d& accel_bias,
                           double fraction = 0.1) const;
+  // Thread safety: the const accessors fill a cache on first use after a
+  // sample, so one object must not be read from two threads before it has
+  // been read once (the keyframe problem reads each on the thread that
+  // integrates it).
 
  protected:
   // Linearization biases (b_g, b_a) and the noise, which must be valid
@@ -155,6 +159,9 @@ class Preintegration {
   virtual void Step(const ImuInput& sample) = 0;
   // L_N at the current motion and elapsed().
   virtual Matrix9 EndTransform() const = 0;
+  // |dv| and |dp| of the motion, the scale of the second-order terms the
+  // re-integration rule bounds.
+  virtual Eigen::Vector2d MotionSize() const = 0;
 
   PreintegrationSums& sums() { return sums_; }
   // The bias offset (b_g, b_a) - the linearization biases.
@@ -211,6 +218,7 @@ class ImuPreintegration final : public Preintegration {
   void ResetMotion() override;
   void Step(const ImuInput& sample) override;
   Matrix9 EndTransform() const override;
+  Eigen::Vector2d MotionSize() const override;
 
   SE23d delta_;
 };
@@ -238,12 +246,16 @@ class ForsterPreintegration final : public Preintegration {
   void ResetMotion() override;
   void Step(const ImuInput& sample) override;
   Matrix9 EndTransform() const override;
+  Eigen::Vector2d MotionSize() const override;
 
   Eigen::Matrix3d delta_rotation_;
   Eigen::Vector3d delta_velocity_;
   Eigen::Vector3d delta_position_;
 };
 
+// The median of the data's sample periods (throws std::invalid_argument for
+// data without samples).
+double MedianSamplePeriod(const Dataset& data);
 // The data's datasheet noise, or its per-sample noise at the median sample
 // period as densities (ImuNoiseDensity::FromPerSample).
 ImuNoiseDensity NoiseDensityOf(const Dataset& data);
