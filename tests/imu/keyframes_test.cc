@@ -159,10 +159,10 @@ TEST(KeyframeSlam, InvariantErrorsReachOneOptimum) {
 
 TEST(KeyframeSlam, ReintegratesWhenTheBiasMovesFar) {
   Dataset data = Simulate(ShortRun(1.0));
-  // A prior gyro bias far from the truth: the solve moves it by ~0.09 rad/s
-  // (0.009 rad of rotation correction per 0.1 s interval), and the
-  // first-order correction is no longer enough.
-  data.prior.mean.bias(epb::kGyro) += Eigen::Vector3d(0.05, -0.05, 0.05);
+  // A prior gyro bias far from the truth: the solve moves it by ~0.26 rad/s,
+  // a rotation correction of 0.026 rad per 0.1 s interval whose neglected
+  // square (3e-4 rad) exceeds a tenth of the interval's 1.6e-3 rad sigma.
+  data.prior.mean.bias(epb::kGyro) += Eigen::Vector3d(0.15, -0.15, 0.15);
   data.prior.sigma.tail<6>().setConstant(1.0);
   SolveOptions solve;
   solve.solver = SolverKind::kGaussNewton;
