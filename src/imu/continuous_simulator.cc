@@ -10,36 +10,15 @@
 
 #include "lieslam/lie/rotation_math.h"
 #include "lieslam/models/simulation_length.h"
+#include "src/imu/nominal_path.h"
 #include "src/models/random_streams.h"
 
 namespace lieslam::imu {
 namespace {
 
-// Path p(t) = [R sin(a t), R (1 - cos(a t)), h sin(b t)]: a loop of radius R
-// at R a = 1 m/s with a vertical oscillation, and its derivatives.
-constexpr double kRadius = 2.0;     // m
-constexpr double kTurnRate = 0.5;   // rad/s
-constexpr double kHeave = 0.5;      // m
-constexpr double kHeaveRate = 0.8;  // rad/s
-
-Eigen::Vector3d Position(double t) {
-  return {kRadius * std::sin(kTurnRate * t),
-          kRadius * (1.0 - std::cos(kTurnRate * t)),
-          kHeave * std::sin(kHeaveRate * t)};
-}
-
-Eigen::Vector3d Velocity(double t) {
-  return {kRadius * kTurnRate * std::cos(kTurnRate * t),
-          kRadius * kTurnRate * std::sin(kTurnRate * t),
-          kHeave * kHeaveRate * std::cos(kHeaveRate * t)};
-}
-
-Eigen::Vector3d Acceleration(double t) {
-  const double a2 = kTurnRate * kTurnRate;
-  return {-kRadius * a2 * std::sin(kTurnRate * t),
-          kRadius * a2 * std::cos(kTurnRate * t),
-          -kHeave * kHeaveRate * kHeaveRate * std::sin(kHeaveRate * t)};
-}
+using nominal_path::Acceleration;
+using nominal_path::Position;
+using nominal_path::Velocity;
 
 // Body rate about all three axes, each axis the sum of a slow and a faster
 // component so that the rate's axis keeps turning (the rotations of

@@ -7,30 +7,11 @@
 #include <Eigen/Cholesky>
 
 #include "lieslam/models/simulation_length.h"
+#include "src/imu/nominal_path.h"
 #include "src/models/random_streams.h"
 
 namespace lieslam::imu {
 namespace {
-
-// Nominal path p(t) = [R sin(a t), R (1 - cos(a t)), h sin(b t)]: a loop of
-// radius R at about 1 m/s with a vertical oscillation.
-constexpr double kRadius = 2.0;      // m
-constexpr double kTurnRate = 0.5;    // rad/s, so R a = 1 m/s
-constexpr double kHeave = 0.5;       // m
-constexpr double kHeaveRate = 0.8;   // rad/s
-
-Eigen::Vector3d NominalVelocity(double t) {
-  return {kRadius * kTurnRate * std::cos(kTurnRate * t),
-          kRadius * kTurnRate * std::sin(kTurnRate * t),
-          kHeave * kHeaveRate * std::cos(kHeaveRate * t)};
-}
-
-Eigen::Vector3d NominalAcceleration(double t) {
-  const double a2 = kTurnRate * kTurnRate;
-  return {-kRadius * a2 * std::sin(kTurnRate * t),
-          kRadius * a2 * std::cos(kTurnRate * t),
-          -kHeave * kHeaveRate * kHeaveRate * std::sin(kHeaveRate * t)};
-}
 
 // Body rate about all three axes (roll, pitch and yaw all vary).
 Eigen::Vector3d NominalBodyRate(double t) {
@@ -72,7 +53,7 @@ Dataset Simulate(const SimulationOptions& options) {
   const Eigen::Vector3d initial_bias_accel = 0.05 * Normal3(geometry, normal);
   ExtendedPoseBiasd x = ExtendedPoseBiasd::FromUnitQuaternionAndVectors(
       rotation::ExpQuaternion<double>(Eigen::Vector3d(0.1, -0.2, 0.3)),
-      (ExtendedPoseBiasd::Vectors() << NominalVelocity(0.0),
+      (ExtendedPoseBiasd::Vectors() << nominal_path::Velocity(0.0),
        Eigen::Vector3d::Zero(), initial_bias_gyro, initial_bias_accel)
           .finished());
   data.true_states.reserve(num_steps + 1);
@@ -87,7 +68,7 @@ Dataset Simulate(const SimulationOptions& options) {
     input.dt = dt;
     input.gyro = NominalBodyRate(t) - x.bias(epb::kGyro);
     input.accel = x.rotation().transpose() *
-                      (NominalAcceleration(t) - options.gravity) -
+                      (nominal_path::Acceleration(t) - options.gravity) -
                   x.bias(epb::kAccel);
     Vector15 standard;
     for (int i = 0; i < epb::kDof; ++i) standard(i) = normal(noise);
