@@ -2,7 +2,6 @@
 
 #include <cstdio>
 #include <stdexcept>
-#include <vector>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -102,13 +101,7 @@ int RunKeyframeSlam(const imu::Dataset& data,
     imu::WriteEstimateCsv(solution.estimate, report.converged, FLAGS_output);
   }
   if (!sigma_output.empty() && !result.sigmas.empty()) {
-    std::vector<double> stamps = {data.start_time};
-    for (const imu::ImuInput& input : data.inputs) {
-      stamps.push_back(stamps.back() + input.dt);
-    }
-    std::vector<double> keyframe_stamps;
-    for (int k : result.keyframes) keyframe_stamps.push_back(stamps[k]);
-    WriteStateSigmas(sigma_output, keyframe_stamps, result.sigmas);
+    WriteStateSigmas(sigma_output, result.times, result.sigmas);
   }
   return SolveExitStatus("slam", report.converged, report.termination,
                          report.iterations,

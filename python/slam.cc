@@ -209,8 +209,7 @@ ImuKeyframeSlamResult SolveImuKeyframes(
   result.starts[0].accuracy = result.solution.accuracy;
   result.has_truth = data.has_truth();
   result.keyframes = std::move(solved.keyframes);
-  const std::vector<double> times = StateTimes(data);
-  for (int k : result.keyframes) result.times.push_back(times[k]);
+  result.times = std::move(solved.times);
   result.error = solved.error;
   result.schedule = imu::KeyframeScheduleName(options.schedule);
   result.reintegrated_intervals = solved.reintegrated_intervals;

@@ -42,10 +42,6 @@ void CheckData(const Dataset& data) {
   }
 }
 
-Perturbation SideOf(const KeyframeOptions& options) {
-  return ApproachPerturbation(options.approach);
-}
-
 // With SolveOptions::record_iterations: the cost and, with ground truth,
 // the accuracy at the keyframes after every iteration; iteration 0 only in
 // the first of the solves (re-integration rounds continue the count).
@@ -208,7 +204,7 @@ KeyframeProblem::KeyframeProblem(const Dataset& data,
     : data_(data),
       keyframes_((CheckData(data), SelectKeyframes(data, options.schedule))),
       error_(options.error.value_or(ApproachPreintegratedError(options.approach))),
-      perturbation_(SideOf(options)),
+      perturbation_(ApproachPerturbation(options.approach)),
       num_landmarks_(data.num_landmarks),
       noise_(NoiseDensityOf(data)) {
   ValidateNoiseDensity(noise_);
@@ -509,6 +505,9 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
   result.build_time = SecondsSince(start);
   result.preintegration_time = problem.preintegration_time();
   result.keyframes = problem.keyframes();
+  for (int k = 0; k < problem.num_keyframes(); ++k) {
+    result.times.push_back(problem.keyframe_time(k));
+  }
   result.error = problem.error();
   const auto init_start = std::chrono::steady_clock::now();
   if (options.start == InitStrategy::kIncremental) {

@@ -172,6 +172,7 @@ class KeyframeProblem {
 struct KeyframeSolution {
   Solution solution;  // estimate of the keyframes; accuracy at the keyframes
   std::vector<int> keyframes;
+  std::vector<double> times;  // of the keyframes, s
   PreintegratedError error = PreintegratedError::kLeftInvariant;
   int reintegrated_intervals = 0;
   int solves = 0;
