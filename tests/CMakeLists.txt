@@ -16,11 +16,11 @@ if(LIESLAM_PRECOMPILED_HEADERS)
     ${LIESLAM_PRECOMPILED_HEADER_LIST} <gmock/gmock.h> <gtest/gtest.h>)
 endif()
 
-# The external benchmark data (g2o/, starry_night/; scripts/get_datasets.sh
-# fetches it), which the tests find through $LIESLAM_DATA
+# The external benchmark data (g2o/, starry_night/, euroc/;
+# scripts/get_datasets.sh fetches it), which the tests find through $LIESLAM_DATA
 # (tests/testing/data_folder.h); a test that needs a missing file skips.
 set(LIESLAM_DATA "" CACHE PATH
-  "benchmark data folder (g2o/, starry_night/); empty: the CI layout's folder beside the clone if present, else data/external")
+  "benchmark data folder (g2o/, starry_night/, euroc/); empty: the CI layout's folder beside the clone if present, else data/external")
 # Where CI lays the data, beside the clone.
 set(lieslam_ci_data_folder ${PROJECT_SOURCE_DIR}/../shared/data)
 if(LIESLAM_DATA)
@@ -115,6 +115,14 @@ add_test(NAME GetDatasetsScript
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(GetDatasetsScript PROPERTIES TIMEOUT 60 LABELS scripts
   SKIP_REGULAR_EXPRESSION "SKIP: no reference data folder")
+# Its euroc set, offline: --from a copy of $LIESLAM_DATA/euroc, checksum
+# failures, and the download path on file:// zips; skips without the data.
+add_test(NAME GetDatasetsEurocScript
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/get_datasets_euroc_test.sh
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(GetDatasetsEurocScript PROPERTIES TIMEOUT 180 LABELS scripts
+  ENVIRONMENT "LIESLAM_DATA=${lieslam_data_folder}"
+  SKIP_REGULAR_EXPRESSION "SKIP: ")
 # scripts/slurm_montecarlo.sh's argument and array checks, with the array
 # variables set by hand (scripts/check_sharding.sh runs it on a cluster).
 add_test(NAME SlurmMonteCarloScript
