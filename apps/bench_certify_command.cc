@@ -4,7 +4,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 #include <string>
 
 #include "apps/command.h"
@@ -21,17 +20,12 @@ int RunBenchCertifyCommand(int argc, char** /*argv*/) {
     std::fprintf(stderr, "usage: lieslam bench-certify --g2o=A,B [--repeats=R]\n");
     return kExitUsage;
   }
-  try {
-    std::printf("%s\n", CertifyBenchmarkHeader().c_str());
-    for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
-      std::printf("%s\n",
-                  CertifyBenchmarkLine(RunCertifyBenchmark(path, FLAGS_repeats))
-                      .c_str());
-      std::fflush(stdout);
-    }
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return kExitFailure;
+  std::printf("%s\n", CertifyBenchmarkHeader().c_str());
+  for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
+    std::printf("%s\n",
+                CertifyBenchmarkLine(RunCertifyBenchmark(path, FLAGS_repeats))
+                    .c_str());
+    std::fflush(stdout);
   }
   return kExitSuccess;
 }
@@ -39,7 +33,8 @@ int RunBenchCertifyCommand(int argc, char** /*argv*/) {
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kBenchCertify, "bench-certify",
-                         "the pgo --certify pipeline per g2o file: median time "
-                         "of each stage (--g2o=A,B, --repeats)",
-                         lieslam::app::RunBenchCertifyCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kBenchCertify, "bench-certify",
+    "the pgo --certify pipeline per g2o file: median time "
+    "of each stage (--g2o=A,B, --repeats)",
+    lieslam::app::RunBenchCertifyCommand, lieslam::app::ErrorPrefix::kNone);

@@ -5,7 +5,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 #include <vector>
 
 #include "apps/command.h"
@@ -20,23 +19,18 @@ int RunBenchFilterCommand(int argc, char** /*argv*/) {
     std::fprintf(stderr, "usage: lieslam bench-filter [--repeats=R] [--data=LOG]\n");
     return kExitUsage;
   }
-  try {
-    std::vector<filter::FilterTiming> timings = filter::TimeFilterPasses(FLAGS_repeats);
-    if (!FLAGS_data.empty()) {
-      for (const filter::FilterTiming& t :
-           filter::TimeStereoFilterPasses(FLAGS_data, FLAGS_repeats)) {
-        timings.push_back(t);
-      }
+  std::vector<filter::FilterTiming> timings = filter::TimeFilterPasses(FLAGS_repeats);
+  if (!FLAGS_data.empty()) {
+    for (const filter::FilterTiming& t :
+         filter::TimeStereoFilterPasses(FLAGS_data, FLAGS_repeats)) {
+      timings.push_back(t);
     }
-    for (const filter::FilterTiming& t : timings) {
-      std::printf("%-34s %d predictions, %d corrections: median %.3f ms over "
-                  "%d runs\n",
-                  t.filter.c_str(), t.predictions, t.corrections,
-                  1e3 * t.median_seconds, FLAGS_repeats);
-    }
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return kExitFailure;
+  }
+  for (const filter::FilterTiming& t : timings) {
+    std::printf("%-34s %d predictions, %d corrections: median %.3f ms over "
+                "%d runs\n",
+                t.filter.c_str(), t.predictions, t.corrections,
+                1e3 * t.median_seconds, FLAGS_repeats);
   }
   return kExitSuccess;
 }
@@ -44,7 +38,8 @@ int RunBenchFilterCommand(int argc, char** /*argv*/) {
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kBenchFilter, "bench-filter",
-                         "one pass of each SE(3) filter over the thesis's "
-                         "Section 4.1.5.1 scenario (--repeats)",
-                         lieslam::app::RunBenchFilterCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kBenchFilter, "bench-filter",
+    "one pass of each SE(3) filter over the thesis's "
+    "Section 4.1.5.1 scenario (--repeats)",
+    lieslam::app::RunBenchFilterCommand, lieslam::app::ErrorPrefix::kNone);

@@ -4,7 +4,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 
 #include "apps/command.h"
 #include "apps/common_flags.h"
@@ -21,31 +20,28 @@ int RunBenchGroupsCommand(int argc, char** /*argv*/) {
                          "--repeats=R --seed=S]\n");
     return kExitUsage;
   }
-  try {
-    const GroupLoopTiming timing =
-        TimeSe3ExpLogLoops(FLAGS_elements, FLAGS_repeats, FLAGS_seed);
-    std::printf("SE3 exp loop: %d elements, median %.6f s over %d runs\n",
-                FLAGS_elements, timing.exp_seconds, FLAGS_repeats);
-    std::printf("SE3 log loop: %d elements, median %.6f s over %d runs\n",
-                FLAGS_elements, timing.log_seconds, FLAGS_repeats);
-    std::printf("SE3 exp loop, fresh output: %d elements, median %.6f s over "
-                "%d runs\n",
-                FLAGS_elements, timing.exp_fresh_seconds, FLAGS_repeats);
-    std::printf("SE3 log loop, fresh output: %d elements, median %.6f s over "
-                "%d runs\n",
-                FLAGS_elements, timing.log_fresh_seconds, FLAGS_repeats);
-    std::printf("checksum %.6g\n", timing.checksum);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return kExitUsage;
-  }
+  const GroupLoopTiming timing = AsUsageErrors([] {
+    return TimeSe3ExpLogLoops(FLAGS_elements, FLAGS_repeats, FLAGS_seed);
+  });
+  std::printf("SE3 exp loop: %d elements, median %.6f s over %d runs\n",
+              FLAGS_elements, timing.exp_seconds, FLAGS_repeats);
+  std::printf("SE3 log loop: %d elements, median %.6f s over %d runs\n",
+              FLAGS_elements, timing.log_seconds, FLAGS_repeats);
+  std::printf("SE3 exp loop, fresh output: %d elements, median %.6f s over "
+              "%d runs\n",
+              FLAGS_elements, timing.exp_fresh_seconds, FLAGS_repeats);
+  std::printf("SE3 log loop, fresh output: %d elements, median %.6f s over "
+              "%d runs\n",
+              FLAGS_elements, timing.log_fresh_seconds, FLAGS_repeats);
+  std::printf("checksum %.6g\n", timing.checksum);
   return kExitSuccess;
 }
 
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kBenchGroups, "bench-groups",
-                         "C++ loops of SE(3) Exp and Log over --elements "
-                         "random elements (the Python package's baseline)",
-                         lieslam::app::RunBenchGroupsCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kBenchGroups, "bench-groups",
+    "C++ loops of SE(3) Exp and Log over --elements "
+    "random elements (the Python package's baseline)",
+    lieslam::app::RunBenchGroupsCommand, lieslam::app::ErrorPrefix::kNone);

@@ -8,7 +8,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -107,66 +106,64 @@ int RunScale(imu::InitializationOptions options) {
   return kExitSuccess;
 }
 
-int RunBenchKeyframesCommand(int /*argc*/, char** /*argv*/) {
-  try {
-    RejectUnusedCommonFlags();
-    if (FlagGiven("data")) {
-      throw std::invalid_argument(
-          "bench-keyframes simulates its logs (--simulator, the scenario "
-          "flags, --seed, --trials); time a log with slam --keyframes");
-    }
-    if (FLAGS_jacobians != "exact") {
-      throw std::invalid_argument("bench-keyframes compares exact Jacobians only");
-    }
-    const imu::InitializationOptions options = InitializationOptionsFromFlags();
-    if (FLAGS_scale) return RunScale(options);
-    KeyframeBenchOptions bench;
-    bench.approach = options.approach;
-    bench.solve = options.solve;
-    bench.repeats = FLAGS_repeats;
-    bench.trials = FLAGS_trials;
-    const std::optional<imu::KeyframeOptions> keyframes =
-        KeyframeOptionsFromFlags(options);
-    if (FlagGiven("preintegration")) {
-      throw std::invalid_argument(
-          "bench-keyframes runs every preintegrated error; --preintegration "
-          "is for slam");
-    }
-    bench.schedule = keyframes ? keyframes->schedule
-                               : imu::ParseKeyframeSchedule("every:10");
-    const std::vector<FormulationResult> rows = RunKeyframeBench(TrialData, bench);
-    std::printf("bench-keyframes: approach %d, simulator %s, keyframes %s, "
-                "solver %s, %d trials, timing on trial 0 (median of %d, "
-                "interleaved)\n",
-                bench.approach, FLAGS_simulator.c_str(),
-                imu::KeyframeScheduleName(bench.schedule).c_str(),
-                FLAGS_solver.c_str(), bench.trials, bench.repeats);
-    std::printf("%-10s %7s %10s %10s %10s %12s %8s %8s %8s %9s\n", "solve",
-                "states", "median[s]", "min[s]", "max[s]", "per-sample/x",
-                "iters", "converged", "", "cost");
-    for (const FormulationResult& row : rows) {
-      std::printf("%-10s %7d %10.4f %10.4f %10.4f %12.2f %8d %5d/%-5d %14.8g\n",
-                  row.name.c_str(), row.states, row.median_seconds,
-                  row.min_seconds, row.max_seconds,
-                  rows[0].median_seconds / row.median_seconds, row.iterations,
-                  row.converged_trials, bench.trials, row.final_cost);
-    }
-    std::printf("mean RMSE at the keyframe states over %d trials (attitude "
-                "deg; velocity mm/s, position mm, gyro bias mrad/s, accel "
-                "bias mm/s^2) and the ratio to per-sample:\n",
-                bench.trials);
-    std::printf("%-10s %7s %9s %9s %9s %9s %9s  %5s %5s %5s %5s %5s\n",
-                "solve", "states", "att", "vel", "pos", "bg", "ba", "att",
-                "vel", "pos", "bg", "ba");
-    for (const FormulationResult& row : rows) PrintAccuracyRow(row, rows[0]);
-    return kExitSuccess;
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "bench-keyframes: %s\n", e.what());
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench-keyframes: %s\n", e.what());
-    return kExitFailure;
+int RunBenchKeyframes() {
+  RejectUnusedCommonFlags();
+  if (FlagGiven("data")) {
+    throw std::invalid_argument(
+        "bench-keyframes simulates its logs (--simulator, the scenario "
+        "flags, --seed, --trials); time a log with slam --keyframes");
   }
+  if (FLAGS_jacobians != "exact") {
+    throw std::invalid_argument("bench-keyframes compares exact Jacobians only");
+  }
+  const imu::InitializationOptions options = InitializationOptionsFromFlags();
+  if (FLAGS_scale) return RunScale(options);
+  KeyframeBenchOptions bench;
+  bench.approach = options.approach;
+  bench.solve = options.solve;
+  bench.repeats = FLAGS_repeats;
+  bench.trials = FLAGS_trials;
+  const std::optional<imu::KeyframeOptions> keyframes =
+      KeyframeOptionsFromFlags(options);
+  if (FlagGiven("preintegration")) {
+    throw std::invalid_argument(
+        "bench-keyframes runs every preintegrated error; --preintegration "
+        "is for slam");
+  }
+  bench.schedule = keyframes ? keyframes->schedule
+                             : imu::ParseKeyframeSchedule("every:10");
+  const std::vector<FormulationResult> rows = RunKeyframeBench(TrialData, bench);
+  std::printf("bench-keyframes: approach %d, simulator %s, keyframes %s, "
+              "solver %s, %d trials, timing on trial 0 (median of %d, "
+              "interleaved)\n",
+              bench.approach, FLAGS_simulator.c_str(),
+              imu::KeyframeScheduleName(bench.schedule).c_str(),
+              FLAGS_solver.c_str(), bench.trials, bench.repeats);
+  std::printf("%-10s %7s %10s %10s %10s %12s %8s %8s %8s %9s\n", "solve",
+              "states", "median[s]", "min[s]", "max[s]", "per-sample/x",
+              "iters", "converged", "", "cost");
+  for (const FormulationResult& row : rows) {
+    std::printf("%-10s %7d %10.4f %10.4f %10.4f %12.2f %8d %5d/%-5d %14.8g\n",
+                row.name.c_str(), row.states, row.median_seconds,
+                row.min_seconds, row.max_seconds,
+                rows[0].median_seconds / row.median_seconds, row.iterations,
+                row.converged_trials, bench.trials, row.final_cost);
+  }
+  std::printf("mean RMSE at the keyframe states over %d trials (attitude "
+              "deg; velocity mm/s, position mm, gyro bias mrad/s, accel "
+              "bias mm/s^2) and the ratio to per-sample:\n",
+              bench.trials);
+  std::printf("%-10s %7s %9s %9s %9s %9s %9s  %5s %5s %5s %5s %5s\n",
+              "solve", "states", "att", "vel", "pos", "bg", "ba", "att",
+              "vel", "pos", "bg", "ba");
+  for (const FormulationResult& row : rows) PrintAccuracyRow(row, rows[0]);
+  return kExitSuccess;
+}
+
+// Every std::invalid_argument of the run is a bad command line: the logs
+// are simulated from the flags.
+int RunBenchKeyframesCommand(int /*argc*/, char** /*argv*/) {
+  return AsUsageErrors(RunBenchKeyframes);
 }
 
 }  // namespace

@@ -56,16 +56,12 @@ int RunBenchMarginalsCommand(int argc, char** /*argv*/) {
       lengths.push_back(states);
     }
   } catch (const std::exception&) {
-    std::fprintf(stderr,
-                 "lieslam bench-marginals: --imu_states must be integers >= 2 "
-                 "separated by commas, --repeats and --threads >= 1, "
-                 "--reference_runs >= 0\n");
-    return kExitUsage;
+    throw UsageError(
+        "--imu_states must be integers >= 2 separated by commas, --repeats "
+        "and --threads >= 1, --reference_runs >= 0");
   }
   if (FLAGS_data.empty() && FLAGS_g2o.empty() && lengths.empty()) {
-    std::fprintf(stderr, "lieslam bench-marginals: nothing to do: give "
-                         "--data, --g2o or --imu_states\n");
-    return kExitUsage;
+    throw UsageError("nothing to do: give --data, --g2o or --imu_states");
   }
   SetBlasThreads(options.threads);
   std::printf("bench-marginals: median of %d (reference: %d), %d thread(s), "
@@ -77,24 +73,19 @@ int RunBenchMarginalsCommand(int argc, char** /*argv*/) {
     std::printf("%s\n", MarginalsTableLine(row).c_str());
     std::fflush(stdout);
   };
-  try {
-    if (!FLAGS_data.empty()) {
-      print(BenchmarkGyroVelocityLog(FLAGS_data, false, options));
-      print(BenchmarkGyroVelocityLog(FLAGS_data, true, options));
-    }
-    for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
-      print(BenchmarkPoseGraphFile(path, options));
-    }
-    for (int states : lengths) {
-      const MarginalsBenchmarkRow row =
-          BenchmarkImuScenario(states, FLAGS_imu_solve, options);
-      print(row);
-      std::printf("  per state: total %.3e s, selected inversion %.3e s\n",
-                  row.total / row.blocks, row.invert / row.blocks);
-    }
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "lieslam bench-marginals: %s\n", error.what());
-    return kExitFailure;
+  if (!FLAGS_data.empty()) {
+    print(BenchmarkGyroVelocityLog(FLAGS_data, false, options));
+    print(BenchmarkGyroVelocityLog(FLAGS_data, true, options));
+  }
+  for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
+    print(BenchmarkPoseGraphFile(path, options));
+  }
+  for (int states : lengths) {
+    const MarginalsBenchmarkRow row =
+        BenchmarkImuScenario(states, FLAGS_imu_solve, options);
+    print(row);
+    std::printf("  per state: total %.3e s, selected inversion %.3e s\n",
+                row.total / row.blocks, row.invert / row.blocks);
   }
   return kExitSuccess;
 }
@@ -102,8 +93,10 @@ int RunBenchMarginalsCommand(int argc, char** /*argv*/) {
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kBenchMarginals, "bench-marginals",
-                         "time marginal covariances by selected inversion "
-                         "(and ceres::Covariance with --reference_runs) on "
-                         "logs, pose graphs and the IMU scenario",
-                         lieslam::app::RunBenchMarginalsCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kBenchMarginals, "bench-marginals",
+    "time marginal covariances by selected inversion "
+    "(and ceres::Covariance with --reference_runs) on "
+    "logs, pose graphs and the IMU scenario",
+    lieslam::app::RunBenchMarginalsCommand,
+    lieslam::app::ErrorPrefix::kProgram);

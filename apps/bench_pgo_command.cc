@@ -7,7 +7,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 #include <sstream>
 #include <string>
 
@@ -81,33 +80,28 @@ int RunBenchPgoCommand(int argc, char** /*argv*/) {
       options.paths.push_back(FLAGS_bench_dir + "/" + name + ".g2o");
     }
   }
-  try {
-    if (FLAGS_bench_mode == "model") {
-      std::printf("%s\n", ModelTableHeader().c_str());
-      const auto rows = RunPoseGraphModel(
-          options, [](const PoseGraphModelRow& r) { PrintRow(r, ModelTableLine); });
-      WriteCsv(ModelCsvHeader(), rows, ModelCsvLine);
-    } else if (FLAGS_bench_mode == "strategies") {
-      std::printf("%s\n", StrategyTableHeader().c_str());
-      const auto rows = RunPoseGraphStrategies(
-          options,
-          [](const PoseGraphStrategyRow& r) { PrintRow(r, StrategyTableLine); });
-      WriteCsv(StrategyCsvHeader(), rows, StrategyCsvLine);
-    } else if (FLAGS_bench_mode == "factorization") {
-      for (const std::string& line : FactorizationLines(options)) {
-        std::printf("%s\n", line.c_str());
-      }
-    } else {
-      std::printf("%s\n", BenchmarkTableHeader().c_str());
-      const auto rows = RunPoseGraphBenchmark(
-          options, [](const PoseGraphBenchmarkRow& r) {
-            PrintRow(r, BenchmarkTableLine);
-          });
-      WriteCsv(BenchmarkCsvHeader(), rows, BenchmarkCsvLine);
+  if (FLAGS_bench_mode == "model") {
+    std::printf("%s\n", ModelTableHeader().c_str());
+    const auto rows = RunPoseGraphModel(
+        options, [](const PoseGraphModelRow& r) { PrintRow(r, ModelTableLine); });
+    WriteCsv(ModelCsvHeader(), rows, ModelCsvLine);
+  } else if (FLAGS_bench_mode == "strategies") {
+    std::printf("%s\n", StrategyTableHeader().c_str());
+    const auto rows = RunPoseGraphStrategies(
+        options,
+        [](const PoseGraphStrategyRow& r) { PrintRow(r, StrategyTableLine); });
+    WriteCsv(StrategyCsvHeader(), rows, StrategyCsvLine);
+  } else if (FLAGS_bench_mode == "factorization") {
+    for (const std::string& line : FactorizationLines(options)) {
+      std::printf("%s\n", line.c_str());
     }
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return 1;
+  } else {
+    std::printf("%s\n", BenchmarkTableHeader().c_str());
+    const auto rows = RunPoseGraphBenchmark(
+        options, [](const PoseGraphBenchmarkRow& r) {
+          PrintRow(r, BenchmarkTableLine);
+        });
+    WriteCsv(BenchmarkCsvHeader(), rows, BenchmarkCsvLine);
   }
   return 0;
 }
@@ -115,8 +109,9 @@ int RunBenchPgoCommand(int argc, char** /*argv*/) {
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kBenchPgo, "bench-pgo",
-                         "benchmark pose-graph optimization on the bundled "
-                         "g2o files (performance model, solver strategies, "
-                         "factorizations, factor kinds)",
-                         lieslam::app::RunBenchPgoCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kBenchPgo, "bench-pgo",
+    "benchmark pose-graph optimization on the bundled "
+    "g2o files (performance model, solver strategies, "
+    "factorizations, factor kinds)",
+    lieslam::app::RunBenchPgoCommand, lieslam::app::ErrorPrefix::kNone);

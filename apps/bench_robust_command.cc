@@ -59,40 +59,33 @@ int RunBenchRobustCommand(int argc, char** /*argv*/) {
       throw std::invalid_argument("--repeats and --max_iterations must be >= 1");
     }
   } catch (const std::exception& error) {
-    std::fprintf(stderr,
-                 "lieslam bench-robust: bad --fractions, --seeds, --methods, "
-                 "--corruption, --inlier_probability, --repeats or "
-                 "--max_iterations: %s\n",
-                 error.what());
-    return kExitUsage;
+    throw UsageError(
+        std::string("bad --fractions, --seeds, --methods, --corruption, "
+                    "--inlier_probability, --repeats or --max_iterations: ") +
+        error.what());
   }
   options.known_odometry = FLAGS_gnc_known_odometry;
   options.inlier_probability = FLAGS_inlier_probability;
   options.max_iterations = FLAGS_max_iterations;
   options.reference_runs = FLAGS_repeats;
-  try {
-    std::vector<RobustTrial> trials;
-    std::printf("%s\n", RobustTrialHeader().c_str());
-    for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
-      const std::vector<RobustTrial> file_trials =
-          RunRobustBenchmark(path, options, [](const RobustTrial& trial) {
-            std::printf("%s\n", RobustTrialLine(trial).c_str());
-            std::fflush(stdout);
-          });
-      trials.insert(trials.end(), file_trials.begin(), file_trials.end());
+  std::vector<RobustTrial> trials;
+  std::printf("%s\n", RobustTrialHeader().c_str());
+  for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
+    const std::vector<RobustTrial> file_trials =
+        RunRobustBenchmark(path, options, [](const RobustTrial& trial) {
+          std::printf("%s\n", RobustTrialLine(trial).c_str());
+          std::fflush(stdout);
+        });
+    trials.insert(trials.end(), file_trials.begin(), file_trials.end());
+  }
+  std::printf("\n%s", RobustSummaryTable(trials).c_str());
+  if (!FLAGS_output.empty()) {
+    AtomicFile file(FLAGS_output);
+    file.stream() << RobustTrialHeader() << '\n';
+    for (const RobustTrial& trial : trials) {
+      file.stream() << RobustTrialLine(trial) << '\n';
     }
-    std::printf("\n%s", RobustSummaryTable(trials).c_str());
-    if (!FLAGS_output.empty()) {
-      AtomicFile file(FLAGS_output);
-      file.stream() << RobustTrialHeader() << '\n';
-      for (const RobustTrial& trial : trials) {
-        file.stream() << RobustTrialLine(trial) << '\n';
-      }
-      file.Commit();
-    }
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return kExitFailure;
+    file.Commit();
   }
   return kExitSuccess;
 }
@@ -100,8 +93,9 @@ int RunBenchRobustCommand(int argc, char** /*argv*/) {
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kBenchRobust, "bench-robust",
-                         "pose graphs with injected wrong loop closures: "
-                         "plain, Huber, Cauchy and GNC against the "
-                         "outlier-free solution",
-                         lieslam::app::RunBenchRobustCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kBenchRobust, "bench-robust",
+    "pose graphs with injected wrong loop closures: "
+    "plain, Huber, Cauchy and GNC against the "
+    "outlier-free solution",
+    lieslam::app::RunBenchRobustCommand, lieslam::app::ErrorPrefix::kUsageOnly);

@@ -8,7 +8,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -177,30 +176,25 @@ int BenchGyroVelocityLog(const gyro_velocity::Dataset& data) {
 
 int RunBenchSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
-  try {
-    if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
-    if (IsGyroVelocityLog()) {
-      return BenchGyroVelocityLog(
-          gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
-    }
-    RejectUnusedCommonFlags();
-    RejectGivenFlags({"keyframes", "preintegration"},
-                     "is for slam, compare, montecarlo and bench-keyframes");
-    InitializationOptionsFromFlags();
-    BenchInitStrategy();
-    if (FLAGS_scaling) {
-      if (!FLAGS_data.empty()) {
-        throw std::invalid_argument("--scaling simulates its data; no --data");
-      }
-      PrintScaling();
-    } else {
-      PrintOne(LoadOrSimulate());
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench-slam: %s\n", e.what());
-    return 1;
+  if (FLAGS_repeats < 1) throw std::invalid_argument("--repeats must be >= 1");
+  if (IsGyroVelocityLog()) {
+    return BenchGyroVelocityLog(
+        gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
   }
+  RejectUnusedCommonFlags();
+  RejectGivenFlags({"keyframes", "preintegration"},
+                   "is for slam, compare, montecarlo and bench-keyframes");
+  InitializationOptionsFromFlags();
+  BenchInitStrategy();
+  if (FLAGS_scaling) {
+    if (!FLAGS_data.empty()) {
+      throw std::invalid_argument("--scaling simulates its data; no --data");
+    }
+    PrintScaling();
+  } else {
+    PrintOne(LoadOrSimulate());
+  }
+  return 0;
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 #include <stdexcept>
 #include <vector>
 
@@ -21,47 +20,37 @@ int RunCertifyCommand(int argc, char** argv) {
     std::fprintf(stderr, "usage: lieslam certify INPUT.g2o [--flags]\n");
     return kExitUsage;
   }
-  CertifyOptions options;
-  try {
-    options = CertifyOptionsFromFlags();
-  } catch (const std::invalid_argument& error) {
-    std::fprintf(stderr, "lieslam certify: %s\n", error.what());
-    return kExitUsage;
+  const CertifyOptions options = AsUsageErrors(CertifyOptionsFromFlags);
+  std::vector<std::string> warnings;
+  const G2oGraph g2o = ReadG2o(argv[1], G2oReadOptions(), &warnings);
+  if (!g2o.has_vertex_lines) {
+    throw std::invalid_argument(std::string(argv[1]) +
+                                ": no VERTEX lines: nothing to certify");
   }
-  try {
-    std::vector<std::string> warnings;
-    const G2oGraph g2o = ReadG2o(argv[1], G2oReadOptions(), &warnings);
-    if (!g2o.has_vertex_lines) {
-      throw std::invalid_argument(std::string(argv[1]) +
-                                  ": no VERTEX lines: nothing to certify");
-    }
-    const IsotropicGraph graph = IsotropicGraphFromG2o(g2o, options.rotations);
-    const VertexCertificate certificate = CertifyVertices(graph, g2o, options);
-    std::printf("input: %s\n", argv[1]);
-    std::printf("certified: %s\n", certificate.vertices_optimal ? "yes" : "no");
-    PrintCertificate(graph, certificate);
-    std::printf("file's vertices: F %.16g, relative gap to F_SDP %.6e: %s\n",
-                certificate.f_vertices, certificate.vertices_gap,
-                certificate.vertices_optimal
-                    ? "globally optimal"
-                    : (certificate.staircase.certified
-                           ? "not globally optimal"
-                           : "not decided (no certified bound)"));
-    if (!certificate.staircase.certified) {
-      return CertificateExitStatus(certificate.staircase);
-    }
-    return certificate.vertices_optimal ? kExitSuccess : kExitNotCertified;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return kExitFailure;
+  const IsotropicGraph graph = IsotropicGraphFromG2o(g2o, options.rotations);
+  const VertexCertificate certificate = CertifyVertices(graph, g2o, options);
+  std::printf("input: %s\n", argv[1]);
+  std::printf("certified: %s\n", certificate.vertices_optimal ? "yes" : "no");
+  PrintCertificate(graph, certificate);
+  std::printf("file's vertices: F %.16g, relative gap to F_SDP %.6e: %s\n",
+              certificate.f_vertices, certificate.vertices_gap,
+              certificate.vertices_optimal
+                  ? "globally optimal"
+                  : (certificate.staircase.certified
+                         ? "not globally optimal"
+                         : "not decided (no certified bound)"));
+  if (!certificate.staircase.certified) {
+    return CertificateExitStatus(certificate.staircase);
   }
+  return certificate.vertices_optimal ? kExitSuccess : kExitNotCertified;
 }
 
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kCertify, "certify",
-                         "certify a g2o file's vertices as the global optimum "
-                         "of SE-Sync's isotropic objective (exit 0 yes, 4 no, "
-                         "5 undecided at the rank or time limit)",
-                         lieslam::app::RunCertifyCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kCertify, "certify",
+    "certify a g2o file's vertices as the global optimum "
+    "of SE-Sync's isotropic objective (exit 0 yes, 4 no, "
+    "5 undecided at the rank or time limit)",
+    lieslam::app::RunCertifyCommand, lieslam::app::ErrorPrefix::kUsageOnly);

@@ -1,12 +1,53 @@
 // Subcommands of the lieslam tool register themselves here, one file each, so
 // that apps/main.cc never changes when a command is added.
+//
+// Errors: a command throws and does not catch to print. The dispatcher
+// (apps/main.cc) prints what() as one stderr line, begun as the command's
+// ErrorPrefix says, and exits kExitUsage for a UsageError, kExitFailure for
+// any other std::exception (a reader's InputError, a failed write, a problem
+// found singular). A std::invalid_argument is a failure unless the command
+// throws a UsageError or reads its flags inside AsUsageErrors. The statuses
+// no exception stands for (kExitNotConverged, kExitInterrupted, ...) the
+// command returns.
 #ifndef LIESLAM_APPS_COMMAND_H_
 #define LIESLAM_APPS_COMMAND_H_
 
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace lieslam::app {
+
+// A bad command line: a flag value, a missing flag, an argument count.
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// Runs `read` (the part of a command that reads its flags, through parsers
+// that throw std::invalid_argument on a bad value) and rethrows each
+// std::invalid_argument as a UsageError.
+template <class Read>
+auto AsUsageErrors(Read&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());
+  }
+}
+
+// How the dispatcher begins the stderr line of an error a command throws.
+enum class ErrorPrefix {
+  // "NAME: message".
+  kCommand,
+  // "lieslam NAME: message".
+  kProgram,
+  // "lieslam NAME: message" for a UsageError, the message alone otherwise
+  // (a reader's message begins with its FILE:LINE).
+  kUsageOnly,
+  // The message alone.
+  kNone,
+};
 
 struct Command {
   std::string name;
@@ -15,6 +56,7 @@ struct Command {
   std::string flags_file;
   // Runs after gflags parsed the command line; returns the exit status.
   int (*run)(int argc, char** argv);
+  ErrorPrefix error_prefix = ErrorPrefix::kCommand;
 };
 
 std::vector<Command>& Commands();
@@ -55,7 +97,12 @@ struct CommandRegistration {
 }  // namespace lieslam::app
 
 #define LIESLAM_REGISTER_COMMAND(identifier, name, summary, run) \
-  static const ::lieslam::app::CommandRegistration identifier(   \
-      ::lieslam::app::Command{name, summary, __FILE__, run})
+  LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(                    \
+      identifier, name, summary, run, ::lieslam::app::ErrorPrefix::kCommand)
+
+#define LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(identifier, name, summary, \
+                                                   run, error_prefix)         \
+  static const ::lieslam::app::CommandRegistration identifier(                \
+      ::lieslam::app::Command{name, summary, __FILE__, run, error_prefix})
 
 #endif  // LIESLAM_APPS_COMMAND_H_

@@ -36,7 +36,7 @@ int RunCorruptCommand(int argc, char** argv) {
     return kExitUsage;
   }
   CorruptionOptions options;
-  try {
+  AsUsageErrors([&] {
     options.fraction = FLAGS_outliers;
     options.seed = FLAGS_seed;
     options.mode = ParseCorruptionMode(FLAGS_mode);
@@ -48,45 +48,38 @@ int RunCorruptCommand(int argc, char** argv) {
       throw std::invalid_argument("--output and --truth name the same file");
     }
     CheckOutlierFraction(options.fraction);
-  } catch (const std::invalid_argument& error) {
-    std::fprintf(stderr, "lieslam corrupt: %s\n", error.what());
-    return kExitUsage;
+  });
+  std::vector<std::string> warnings;
+  const G2oGraph graph = ReadG2o(argv[1], G2oReadOptions(), &warnings);
+  for (const std::string& warning : warnings) {
+    std::fprintf(stderr, "%s\n", warning.c_str());
   }
+  const Corruption corruption = CorruptLoopClosures(graph, options);
+  WriteOutlierList(corruption, options, FLAGS_truth);
+  // A file without vertex lines stays without them: the reader's stand-in
+  // vertices carry no estimate.
+  G2oGraph output = corruption.graph;
+  if (!output.has_vertex_lines) output.vertices.clear();
   try {
-    std::vector<std::string> warnings;
-    const G2oGraph graph = ReadG2o(argv[1], G2oReadOptions(), &warnings);
-    for (const std::string& warning : warnings) {
-      std::fprintf(stderr, "%s\n", warning.c_str());
-    }
-    const Corruption corruption = CorruptLoopClosures(graph, options);
-    WriteOutlierList(corruption, options, FLAGS_truth);
-    // A file without vertex lines stays without them: the reader's stand-in
-    // vertices carry no estimate.
-    G2oGraph output = corruption.graph;
-    if (!output.has_vertex_lines) output.vertices.clear();
-    try {
-      WriteG2oFile(output, FLAGS_output, "");
-    } catch (const std::exception&) {
-      // Both files or neither.
-      std::remove(FLAGS_truth.c_str());
-      throw;
-    }
-    std::printf("corrupt: %zu outliers (%s) among %d loop closures of %s -> %s, "
-                "list %s\n",
-                corruption.outliers.size(), CorruptionModeName(options.mode),
-                corruption.loop_closures, argv[1], FLAGS_output.c_str(),
-                FLAGS_truth.c_str());
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s\n", error.what());
-    return kExitFailure;
+    WriteG2oFile(output, FLAGS_output, "");
+  } catch (const std::exception&) {
+    // Both files or neither.
+    std::remove(FLAGS_truth.c_str());
+    throw;
   }
+  std::printf("corrupt: %zu outliers (%s) among %d loop closures of %s -> %s, "
+              "list %s\n",
+              corruption.outliers.size(), CorruptionModeName(options.mode),
+              corruption.loop_closures, argv[1], FLAGS_output.c_str(),
+              FLAGS_truth.c_str());
   return kExitSuccess;
 }
 
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kCorrupt, "corrupt",
-                         "add wrong loop closures to a g2o pose graph (or "
-                         "replace some) and list them",
-                         lieslam::app::RunCorruptCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kCorrupt, "corrupt",
+    "add wrong loop closures to a g2o pose graph (or "
+    "replace some) and list them",
+    lieslam::app::RunCorruptCommand, lieslam::app::ErrorPrefix::kUsageOnly);

@@ -11,7 +11,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,23 +41,12 @@ namespace {
 
 int RunFilterCommand(int argc, char** /*argv*/) {
   filter::LogFilter which;
-  try {
-    if (argc != 1) throw std::invalid_argument("unexpected positional argument");
-    if (FLAGS_data.empty()) throw std::invalid_argument("--data=LOG is required");
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter: %s\n", error.what());
-    return kExitUsage;
-  }
-  LogModel model;
-  try {
-    model = ReadLogHeader(FLAGS_data).model;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter: %s\n", error.what());
-    return kExitFailure;
-  }
+  if (argc != 1) throw UsageError("unexpected positional argument");
+  if (FLAGS_data.empty()) throw UsageError("--data=LOG is required");
+  const LogModel model = ReadLogHeader(FLAGS_data).model;
   // Each model's flags first (bad ones exit 2), then the log and the pass.
   GyroVelocityFilterFlags gyro_velocity_flags;
-  try {
+  AsUsageErrors([&] {
     if (model == LogModel::kGyroVelocity) {
       gyro_velocity_flags = GyroVelocityFilterFlagsFromFlags();
     } else if (model == LogModel::kImu) {
@@ -68,43 +56,30 @@ int RunFilterCommand(int argc, char** /*argv*/) {
                        "is not for se3_landmarks logs");
       which = filter::ParseLogFilter(FLAGS_filter.empty() ? "riekf" : FLAGS_filter);
     }
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter: %s\n", error.what());
-    return kExitUsage;
+  });
+  if (model == LogModel::kGyroVelocity) {
+    return RunGyroVelocityFilter(gyro_velocity::ReadGyroVelocityLog(FLAGS_data),
+                                 gyro_velocity_flags);
   }
-  try {
-    if (model == LogModel::kGyroVelocity) {
-      return RunGyroVelocityFilter(gyro_velocity::ReadGyroVelocityLog(FLAGS_data),
-                                   gyro_velocity_flags);
-    }
-    if (model == LogModel::kImu) return RunImuFilter(imu::ReadImuLog(FLAGS_data));
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter: %s\n", error.what());
-    return kExitFailure;
+  if (model == LogModel::kImu) return RunImuFilter(imu::ReadImuLog(FLAGS_data));
+  const filter::FilterDataset data = filter::ReadFilterLog(FLAGS_data);
+  const filter::LogFilterRun run = filter::RunFilterOnLog(data, which, FLAGS_bias);
+  std::printf("filter %s%s: %d poses, %d corrections\n", filter::LogFilterName(which),
+              FLAGS_bias ? " with gyro bias" : "", data.num_poses(), run.updates);
+  if (data.has_truth()) {
+    double mean_nees = 0.0;
+    for (double n : run.nees) mean_nees += n / run.nees.size();
+    std::printf("RMSE: attitude %.4g rad, position %.4g m; mean NEES %.3f (%d "
+                "dof), %.1f%% of corrections inside the 99%% band\n",
+                run.attitude_rmse, run.position_rmse, mean_nees,
+                FLAGS_bias ? 9 : 6, 100 * run.nees_inside);
   }
-  try {
-    const filter::FilterDataset data = filter::ReadFilterLog(FLAGS_data);
-    const filter::LogFilterRun run = filter::RunFilterOnLog(data, which, FLAGS_bias);
-    std::printf("filter %s%s: %d poses, %d corrections\n", filter::LogFilterName(which),
-                FLAGS_bias ? " with gyro bias" : "", data.num_poses(), run.updates);
-    if (data.has_truth()) {
-      double mean_nees = 0.0;
-      for (double n : run.nees) mean_nees += n / run.nees.size();
-      std::printf("RMSE: attitude %.4g rad, position %.4g m; mean NEES %.3f (%d "
-                  "dof), %.1f%% of corrections inside the 99%% band\n",
-                  run.attitude_rmse, run.position_rmse, mean_nees,
-                  FLAGS_bias ? 9 : 6, 100 * run.nees_inside);
-    }
-    if (!FLAGS_output.empty()) WriteTum(FLAGS_output, run.times, run.estimates);
-    if (!FLAGS_sigma_output.empty()) {
-      WritePoseSigmas(FLAGS_sigma_output, run.times, run.sigmas);
-    }
-    if (!FLAGS_nees_output.empty()) {
-      filter::WriteNeesCsv(run, FLAGS_bias ? 9 : 6, FLAGS_nees_output);
-    }
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter: %s\n", error.what());
-    return kExitFailure;
+  if (!FLAGS_output.empty()) WriteTum(FLAGS_output, run.times, run.estimates);
+  if (!FLAGS_sigma_output.empty()) {
+    WritePoseSigmas(FLAGS_sigma_output, run.times, run.sigmas);
+  }
+  if (!FLAGS_nees_output.empty()) {
+    filter::WriteNeesCsv(run, FLAGS_bias ? 9 : 6, FLAGS_nees_output);
   }
   return kExitSuccess;
 }

@@ -17,7 +17,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -62,7 +61,7 @@ extern "C" void RequestStudyStop(int signal_number) {
 
 int RunFilterStudyCommand(int argc, char** /*argv*/) {
   filter::StudyOptions options;
-  try {
+  AsUsageErrors([&] {
     if (argc != 1) throw std::invalid_argument("unexpected positional argument");
     options.sweep = FlagGiven("sweep") ? FLAGS_sweep : "none";
     if (options.sweep == "stereo-attitude") {
@@ -101,12 +100,11 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
     options.threads = FLAGS_threads;
     options.seed = FLAGS_seed;
     options.bias = FLAGS_bias;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter-study: %s\n", error.what());
-    return kExitUsage;
-  }
+  });
+  // A folder run's study checks its options (and --shard) as it starts:
+  // what it refuses there is a bad command line.
   if (!FLAGS_out.empty()) {
-    try {
+    return AsUsageErrors([&] {
       filter::StudyRunOptions run;
       run.out_dir = FLAGS_out;
       ParseShardFlag(FLAGS_shard, &run.shard_index, &run.shard_count);
@@ -129,45 +127,28 @@ int RunFilterStudyCommand(int argc, char** /*argv*/) {
                               .c_str());
       }
       return kExitSuccess;
-    } catch (const std::invalid_argument& error) {
-      std::fprintf(stderr, "filter-study: %s\n", error.what());
-      return kExitUsage;
-    } catch (const std::exception& error) {
-      std::fprintf(stderr, "filter-study: %s\n", error.what());
-      return kExitFailure;
-    }
+    });
   }
   if (FlagGiven("shard") || FLAGS_resume) {
-    std::fprintf(stderr, "filter-study: --shard and --resume need --out=DIR\n");
-    return kExitUsage;
+    throw UsageError("--shard and --resume need --out=DIR");
   }
-  try {
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<filter::TrialResult> results = filter::RunFilterStudy(options);
-    const double seconds = SecondsSince(start);
-    const std::string table = filter::StudySummaryTable(options, results);
-    std::printf("%s", table.c_str());
-    const size_t runs = results.size();
-    std::printf("filter-study: %zu filter runs (%d levels x %d trials) in "
-                "%.2f s, %.0f runs/s\n",
-                runs, static_cast<int>(options.levels.size()), options.trials,
-                seconds, runs / seconds);
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter-study: %s\n", error.what());
-    return kExitFailure;
-  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<filter::TrialResult> results = filter::RunFilterStudy(options);
+  const double seconds = SecondsSince(start);
+  const std::string table = filter::StudySummaryTable(options, results);
+  std::printf("%s", table.c_str());
+  const size_t runs = results.size();
+  std::printf("filter-study: %zu filter runs (%d levels x %d trials) in "
+              "%.2f s, %.0f runs/s\n",
+              runs, static_cast<int>(options.levels.size()), options.trials,
+              seconds, runs / seconds);
   return kExitSuccess;
 }
 
 int RunFilterStudyMergeCommand(int argc, char** argv) {
-  try {
-    if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
-    filter::MergeFilterStudy(std::vector<std::string>(argv + 1, argv + argc), FLAGS_out);
-    return kExitSuccess;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "filter-study-merge: %s\n", error.what());
-    return kExitFailure;
-  }
+  if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
+  filter::MergeFilterStudy(std::vector<std::string>(argv + 1, argv + argc), FLAGS_out);
+  return kExitSuccess;
 }
 
 }  // namespace

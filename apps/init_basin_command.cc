@@ -6,7 +6,6 @@
 #include <gflags/gflags.h>
 
 #include <cstdio>
-#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -30,50 +29,45 @@ bool IsDefault(const char* flag) {
 
 int RunInitBasinCommand(int argc, char** /*argv*/) {
   KeepSolverBuffersMapped();
-  try {
-    RejectUnusedCommonFlags();
-    RejectGivenFlags({"keyframes", "preintegration"},
-                     "is for slam, compare, montecarlo and bench-keyframes");
-    if (argc > 1) throw std::invalid_argument("unexpected positional argument");
-    if (!FLAGS_data.empty()) {
-      throw std::invalid_argument("--data: the basin study simulates its data");
-    }
-    if (FLAGS_trials < 1) throw std::invalid_argument("--trials must be >= 1");
-    imu::BasinStudyConfig config;
-    config.trials.scenario = ScenarioFromFlags();
-    config.trials.sweeps = imu::ParseNoiseSweeps(FLAGS_sweep);
-    if (!FLAGS_levels.empty()) {
-      config.trials.levels = imu::ParseLevelRange(FLAGS_levels);
-    }
-    config.trials.trials = FLAGS_trials;
-    // Approaches 1 and 3 (right and left perturbation) unless given.
-    config.trials.approaches = imu::ParseApproachList(
-        IsDefault("approaches") ? "1,3" : FLAGS_approaches);
-    config.trials.modes = imu::ParseJacobianModeList(FLAGS_jacobians);
-    config.trials.solver = ParseSolverKind(FLAGS_solver);
-    config.trials.solver_name = FLAGS_solver;
-    config.trials.max_iterations = FLAGS_max_iterations;
-    config.trials.seed = FLAGS_seed;
-    config.top_fraction = FLAGS_top;
-    config.window = ParseWindowLength(FLAGS_window_length);
-    const std::vector<imu::BasinSolve> solves =
-        imu::RunBasinStudy(config, FLAGS_threads);
-    if (!FLAGS_out.empty()) {
-      AtomicFile file(FLAGS_out);
-      file.stream() << imu::BasinCsv(solves);
-      file.Commit();
-    }
-    std::printf("window %s, solver %s, max %d iterations, seed %llu; reached "
-                "= relative final-cost difference to the truth start <= 1e-6\n",
-                WindowLengthText(config.window).c_str(), FLAGS_solver.c_str(),
-                FLAGS_max_iterations,
-                static_cast<unsigned long long>(FLAGS_seed));
-    std::printf("%s", imu::BasinTable(solves).c_str());
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "init-basin: %s\n", e.what());
-    return 1;
+  RejectUnusedCommonFlags();
+  RejectGivenFlags({"keyframes", "preintegration"},
+                   "is for slam, compare, montecarlo and bench-keyframes");
+  if (argc > 1) throw std::invalid_argument("unexpected positional argument");
+  if (!FLAGS_data.empty()) {
+    throw std::invalid_argument("--data: the basin study simulates its data");
   }
+  if (FLAGS_trials < 1) throw std::invalid_argument("--trials must be >= 1");
+  imu::BasinStudyConfig config;
+  config.trials.scenario = ScenarioFromFlags();
+  config.trials.sweeps = imu::ParseNoiseSweeps(FLAGS_sweep);
+  if (!FLAGS_levels.empty()) {
+    config.trials.levels = imu::ParseLevelRange(FLAGS_levels);
+  }
+  config.trials.trials = FLAGS_trials;
+  // Approaches 1 and 3 (right and left perturbation) unless given.
+  config.trials.approaches = imu::ParseApproachList(
+      IsDefault("approaches") ? "1,3" : FLAGS_approaches);
+  config.trials.modes = imu::ParseJacobianModeList(FLAGS_jacobians);
+  config.trials.solver = ParseSolverKind(FLAGS_solver);
+  config.trials.solver_name = FLAGS_solver;
+  config.trials.max_iterations = FLAGS_max_iterations;
+  config.trials.seed = FLAGS_seed;
+  config.top_fraction = FLAGS_top;
+  config.window = ParseWindowLength(FLAGS_window_length);
+  const std::vector<imu::BasinSolve> solves =
+      imu::RunBasinStudy(config, FLAGS_threads);
+  if (!FLAGS_out.empty()) {
+    AtomicFile file(FLAGS_out);
+    file.stream() << imu::BasinCsv(solves);
+    file.Commit();
+  }
+  std::printf("window %s, solver %s, max %d iterations, seed %llu; reached "
+              "= relative final-cost difference to the truth start <= 1e-6\n",
+              WindowLengthText(config.window).c_str(), FLAGS_solver.c_str(),
+              FLAGS_max_iterations,
+              static_cast<unsigned long long>(FLAGS_seed));
+  std::printf("%s", imu::BasinTable(solves).c_str());
+  return 0;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -79,6 +80,37 @@ void PrintCommandHelp(const Command& command) {
   }
 }
 
+// The start of the stderr line of an error `command` threw: a UsageError when
+// `usage`, any other std::exception else.
+std::string ErrorLinePrefix(const Command& command, bool usage) {
+  switch (command.error_prefix) {
+    case ErrorPrefix::kCommand:
+      return command.name + ": ";
+    case ErrorPrefix::kProgram:
+      return "lieslam " + command.name + ": ";
+    case ErrorPrefix::kUsageOnly:
+      return usage ? "lieslam " + command.name + ": " : "";
+    case ErrorPrefix::kNone:
+      return "";
+  }
+  return "";
+}
+
+// The one error path of every command (apps/command.h, "Errors").
+int RunCommand(const Command& command, int argc, char** argv) {
+  try {
+    return command.run(argc, argv);
+  } catch (const UsageError& error) {
+    std::fprintf(stderr, "%s%s\n", ErrorLinePrefix(command, true).c_str(),
+                 error.what());
+    return kExitUsage;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s%s\n", ErrorLinePrefix(command, false).c_str(),
+                 error.what());
+    return kExitFailure;
+  }
+}
+
 // A large pose graph touches tens of megabytes of fresh memory once, and on
 // the 2-vCPU VMs lieslam is benchmarked on each 4 KB page fault is costly:
 // glibc's malloc backed by transparent huge pages (the glibc.malloc.hugetlb=1
@@ -146,5 +178,5 @@ int main(int argc, char** argv) {
   gflags::ParseCommandLineFlags(&command_argc, &command_argv, true);
   FLAGS_logtostderr = true;
   google::InitGoogleLogging(argv[0]);
-  return it->run(command_argc, command_argv);
+  return lieslam::app::RunCommand(*it, command_argc, command_argv);
 }

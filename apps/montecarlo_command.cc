@@ -7,7 +7,6 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <exception>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -49,89 +48,79 @@ extern "C" void RequestStop(int signal_number) {
 
 int RunMonteCarloCommand(int argc, char** /*argv*/) {
   KeepSolverBuffersMapped();
-  try {
-    RejectUnusedCommonFlags();
-    if (argc > 1) throw std::invalid_argument("unexpected positional argument");
-    if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
-    if (!FLAGS_data.empty()) {
-      throw std::invalid_argument("--data: Monte Carlo runs simulate their data");
-    }
-    if (FLAGS_trials < 1) throw std::invalid_argument("--trials must be >= 1");
-    imu::MonteCarloConfig config;
-    config.scenario = ScenarioFromFlags();
-    config.sweeps = imu::ParseNoiseSweeps(FLAGS_sweep);
-    if (!FLAGS_levels.empty()) {
-      config.levels = imu::ParseLevelRange(FLAGS_levels);
-    }
-    config.trials = FLAGS_trials;
-    config.approaches = imu::ParseApproachList(FLAGS_approaches);
-    // slam's --jacobians defaults to exact; a sweep compares both modes.
-    const bool jacobians_given =
-        !gflags::GetCommandLineFlagInfoOrDie("jacobians").is_default;
-    config.modes = imu::ParseJacobianModeList(
-        jacobians_given ? FLAGS_jacobians : "exact,thesis");
-    // The shared --solver defaults to lm; a sweep keeps the thesis's
-    // Gauss-Newton (MonteCarloConfig::solver) unless the flag is given.
-    if (!gflags::GetCommandLineFlagInfoOrDie("solver").is_default) {
-      config.solver = ParseSolverKind(FLAGS_solver);
-      config.solver_name = FLAGS_solver;
-    }
-    // The shared --max_iterations defaults to 100; a sweep keeps its own
-    // budget (MonteCarloConfig::max_iterations) unless the flag is given.
-    if (!gflags::GetCommandLineFlagInfoOrDie("max_iterations").is_default) {
-      config.max_iterations = FLAGS_max_iterations;
-    }
-    config.seed = FLAGS_seed;
-    config.nees = FLAGS_nees;
-    config.solve_every_approach = FLAGS_solve_every_approach;
-    if (FlagGiven("preintegration")) {
-      throw std::invalid_argument(
-          "montecarlo solves each approach with its own preintegrated error; "
-          "--preintegration is for slam");
-    }
-    if (!FLAGS_keyframes.empty()) {
-      config.keyframes = imu::ParseKeyframeSchedule(FLAGS_keyframes);
-      if (config.nees) {
-        throw std::invalid_argument("--nees is not available with --keyframes");
-      }
-    }
-    imu::MonteCarloRunOptions options;
-    options.out_dir = FLAGS_out;
-    options.threads = FLAGS_threads;
-    ParseShardFlag(FLAGS_shard, &options.shard_index, &options.shard_count);
-    options.resume = FLAGS_resume;
-    if (!FLAGS_only.empty()) options.only = imu::ParseTrialKey(FLAGS_only);
-    options.progress = stderr;
-    options.progress_is_terminal = ::isatty(::fileno(stderr)) == 1;
-    options.stop = &interrupt_requested;
-    std::signal(SIGINT, RequestStop);
-    const imu::MonteCarloRunStatus status = imu::RunMonteCarlo(config, options);
-    std::signal(SIGINT, SIG_DFL);
-    if (!status.finished) {
-      std::fprintf(stderr,
-                   "montecarlo: interrupted: %zu of %zu trials written to %s; "
-                   "rerun with --resume to finish\n",
-                   status.trials_written, status.trials_planned,
-                   FLAGS_out.c_str());
-      return kExitInterrupted;
-    }
-    return kExitSuccess;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "montecarlo: %s\n", e.what());
-    return kExitFailure;
+  RejectUnusedCommonFlags();
+  if (argc > 1) throw std::invalid_argument("unexpected positional argument");
+  if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
+  if (!FLAGS_data.empty()) {
+    throw std::invalid_argument("--data: Monte Carlo runs simulate their data");
   }
+  if (FLAGS_trials < 1) throw std::invalid_argument("--trials must be >= 1");
+  imu::MonteCarloConfig config;
+  config.scenario = ScenarioFromFlags();
+  config.sweeps = imu::ParseNoiseSweeps(FLAGS_sweep);
+  if (!FLAGS_levels.empty()) {
+    config.levels = imu::ParseLevelRange(FLAGS_levels);
+  }
+  config.trials = FLAGS_trials;
+  config.approaches = imu::ParseApproachList(FLAGS_approaches);
+  // slam's --jacobians defaults to exact; a sweep compares both modes.
+  const bool jacobians_given =
+      !gflags::GetCommandLineFlagInfoOrDie("jacobians").is_default;
+  config.modes = imu::ParseJacobianModeList(
+      jacobians_given ? FLAGS_jacobians : "exact,thesis");
+  // The shared --solver defaults to lm; a sweep keeps the thesis's
+  // Gauss-Newton (MonteCarloConfig::solver) unless the flag is given.
+  if (!gflags::GetCommandLineFlagInfoOrDie("solver").is_default) {
+    config.solver = ParseSolverKind(FLAGS_solver);
+    config.solver_name = FLAGS_solver;
+  }
+  // The shared --max_iterations defaults to 100; a sweep keeps its own
+  // budget (MonteCarloConfig::max_iterations) unless the flag is given.
+  if (!gflags::GetCommandLineFlagInfoOrDie("max_iterations").is_default) {
+    config.max_iterations = FLAGS_max_iterations;
+  }
+  config.seed = FLAGS_seed;
+  config.nees = FLAGS_nees;
+  config.solve_every_approach = FLAGS_solve_every_approach;
+  if (FlagGiven("preintegration")) {
+    throw std::invalid_argument(
+        "montecarlo solves each approach with its own preintegrated error; "
+        "--preintegration is for slam");
+  }
+  if (!FLAGS_keyframes.empty()) {
+    config.keyframes = imu::ParseKeyframeSchedule(FLAGS_keyframes);
+    if (config.nees) {
+      throw std::invalid_argument("--nees is not available with --keyframes");
+    }
+  }
+  imu::MonteCarloRunOptions options;
+  options.out_dir = FLAGS_out;
+  options.threads = FLAGS_threads;
+  ParseShardFlag(FLAGS_shard, &options.shard_index, &options.shard_count);
+  options.resume = FLAGS_resume;
+  if (!FLAGS_only.empty()) options.only = imu::ParseTrialKey(FLAGS_only);
+  options.progress = stderr;
+  options.progress_is_terminal = ::isatty(::fileno(stderr)) == 1;
+  options.stop = &interrupt_requested;
+  std::signal(SIGINT, RequestStop);
+  const imu::MonteCarloRunStatus status = imu::RunMonteCarlo(config, options);
+  std::signal(SIGINT, SIG_DFL);
+  if (!status.finished) {
+    std::fprintf(stderr,
+                 "montecarlo: interrupted: %zu of %zu trials written to %s; "
+                 "rerun with --resume to finish\n",
+                 status.trials_written, status.trials_planned,
+                 FLAGS_out.c_str());
+    return kExitInterrupted;
+  }
+  return kExitSuccess;
 }
 
 int RunMergeCommand(int argc, char** argv) {
-  try {
-    if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
-    imu::MergeMonteCarlo(std::vector<std::string>(argv + 1, argv + argc),
-                         FLAGS_out);
-    return kExitSuccess;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "montecarlo-merge: %s\n", e.what());
-    return kExitFailure;
-  }
+  if (FLAGS_out.empty()) throw std::invalid_argument("--out DIR is required");
+  imu::MergeMonteCarlo(std::vector<std::string>(argv + 1, argv + argc),
+                       FLAGS_out);
+  return kExitSuccess;
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 #include <glog/logging.h>
 
 #include <cstdio>
-#include <exception>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -134,7 +133,7 @@ int RunPgoCommand(int argc, char** argv) {
   TrajectoryFormat format = TrajectoryFormat::kTum;
   PoseGraphOptions options;
   CertifyOptions certify;
-  try {
+  AsUsageErrors([&] {
     options = OptionsFromFlags(&format);
     if (FLAGS_certify) {
       certify = CertifyOptionsFromFlags();
@@ -143,104 +142,97 @@ int RunPgoCommand(int argc, char** argv) {
             "--certify is for the plain least-squares objective (no --robust)");
       }
     }
-  } catch (const std::invalid_argument& error) {
-    std::fprintf(stderr, "lieslam pgo: %s\n", error.what());
-    return kExitUsage;
+  });
+  std::printf("input: %s\n", argv[1]);
+  std::printf("factors: %s, perturbation %s, error %s, information %s\n",
+              options.autodiff ? "autodiff" : "analytic",
+              PerturbationName(options.perturbation),
+              InvariantErrorName(options.error), FLAGS_information.c_str());
+  if (options.gnc) {
+    std::printf(
+        "robust: graduated non-convexity, %s, inlier probability %g, "
+        "known inliers %s (costs below are of the inliers' final solve)\n",
+        FLAGS_robust.c_str(), options.inlier_probability,
+        FLAGS_known_inliers.c_str());
+  } else if (options.robust != RobustLoss::kNone) {
+    std::printf(
+        "robust loss: %s, width %g (costs below are robustified: chi2 = "
+        "sum rho(r^2))\n",
+        FLAGS_robust.c_str(), options.robust_width);
   }
-  try {
-    std::printf("input: %s\n", argv[1]);
-    std::printf("factors: %s, perturbation %s, error %s, information %s\n",
-                options.autodiff ? "autodiff" : "analytic",
-                PerturbationName(options.perturbation),
-                InvariantErrorName(options.error), FLAGS_information.c_str());
-    if (options.gnc) {
-      std::printf(
-          "robust: graduated non-convexity, %s, inlier probability %g, "
-          "known inliers %s (costs below are of the inliers' final solve)\n",
-          FLAGS_robust.c_str(), options.inlier_probability,
-          FLAGS_known_inliers.c_str());
-    } else if (options.robust != RobustLoss::kNone) {
-      std::printf(
-          "robust loss: %s, width %g (costs below are robustified: chi2 = "
-          "sum rho(r^2))\n",
-          FLAGS_robust.c_str(), options.robust_width);
-    }
-    std::fflush(stdout);
-    G2oGraph optimized;
-    PoseGraphSummary summary;
-    int certificate_status = kExitSuccess;
-    if (FLAGS_certify) {
-      std::vector<std::string> warnings;
-      const G2oGraph graph = ReadG2o(argv[1], options.read, &warnings);
-      const CertifiedPoseGraph certified =
-          OptimizeG2oCertified(graph, options, certify, &optimized);
-      summary = certified.refined;
-      const CertificationResult& c = certified.certificate.staircase;
-      std::printf("certified: %s\n",
-                  c.certified && c.relative_gap <= kOptimalRelativeGap ? "yes"
-                                                                       : "no");
-      PrintCertificate(IsotropicGraphFromG2o(graph, certify.rotations),
-                       certified.certificate);
-      std::printf("refinement under pgo's objective from the rounded poses "
-                  "(%.3f s); pgo from its own start (%s): final cost %.17g, "
-                  "%s\n",
-                  certified.refinement_seconds,
-                  InitStrategyName(certified.from_pgo_start.initialization),
-                  certified.from_pgo_start.solve.final_cost,
-                  certified.same_optimum
-                      ? "the same optimum"
-                      : "a worse optimum than the certified start's");
-      certificate_status = CertificateExitStatus(c);
-    } else {
-      summary = OptimizeG2o(argv[1], options, &optimized);
-    }
-    for (const std::string& line : SummaryLines(summary)) {
-      std::printf("%s\n", line.c_str());
-    }
-    const std::string status = ConvergenceLine(summary);
-    if (!FLAGS_output.empty()) {
-      WriteG2oFile(optimized, FLAGS_output, status,
-                   options.gnc ? summary.edges : std::vector<EdgeOutcome>{},
-                   FLAGS_keep_rejected);
-    }
-    if (!FLAGS_edge_report.empty()) {
-      WriteEdgeReport(optimized, summary.edges, FLAGS_edge_report, status);
-    }
-    if (!FLAGS_trajectory.empty()) {
-      WriteTrajectory(optimized, FLAGS_trajectory, format, status);
-    }
-    if (options.marginals && !summary.marginals_error.empty()) {
-      std::fprintf(stderr, "lieslam pgo: %s; %s not written\n",
-                   summary.marginals_error.c_str(), FLAGS_marginals.c_str());
-      return kExitFailure;
-    }
-    if (options.marginals) {
-      std::printf("marginal covariance of %zu vertices: %.6f s\n",
-                  summary.marginals.size(), summary.marginals_time);
-      WriteVertexCovariances(summary.marginals, *options.marginals,
-                             options.perturbation, FLAGS_marginals, status);
-    }
-    if (!summary.solve.converged) {
-      std::fprintf(stderr, "lieslam pgo: not converged (%s)%s\n",
-                   TerminationWithMessage(summary.solve).c_str(),
-                   FLAGS_output.empty() && FLAGS_trajectory.empty()
-                       ? ""
-                       : "; the output holds the last estimate, marked "
-                         "'converged: no'");
-      return kExitNotConverged;
-    }
-    if (certificate_status != kExitSuccess) return certificate_status;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s\n", error.what());
+  std::fflush(stdout);
+  G2oGraph optimized;
+  PoseGraphSummary summary;
+  int certificate_status = kExitSuccess;
+  if (FLAGS_certify) {
+    std::vector<std::string> warnings;
+    const G2oGraph graph = ReadG2o(argv[1], options.read, &warnings);
+    const CertifiedPoseGraph certified =
+        OptimizeG2oCertified(graph, options, certify, &optimized);
+    summary = certified.refined;
+    const CertificationResult& c = certified.certificate.staircase;
+    std::printf("certified: %s\n",
+                c.certified && c.relative_gap <= kOptimalRelativeGap ? "yes"
+                                                                     : "no");
+    PrintCertificate(IsotropicGraphFromG2o(graph, certify.rotations),
+                     certified.certificate);
+    std::printf("refinement under pgo's objective from the rounded poses "
+                "(%.3f s); pgo from its own start (%s): final cost %.17g, "
+                "%s\n",
+                certified.refinement_seconds,
+                InitStrategyName(certified.from_pgo_start.initialization),
+                certified.from_pgo_start.solve.final_cost,
+                certified.same_optimum
+                    ? "the same optimum"
+                    : "a worse optimum than the certified start's");
+    certificate_status = CertificateExitStatus(c);
+  } else {
+    summary = OptimizeG2o(argv[1], options, &optimized);
+  }
+  for (const std::string& line : SummaryLines(summary)) {
+    std::printf("%s\n", line.c_str());
+  }
+  const std::string status = ConvergenceLine(summary);
+  if (!FLAGS_output.empty()) {
+    WriteG2oFile(optimized, FLAGS_output, status,
+                 options.gnc ? summary.edges : std::vector<EdgeOutcome>{},
+                 FLAGS_keep_rejected);
+  }
+  if (!FLAGS_edge_report.empty()) {
+    WriteEdgeReport(optimized, summary.edges, FLAGS_edge_report, status);
+  }
+  if (!FLAGS_trajectory.empty()) {
+    WriteTrajectory(optimized, FLAGS_trajectory, format, status);
+  }
+  if (options.marginals && !summary.marginals_error.empty()) {
+    std::fprintf(stderr, "lieslam pgo: %s; %s not written\n",
+                 summary.marginals_error.c_str(), FLAGS_marginals.c_str());
     return kExitFailure;
   }
+  if (options.marginals) {
+    std::printf("marginal covariance of %zu vertices: %.6f s\n",
+                summary.marginals.size(), summary.marginals_time);
+    WriteVertexCovariances(summary.marginals, *options.marginals,
+                           options.perturbation, FLAGS_marginals, status);
+  }
+  if (!summary.solve.converged) {
+    std::fprintf(stderr, "lieslam pgo: not converged (%s)%s\n",
+                 TerminationWithMessage(summary.solve).c_str(),
+                 FLAGS_output.empty() && FLAGS_trajectory.empty()
+                     ? ""
+                     : "; the output holds the last estimate, marked "
+                       "'converged: no'");
+    return kExitNotConverged;
+  }
+  if (certificate_status != kExitSuccess) return certificate_status;
   return kExitSuccess;
 }
 
 }  // namespace
 }  // namespace lieslam::app
 
-LIESLAM_REGISTER_COMMAND(kPgo, "pgo",
-                         "optimize a g2o pose graph (2D/3D poses, priors, "
-                         "landmarks)",
-                         lieslam::app::RunPgoCommand);
+LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(
+    kPgo, "pgo",
+    "optimize a g2o pose graph (2D/3D poses, priors, "
+    "landmarks)",
+    lieslam::app::RunPgoCommand, lieslam::app::ErrorPrefix::kUsageOnly);

@@ -69,7 +69,7 @@ std::vector<double> ParseLevels(const std::string& text) {
 
 int RunPreintegrationStudyCommand(int argc, char** /*argv*/) {
   std::vector<imu::PreintegrationStudyOptions> studies;
-  try {
+  AsUsageErrors([&] {
     if (argc != 1) throw std::invalid_argument("unexpected positional argument");
     std::vector<std::string> sweeps;
     if (FLAGS_sweep == "all") {
@@ -98,11 +98,9 @@ int RunPreintegrationStudyCommand(int argc, char** /*argv*/) {
       imu::CheckPreintegrationStudyOptions(options);
       studies.push_back(options);
     }
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "preintegration-study: %s\n", error.what());
-    return kExitUsage;
-  }
-  try {
+  });
+  // What the study itself refuses of its options is a bad command line too.
+  AsUsageErrors([&] {
     if (!FLAGS_out.empty()) std::filesystem::create_directories(FLAGS_out);
     std::string summary = "# Preintegration consistency\n\n";
     for (const imu::PreintegrationStudyOptions& options : studies) {
@@ -130,13 +128,7 @@ int RunPreintegrationStudyCommand(int argc, char** /*argv*/) {
       file.stream() << summary;
       file.Commit();
     }
-  } catch (const std::invalid_argument& error) {
-    std::fprintf(stderr, "preintegration-study: %s\n", error.what());
-    return kExitUsage;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "preintegration-study: %s\n", error.what());
-    return kExitFailure;
-  }
+  });
   return kExitSuccess;
 }
 

@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <stdexcept>
 
 #include "apps/command.h"
@@ -75,67 +74,59 @@ namespace lieslam::app {
 namespace {
 
 int RunSimulateCommand(int /*argc*/, char** /*argv*/) {
-  if (FLAGS_out.empty()) {
-    std::fprintf(stderr, "simulate: --out FILE is required\n");
-    return 2;
+  if (FLAGS_out.empty()) throw UsageError("--out FILE is required");
+  if (FLAGS_model != "imu" && FlagGiven("simulator")) {
+    throw std::invalid_argument("--simulator is for --model=imu");
   }
-  try {
-    if (FLAGS_model != "imu" && FlagGiven("simulator")) {
-      throw std::invalid_argument("--simulator is for --model=imu");
+  if (FLAGS_model == "gyro_velocity") {
+    gyro_velocity::SimulationOptions options;
+    options.duration = FLAGS_duration;
+    if (!gflags::GetCommandLineFlagInfoOrDie("imu_rate").is_default) {
+      options.rate = FLAGS_imu_rate;
     }
-    if (FLAGS_model == "gyro_velocity") {
-      gyro_velocity::SimulationOptions options;
-      options.duration = FLAGS_duration;
-      if (!gflags::GetCommandLineFlagInfoOrDie("imu_rate").is_default) {
-        options.rate = FLAGS_imu_rate;
-      }
-      options.num_landmarks = FLAGS_num_landmarks;
-      options.noise_scale = FLAGS_noise_scale;
-      options.seed = FLAGS_seed;
-      const gyro_velocity::Dataset data = gyro_velocity::Simulate(options);
-      gyro_velocity::WriteGyroVelocityLog(data, FLAGS_out);
-      std::printf("simulate: gyro_velocity, %d poses, %d landmarks, %zu stereo "
-                  "measurements -> %s\n",
-                  data.num_poses(), data.num_landmarks,
-                  data.measurements.size(), FLAGS_out.c_str());
-      return 0;
-    }
-    if (FLAGS_model == "se3_landmarks") {
-      filter::ScenarioOptions options;
-      if (FlagGiven("duration")) options.duration = FLAGS_duration;
-      options.num_landmarks = FLAGS_num_landmarks;
-      options.sigma_gyro = FLAGS_sigma_gyro;
-      options.sigma_measurement = FLAGS_sigma_landmark;
-      if (FlagGiven("sigma_gyro_bias")) options.sigma_gyro_bias = FLAGS_sigma_gyro_bias;
-      options.seed = FLAGS_seed;
-      const filter::Scenario scenario = filter::Simulate(options);
-      // The filters start from the prior: the true pose 0 with Table 4.1's
-      // sigmas (attitude pi/4, position 0.1).
-      Eigen::Matrix<double, 6, 1> prior_sigma;
-      prior_sigma << Eigen::Vector3d::Constant(M_PI / 4), Eigen::Vector3d::Constant(0.1);
-      const filter::FilterDataset data =
-          filter::DatasetFromScenario(scenario, prior_sigma);
-      filter::WriteFilterLog(data, FLAGS_out);
-      std::printf("simulate: se3_landmarks, %d poses, %d landmarks, %zu position "
-                  "and %zu relpos measurements -> %s\n",
-                  data.num_poses(), data.num_landmarks, data.positions.size(),
-                  data.relatives.size(), FLAGS_out.c_str());
-      return 0;
-    }
-    if (FLAGS_model != "imu") {
-      throw std::invalid_argument("--model must be imu, gyro_velocity or se3_landmarks, got '" +
-                                  FLAGS_model + "'");
-    }
-    const imu::Dataset data = SimulateFromFlags();
-    imu::WriteImuLog(data, FLAGS_out);
-    std::printf("simulate: %s, %d states, %d landmarks, %zu measurements -> "
-                "%s\n",
-                FLAGS_simulator.c_str(), data.num_states(), data.num_landmarks,
+    options.num_landmarks = FLAGS_num_landmarks;
+    options.noise_scale = FLAGS_noise_scale;
+    options.seed = FLAGS_seed;
+    const gyro_velocity::Dataset data = gyro_velocity::Simulate(options);
+    gyro_velocity::WriteGyroVelocityLog(data, FLAGS_out);
+    std::printf("simulate: gyro_velocity, %d poses, %d landmarks, %zu stereo "
+                "measurements -> %s\n",
+                data.num_poses(), data.num_landmarks,
                 data.measurements.size(), FLAGS_out.c_str());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "simulate: %s\n", e.what());
-    return 1;
+    return 0;
   }
+  if (FLAGS_model == "se3_landmarks") {
+    filter::ScenarioOptions options;
+    if (FlagGiven("duration")) options.duration = FLAGS_duration;
+    options.num_landmarks = FLAGS_num_landmarks;
+    options.sigma_gyro = FLAGS_sigma_gyro;
+    options.sigma_measurement = FLAGS_sigma_landmark;
+    if (FlagGiven("sigma_gyro_bias")) options.sigma_gyro_bias = FLAGS_sigma_gyro_bias;
+    options.seed = FLAGS_seed;
+    const filter::Scenario scenario = filter::Simulate(options);
+    // The filters start from the prior: the true pose 0 with Table 4.1's
+    // sigmas (attitude pi/4, position 0.1).
+    Eigen::Matrix<double, 6, 1> prior_sigma;
+    prior_sigma << Eigen::Vector3d::Constant(M_PI / 4), Eigen::Vector3d::Constant(0.1);
+    const filter::FilterDataset data =
+        filter::DatasetFromScenario(scenario, prior_sigma);
+    filter::WriteFilterLog(data, FLAGS_out);
+    std::printf("simulate: se3_landmarks, %d poses, %d landmarks, %zu position "
+                "and %zu relpos measurements -> %s\n",
+                data.num_poses(), data.num_landmarks, data.positions.size(),
+                data.relatives.size(), FLAGS_out.c_str());
+    return 0;
+  }
+  if (FLAGS_model != "imu") {
+    throw std::invalid_argument("--model must be imu, gyro_velocity or se3_landmarks, got '" +
+                                FLAGS_model + "'");
+  }
+  const imu::Dataset data = SimulateFromFlags();
+  imu::WriteImuLog(data, FLAGS_out);
+  std::printf("simulate: %s, %d states, %d landmarks, %zu measurements -> "
+              "%s\n",
+              FLAGS_simulator.c_str(), data.num_states(), data.num_landmarks,
+              data.measurements.size(), FLAGS_out.c_str());
   return 0;
 }
 

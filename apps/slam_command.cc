@@ -9,7 +9,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <exception>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -118,67 +117,57 @@ int Finish(const imu::Solution& solution, const imu::Dataset& data,
 
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
-  try {
-    if (IsGyroVelocityLog()) {
-      return RunGyroVelocitySlam(
-          gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
-    }
-    RejectUnusedCommonFlags(/*writes_output=*/true);
-    const InitStrategy init =
-        InitStrategyFromFlag(InitStrategy::kDeadReckoning, imu::kImuStarts);
-    imu::InitializationOptions options = InitializationOptionsFromFlags();
-    options.solve.record_iterations = true;
-    std::optional<imu::KeyframeOptions> keyframes;
-    try {
-      keyframes = KeyframeOptionsFromFlags(options, init);
-      if (keyframes) keyframes->marginals = !FLAGS_sigma_output.empty();
-    } catch (const std::invalid_argument& e) {
-      std::fprintf(stderr, "slam: %s\n", e.what());
-      return kExitUsage;
-    }
-    const imu::Dataset data = LoadOrSimulate();
-    if (keyframes) {
-      imu::RejectUnmeasuredLandmarks(
-          data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
-      return RunKeyframeSlam(data, *keyframes, options, FLAGS_sigma_output);
-    }
-    imu::RejectUnmeasuredLandmarks(data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
-    if (init == InitStrategy::kTruth && !data.has_truth()) {
-      throw std::invalid_argument("--init=truth: the data has no ground truth");
-    }
-    std::printf("approach %d, jacobians %s, solver %s, init %s: %d states, "
-                "%d landmarks\n",
-                FLAGS_approach, JacobianModeName(options.mode),
-                FLAGS_solver.c_str(), InitStrategyName(init), data.num_states(),
-                data.num_landmarks);
-    if (init != InitStrategy::kCompare) {
-      StartRun run;
-      return Finish(imu::SolveFrom(init, data, options, &run), data, options);
-    }
-    const imu::Comparison comparison =
-        imu::CompareInitializations(data, options);
-    const MultiStart<imu::Solution>& starts = comparison.starts;
-    for (const StartRun& run : starts.runs) PrintStartLine(run);
-    if (comparison.truth) {
-      PrintStartLine(*comparison.truth);
-      const double truth_cost = comparison.truth->report.final_cost;
-      for (const StartRun& run : starts.runs) {
-        const double difference =
-            RelativeCostDifference(run.report.final_cost, truth_cost);
-        std::printf("%s vs truth start: relative cost difference %.3e (%s)\n",
-                    InitStrategyName(run.strategy), difference,
-                    ReachesOptimum(run.report.final_cost, truth_cost)
-                        ? "same optimum"
-                        : "different optimum");
-      }
-    }
-    std::printf("kept %s (lowest final cost)\n",
-                InitStrategyName(starts.runs[starts.kept].strategy));
-    return Finish(starts.solution, data, options);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "slam: %s\n", e.what());
-    return kExitFailure;
+  if (IsGyroVelocityLog()) {
+    return RunGyroVelocitySlam(
+        gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
   }
+  RejectUnusedCommonFlags(/*writes_output=*/true);
+  const InitStrategy init =
+      InitStrategyFromFlag(InitStrategy::kDeadReckoning, imu::kImuStarts);
+  imu::InitializationOptions options = InitializationOptionsFromFlags();
+  options.solve.record_iterations = true;
+  std::optional<imu::KeyframeOptions> keyframes =
+      AsUsageErrors([&] { return KeyframeOptionsFromFlags(options, init); });
+  if (keyframes) keyframes->marginals = !FLAGS_sigma_output.empty();
+  const imu::Dataset data = LoadOrSimulate();
+  if (keyframes) {
+    imu::RejectUnmeasuredLandmarks(
+        data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
+    return RunKeyframeSlam(data, *keyframes, options, FLAGS_sigma_output);
+  }
+  imu::RejectUnmeasuredLandmarks(data, FLAGS_data.empty() ? "simulated data" : FLAGS_data);
+  if (init == InitStrategy::kTruth && !data.has_truth()) {
+    throw std::invalid_argument("--init=truth: the data has no ground truth");
+  }
+  std::printf("approach %d, jacobians %s, solver %s, init %s: %d states, "
+              "%d landmarks\n",
+              FLAGS_approach, JacobianModeName(options.mode),
+              FLAGS_solver.c_str(), InitStrategyName(init), data.num_states(),
+              data.num_landmarks);
+  if (init != InitStrategy::kCompare) {
+    StartRun run;
+    return Finish(imu::SolveFrom(init, data, options, &run), data, options);
+  }
+  const imu::Comparison comparison =
+      imu::CompareInitializations(data, options);
+  const MultiStart<imu::Solution>& starts = comparison.starts;
+  for (const StartRun& run : starts.runs) PrintStartLine(run);
+  if (comparison.truth) {
+    PrintStartLine(*comparison.truth);
+    const double truth_cost = comparison.truth->report.final_cost;
+    for (const StartRun& run : starts.runs) {
+      const double difference =
+          RelativeCostDifference(run.report.final_cost, truth_cost);
+      std::printf("%s vs truth start: relative cost difference %.3e (%s)\n",
+                  InitStrategyName(run.strategy), difference,
+                  ReachesOptimum(run.report.final_cost, truth_cost)
+                      ? "same optimum"
+                      : "different optimum");
+    }
+  }
+  std::printf("kept %s (lowest final cost)\n",
+              InitStrategyName(starts.runs[starts.kept].strategy));
+  return Finish(starts.solution, data, options);
 }
 
 }  // namespace
