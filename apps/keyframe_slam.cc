@@ -46,14 +46,10 @@ std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
   return keyframes;
 }
 
-int RunKeyframeSlam(const imu::Dataset& data,
-                    const imu::KeyframeOptions& keyframes,
-                    const imu::InitializationOptions& options,
-                    const std::string& sigma_output) {
-  const imu::KeyframeSolution result =
-      imu::SolveKeyframes(data, keyframes, options.solve);
-  const imu::Solution& solution = result.solution;
-  const SolveReport& report = solution.report;
+void PrintKeyframeSolve(const imu::Dataset& data,
+                        const imu::KeyframeOptions& keyframes,
+                        const imu::KeyframeSolution& result) {
+  const SolveReport& report = result.solution.report;
   std::printf("keyframes %s: %zu of %d states, preintegration %s, "
               "perturbation %s; %zu samples preintegrated in %.4f s\n",
               imu::KeyframeScheduleName(keyframes.schedule).c_str(),
@@ -74,6 +70,17 @@ int RunKeyframeSlam(const imu::Dataset& data,
               report.wall_time, report.evaluation_time,
               report.linear_solver_time, result.solves,
               result.reintegrated_intervals);
+}
+
+int RunKeyframeSlam(const imu::Dataset& data,
+                    const imu::KeyframeOptions& keyframes,
+                    const imu::InitializationOptions& options,
+                    const std::string& sigma_output) {
+  const imu::KeyframeSolution result =
+      imu::SolveKeyframes(data, keyframes, options.solve);
+  const imu::Solution& solution = result.solution;
+  const SolveReport& report = solution.report;
+  PrintKeyframeSolve(data, keyframes, result);
   if (data.has_truth()) {
     const Accuracy& e = solution.accuracy;
     std::printf("RMSE at the keyframes: attitude %.4g deg, velocity %.4g m/s, "

@@ -27,6 +27,12 @@ std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
     const imu::InitializationOptions& options,
     InitStrategy init = InitStrategy::kDeadReckoning);
 
+// Prints the schedule, preintegration, start and solver lines of a keyframe
+// solve.
+void PrintKeyframeSolve(const imu::Dataset& data,
+                        const imu::KeyframeOptions& keyframes,
+                        const imu::KeyframeSolution& result);
+
 // Solves `data` on keyframes, prints the result, writes --output and, when
 // `sigma_output` is not empty (keyframes.marginals), the keyframes' marginal
 // sigmas; returns the exit status.

@@ -20,6 +20,7 @@
 #include "apps/gyro_velocity_slam.h"
 #include "apps/imu_scenario.h"
 #include "apps/keyframe_slam.h"
+#include "apps/recorded_slam.h"
 #include "lieslam/gyro_velocity/gyro_velocity_log.h"
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/initialization.h"
@@ -117,6 +118,10 @@ int Finish(const imu::Solution& solution, const imu::Dataset& data,
 
 int RunSlamCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
+  if (IsRecordingFolder()) {
+    RejectUnusedCommonFlags(/*writes_output=*/true);
+    return RunRecordedSlam(InitializationOptionsFromFlags(), FLAGS_sigma_output);
+  }
   if (IsGyroVelocityLog()) {
     return RunGyroVelocitySlam(
         gyro_velocity::ReadGyroVelocityLog(FLAGS_data));
@@ -177,5 +182,7 @@ LIESLAM_REGISTER_COMMAND(kSlam, "slam",
                          "batch IMU + landmark SLAM, one approach (--approach, "
                          "--jacobians, --init, --data or the simulate flags); "
                          "SE(3) stereo SLAM on a gyro_velocity --data log; "
+                         "IMU smoothing of a recorded ASL folder --data with "
+                         "--fixes; "
                          "--output writes the estimate",
                          lieslam::app::RunSlamCommand);

@@ -1,5 +1,7 @@
 #include "lieslam/filter/imu_slam_filter.h"
 
+#include "lieslam/factors/position_fix_factor.h"
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <stdexcept>
@@ -55,7 +57,8 @@ ImuSlamFilter::ImuSlamFilter(const ExtendedPoseBiasd& initial,
       max_measurements_(CheckedCount(max_measurements, noise)) {
   const int most = 15 + 3 * num_landmarks;
   // The predict step borrows w_'s first 15 rows for P_xl (15 x 3 landmarks).
-  const int rows = 3 * std::max(max_measurements, num_landmarks);
+  // A position fix needs 3 rows.
+  const int rows = 3 * std::max({max_measurements, num_landmarks, 1});
   covariance_ = Eigen::MatrixXd::Zero(most, most);
   covariance_.topLeftCorner<15, 15>() = covariance;
   h_.resize(rows, most);
@@ -145,6 +148,33 @@ void ImuSlamFilter::Update(const imu::LandmarkMeasurement* measurements, int cou
   v = w.transpose();
   llt.matrixL().solveInPlace(v);
   covariance_.topLeftCorner(n, n).noalias() -= v.transpose() * v;
+  ApplyCorrection();
+}
+
+void ImuSlamFilter::UpdatePositionFix(const imu::PositionFix& fix) {
+  const int n = dimension_;
+  const Eigen::Matrix<double, 3, 15> hx =
+      PositionFixJacobian<Perturbation::kRight>(state_, fix.lever_arm);
+  const Vector3d z =
+      fix.position - state_.vector(epb::kPosition) - state_.rotation() * fix.lever_arm;
+  // H = [hx, 0]: W = P H^T = P_{., x} hx^T, S = hx W_x + R.
+  auto w = w_.topLeftCorner(n, 3);
+  w.noalias() = covariance_.block(0, 0, n, 15) * hx.transpose();
+  Matrix3d s = hx * w.topRows<15>() + fix.covariance;
+  const Eigen::LLT<Matrix3d> llt(s);
+  if (llt.info() != Eigen::Success) {
+    throw std::runtime_error("ImuSlamFilter: innovation covariance not positive definite");
+  }
+  correction_.head(n).noalias() = w * llt.solve(z);
+  auto v = h_.topLeftCorner(3, n);
+  v = w.transpose();
+  llt.matrixL().solveInPlace(v);
+  covariance_.topLeftCorner(n, n).noalias() -= v.transpose() * v;
+  ApplyCorrection();
+}
+
+void ImuSlamFilter::ApplyCorrection() {
+  const int n = dimension_;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       const double mean = 0.5 * (covariance_(i, j) + covariance_(j, i));
@@ -157,7 +187,8 @@ void ImuSlamFilter::Update(const imu::LandmarkMeasurement* measurements, int cou
   }
 }
 
-imu::Estimate RunImuSlamFilter(const imu::Dataset& data) {
+imu::Estimate RunImuSlamFilter(const imu::Dataset& data,
+                               std::vector<imu::Matrix15>* covariances) {
   const Matrix15 p0 = data.prior.sigma.cwiseAbs2().asDiagonal();
   int most = 0;
   for (auto it = data.measurements.begin(); it != data.measurements.end();) {
@@ -173,6 +204,11 @@ imu::Estimate RunImuSlamFilter(const imu::Dataset& data) {
   std::vector<imu::LandmarkMeasurement> now;
   now.reserve(most);
   auto next = data.measurements.begin();
+  auto next_fix = data.position_fixes.begin();
+  if (covariances != nullptr) {
+    covariances->clear();
+    covariances->reserve(data.num_states());
+  }
   for (int k = 0; k < data.num_states(); ++k) {
     if (k > 0) filter.Predict(data.inputs[k - 1]);
     now.clear();
@@ -180,7 +216,11 @@ imu::Estimate RunImuSlamFilter(const imu::Dataset& data) {
       now.push_back(*next);
     }
     filter.Update(now.data(), static_cast<int>(now.size()));
+    for (; next_fix != data.position_fixes.end() && next_fix->state == k; ++next_fix) {
+      filter.UpdatePositionFix(*next_fix);
+    }
     estimate.states.push_back(filter.state());
+    if (covariances != nullptr) covariances->push_back(filter.state_covariance());
   }
   estimate.landmarks.assign(data.num_landmarks, Vector3d::Zero());
   for (int j = 0; j < data.num_landmarks; ++j) {

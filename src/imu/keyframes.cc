@@ -9,11 +9,15 @@
 #include <thread>
 #include <type_traits>
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <ceres/iteration_callback.h>
 #include <ceres/solver.h>
 
 #include "lieslam/factors/invariant_landmark_factor.h"
 #include "lieslam/factors/landmark_factor.h"
+#include "lieslam/factors/pose_fix_factor.h"
+#include "lieslam/factors/position_fix_factor.h"
 #include "lieslam/factors/prior_factor.h"
 #include "lieslam/lie/pose_axes.h"
 #include "lieslam/solver/marginals.h"
@@ -40,6 +44,49 @@ void CheckData(const Dataset& data) {
       throw std::invalid_argument("measurement of an unknown state/landmark");
     }
   }
+  const auto known = [&](int state) {
+    return state >= 0 && state < data.num_states();
+  };
+  for (const PositionFix& f : data.position_fixes) {
+    if (!known(f.state)) throw std::invalid_argument("position fix of an unknown state");
+  }
+  for (const PoseFix& f : data.pose_fixes) {
+    if (!known(f.state)) throw std::invalid_argument("pose fix of an unknown state");
+  }
+  for (const RelativePoseFix& f : data.relative_pose_fixes) {
+    if (!known(f.first_state) || !known(f.second_state) ||
+        f.first_state >= f.second_state) {
+      throw std::invalid_argument(
+          "relative pose fix needs two known states in time order");
+    }
+  }
+}
+
+// S with S^T S = covariance^-1 (S upper).
+template <int N>
+Eigen::Matrix<double, N, N> SqrtInformationOf(
+    const Eigen::Matrix<double, N, N>& covariance) {
+  const Eigen::Matrix<double, N, N> information =
+      covariance.inverse().template selfadjointView<Eigen::Upper>();
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(information);
+  if (llt.info() != Eigen::Success) {
+    throw std::invalid_argument("a fix's covariance is not positive definite");
+  }
+  return llt.matrixU();
+}
+
+// Every state an aiding measurement is taken at, ascending (with repeats).
+std::vector<int> MeasuredStates(const Dataset& data) {
+  std::vector<int> states;
+  for (const LandmarkMeasurement& m : data.measurements) states.push_back(m.state);
+  for (const PositionFix& f : data.position_fixes) states.push_back(f.state);
+  for (const PoseFix& f : data.pose_fixes) states.push_back(f.state);
+  for (const RelativePoseFix& f : data.relative_pose_fixes) {
+    states.push_back(f.first_state);
+    states.push_back(f.second_state);
+  }
+  std::sort(states.begin(), states.end());
+  return states;
 }
 
 // With SolveOptions::record_iterations: the cost and, with ground truth,
@@ -168,8 +215,8 @@ std::vector<int> SelectKeyframes(const Dataset& data,
   std::vector<bool> forced(data.num_states(), false);
   forced[0] = true;
   forced[last] = true;
-  for (const LandmarkMeasurement& m : data.measurements) {
-    if (m.state >= 0 && m.state <= last) forced[m.state] = true;
+  for (int state : MeasuredStates(data)) {
+    if (state >= 0 && state <= last) forced[state] = true;
   }
   std::vector<int> keyframes = {0};
   for (int k = 1; k <= last; ++k) {
@@ -191,6 +238,37 @@ std::vector<int> SelectKeyframes(const Dataset& data,
     }
   }
   return keyframes;
+}
+
+std::vector<FixedPosition> FixedPositions(const Dataset& data) {
+  std::vector<double> times(data.num_states(), data.start_time);
+  for (int k = 1; k < data.num_states(); ++k) {
+    times[k] = times[k - 1] + data.inputs[k - 1].dt;
+  }
+  std::vector<FixedPosition> fixed;
+  for (const PositionFix& f : data.position_fixes) {
+    fixed.push_back({f.state, times[f.state], f.position, f.lever_arm,
+                     std::sqrt(f.covariance.diagonal().maxCoeff())});
+  }
+  if (fixed.empty()) {
+    for (const PoseFix& f : data.pose_fixes) {
+      fixed.push_back({f.state, times[f.state], f.pose.vector(0),
+                       Eigen::Vector3d::Zero(),
+                       std::sqrt(f.covariance.diagonal().tail<3>().maxCoeff())});
+    }
+  }
+  return fixed;
+}
+
+Eigen::Vector3d FixedVelocity(const std::vector<FixedPosition>& fixed, size_t i,
+                              double* window) {
+  size_t a = i;
+  size_t b = i;
+  while (a > 0 && fixed[i].time - fixed[a].time < 0.5) --a;
+  while (b + 1 < fixed.size() && fixed[b].time - fixed[i].time < 0.5) ++b;
+  if (window != nullptr) *window = fixed[b].time - fixed[a].time;
+  if (a == b) return Eigen::Vector3d::Zero();
+  return (fixed[b].position - fixed[a].position) / (fixed[b].time - fixed[a].time);
 }
 
 PreintegratedError ApproachPreintegratedError(int approach) {
@@ -296,8 +374,27 @@ KeyframeProblem::KeyframeProblem(const Dataset& data,
     const Eigen::Matrix3d sqrt_information = Eigen::Matrix3d::Identity() / sigma;
     const Eigen::Matrix3d covariance =
         Eigen::Matrix3d::Identity() * sigma * sigma;
+    for (const PositionFix& f : data.position_fixes) {
+      const int k = KeyframeOf(f.state);
+      add_residual(new PositionFixFactor<kSide>(f.position, f.lever_arm,
+                                                SqrtInformationOf<3>(f.covariance)),
+                   {state(k)}, k, k);
+    }
+    for (const PoseFix& f : data.pose_fixes) {
+      const int k = KeyframeOf(f.state);
+      add_residual(
+          new PoseFixFactor<kSide>(f.pose, SqrtInformationOf<6>(f.covariance)),
+          {state(k)}, k, k);
+    }
+    for (const RelativePoseFix& f : data.relative_pose_fixes) {
+      const int i = KeyframeOf(f.first_state);
+      const int j = KeyframeOf(f.second_state);
+      add_residual(new RelativePoseFixFactor<kSide>(
+                       f.relative, SqrtInformationOf<6>(f.covariance)),
+                   {state(i), state(j)}, i, j);
+    }
     for (const LandmarkMeasurement& m : data.measurements) {
-      const int k = KeyframeOf(m);
+      const int k = KeyframeOf(m.state);
       ceres::CostFunction* cost = nullptr;
       if (options.mode == JacobianMode::kThesis && options.approach >= 4) {
         cost = new InvariantLandmarkFactor<kSide>(m.position, covariance);
@@ -327,11 +424,28 @@ double* KeyframeProblem::landmark(int j) {
 }
 
 Estimate KeyframeProblem::DeadReckoning() const {
+  const std::vector<FixedPosition> fixed = FixedPositions(data_);
+  std::vector<int> fixed_at(num_keyframes(), -1);
+  for (size_t i = 0; i < fixed.size(); ++i) {
+    fixed_at[KeyframeOf(fixed[i].state)] = static_cast<int>(i);
+  }
+  std::vector<const PoseFix*> pose_at(num_keyframes(), nullptr);
+  for (const PoseFix& f : data_.pose_fixes) pose_at[KeyframeOf(f.state)] = &f;
   Estimate estimate;
   estimate.states.reserve(num_keyframes());
   estimate.states.push_back(data_.prior.mean);
   for (int i = 0; i + 1 < num_keyframes(); ++i) {
-    estimate.states.push_back(PredictInterval(i, estimate.states.back()));
+    ExtendedPoseBiasd x = PredictInterval(i, estimate.states.back());
+    if (const PoseFix* pose = pose_at[i + 1]) {
+      x.quaternion() = pose->pose.quaternion();
+      x.vector(epb::kPosition) = pose->pose.vector(0);
+    }
+    if (fixed_at[i + 1] >= 0) {
+      const FixedPosition& f = fixed[fixed_at[i + 1]];
+      x.vector(epb::kPosition) = f.position - x.rotation() * f.lever_arm;
+      x.vector(epb::kVelocity) = FixedVelocity(fixed, fixed_at[i + 1]);
+    }
+    estimate.states.push_back(x);
   }
   estimate.landmarks.assign(num_landmarks_, Eigen::Vector3d::Zero());
   std::vector<bool> seen(num_landmarks_, false);
@@ -339,7 +453,7 @@ Estimate KeyframeProblem::DeadReckoning() const {
     if (seen[m.landmark]) continue;
     seen[m.landmark] = true;
     estimate.landmarks[m.landmark] =
-        LandmarkFromMeasurement(estimate.states[KeyframeOf(m)], m);
+        LandmarkFromMeasurement(estimate.states[KeyframeOf(m.state)], m);
   }
   return estimate;
 }
@@ -351,9 +465,9 @@ ExtendedPoseBiasd KeyframeProblem::PredictInterval(
              : invariant_[interval].Predict(x, data_.gravity);
 }
 
-int KeyframeProblem::KeyframeOf(const LandmarkMeasurement& m) const {
+int KeyframeProblem::KeyframeOf(int state) const {
   return static_cast<int>(
-      std::lower_bound(keyframes_.begin(), keyframes_.end(), m.state) -
+      std::lower_bound(keyframes_.begin(), keyframes_.end(), state) -
       keyframes_.begin());
 }
 
@@ -397,7 +511,7 @@ int KeyframeProblem::InitializeIncrementally(
       for (auto it = before(p_.keyframes_[begin]); it != before(last_state + 1);
            ++it) {
         const LandmarkMeasurement& m = *it;
-        const int k = p_.KeyframeOf(m);
+        const int k = p_.KeyframeOf(m.state);
         if (first_seen_[m.landmark] < p_.num_keyframes()) continue;
         first_seen_[m.landmark] = k;
         const ExtendedPoseBiasd x{
@@ -584,8 +698,8 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
       for (int k = 0; k < problem.num_keyframes(); ++k) {
         const Matrix15 a = TangentToPoseAxes(result.solution.estimate.states[k],
                                              problem.perturbation());
-        result.sigmas.push_back(
-            (a * covariances[k] * a.transpose()).diagonal().cwiseSqrt());
+        result.covariances.push_back(a * covariances[k] * a.transpose());
+        result.sigmas.push_back(result.covariances.back().diagonal().cwiseSqrt());
       }
     } catch (const SingularInformationError& error) {
       result.marginals_error = error.what();

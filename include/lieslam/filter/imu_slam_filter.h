@@ -65,6 +65,10 @@ class ImuSlamFilter {
   // landmark may be measured more than once); std::invalid_argument for more.
   void Update(const imu::LandmarkMeasurement* measurements, int count);
 
+  // A position fix z = r + C l + nu (lieslam/factors/position_fix_factor.h):
+  // H_x = [-C l^, 0, C, 0, 0], the landmarks' columns zero, R its covariance;
+  // the same update as above with one 3-row measurement.
+  void UpdatePositionFix(const imu::PositionFix& fix);
   const ExtendedPoseBiasd& state() const { return state_; }
   // The 15 x 15 covariance of e_x.
   Eigen::Block<const Eigen::MatrixXd> state_covariance() const {
@@ -78,6 +82,9 @@ class ImuSlamFilter {
 
  private:
   void Place(const imu::LandmarkMeasurement& m);
+  // After P -= K W^T: symmetrizes P and applies d = correction_ to the state
+  // and the landmarks.
+  void ApplyCorrection();
 
   ExtendedPoseBiasd state_;
   imu::ImuNoise noise_;
@@ -99,7 +106,11 @@ class ImuSlamFilter {
 // states, and every landmark at its estimate at the end of the pass
 // (landmarks never measured at the origin, as imu::DeadReckon leaves them).
 // The map is the filter's own: no landmark positions are given to it.
-imu::Estimate RunImuSlamFilter(const imu::Dataset& data);
+// The data's position fixes are used at their states after its landmark
+// measurements. With `covariances`, the 15 x 15 covariance of e_x after each
+// state's update (right-perturbation tangent).
+imu::Estimate RunImuSlamFilter(const imu::Dataset& data,
+                               std::vector<imu::Matrix15>* covariances = nullptr);
 
 }  // namespace lieslam::filter
 

@@ -1,10 +1,12 @@
-// An IMU + landmark batch problem as lieslam reads it from a log
-// (docs/LOG_FORMAT.md) or gets it from the simulator: the inputs, the
-// relative-position measurements, the noise, the prior on X_0 and, optionally,
-// the ground truth.
+// An IMU batch problem as lieslam reads it from a log (docs/LOG_FORMAT.md),
+// gets it from the simulator or builds it from a recording
+// (lieslam/imu/recording.h): the inputs, the aiding measurements (landmark
+// sightings; position, pose and relative-pose fixes), the noise, the prior on
+// X_0 and, optionally, the ground truth.
 #ifndef LIESLAM_IMU_DATASET_H_
 #define LIESLAM_IMU_DATASET_H_
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "lieslam/models/imu_noise_density.h"
 #include "lieslam/models/imu_process_model.h"
 #include "lieslam/lie/extended_pose_bias.h"
+#include "lieslam/lie/se3.h"
 #include "lieslam/models/prior.h"
 
 namespace lieslam::imu {
@@ -22,6 +25,36 @@ struct LandmarkMeasurement {
   int state = 0;
   int landmark = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
+// z = r_k + C_k l + nu, nu ~ N(0, covariance): a GNSS antenna or a
+// motion-capture marker at lever arm l (body frame) from the IMU, its
+// position in the world frame (lieslam/factors/position_fix_factor.h).
+struct PositionFix {
+  int state = 0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();
+};
+
+// Z = T_k Exp(n), n ~ N(0, covariance) over the SE(3) tangent [phi, rho]:
+// the IMU's pose (C_k, r_k) with its noise in the body frame
+// (lieslam/factors/pose_fix_factor.h).
+struct PoseFix {
+  int state = 0;
+  SE3d pose;
+  Eigen::Matrix<double, 6, 6> covariance =
+      Eigen::Matrix<double, 6, 6>::Identity();
+};
+
+// Z = T_i^-1 T_j Exp(n), n ~ N(0, covariance): an odometry's motion of the
+// IMU from state i to state j (lieslam/factors/pose_fix_factor.h).
+struct RelativePoseFix {
+  int first_state = 0;
+  int second_state = 0;
+  SE3d relative;
+  Eigen::Matrix<double, 6, 6> covariance =
+      Eigen::Matrix<double, 6, 6>::Identity();
 };
 
 struct Dataset {
@@ -41,11 +74,24 @@ struct Dataset {
   std::vector<ImuInput> inputs;
   // Sorted by state (non-decreasing).
   std::vector<LandmarkMeasurement> measurements;
+  // Sorted by state (relative ones by second_state); solved on keyframes
+  // only (lieslam/imu/keyframes.h).
+  std::vector<PositionFix> position_fixes;
+  std::vector<PoseFix> pose_fixes;
+  std::vector<RelativePoseFix> relative_pose_fixes;
+  // Of a recording: each state's time stamp in integer nanoseconds, exact
+  // (start_time and the inputs' dt are the same times in seconds, relative to
+  // stamps[0]); empty otherwise.
+  std::vector<std::int64_t> stamps;
   // Ground truth: empty, or one per state / landmark.
   std::vector<ExtendedPoseBiasd> true_states;
   std::vector<Eigen::Vector3d> true_landmarks;
 
   int num_states() const { return static_cast<int>(inputs.size()) + 1; }
+  bool has_fixes() const {
+    return !position_fixes.empty() || !pose_fixes.empty() ||
+           !relative_pose_fixes.empty();
+  }
   bool has_truth() const {
     return !true_states.empty() && !true_landmarks.empty();
   }

@@ -67,6 +67,23 @@ std::string KeyframeScheduleName(const KeyframeSchedule& schedule);
 std::vector<int> SelectKeyframes(const Dataset& data,
                                  const KeyframeSchedule& schedule);
 
+// The positions the fixes give, in state order: each position fix's antenna
+// position (with its lever arm) or, without position fixes, each pose fix's
+// position (lever arm zero); sigma is the largest axis's.
+struct FixedPosition {
+  int state = 0;
+  double time = 0.0;  // s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();
+  double sigma = 0.0;
+};
+std::vector<FixedPosition> FixedPositions(const Dataset& data);
+// The velocity at fixed[i] from the nearest fixes at least half a second
+// either side (or the last ones there are); zero for a lone fix. With
+// `window`, the time between the two fixes used (0 for a lone fix).
+Eigen::Vector3d FixedVelocity(const std::vector<FixedPosition>& fixed, size_t i,
+                              double* window = nullptr);
+
 // The error of approach 1..6 on keyframes: left-invariant on the right
 // perturbation, right-invariant on the left.
 PreintegratedError ApproachPreintegratedError(int approach);
@@ -112,7 +129,11 @@ class KeyframeProblem {
   double* state(int k);
   double* landmark(int j);
   // Dead reckoning through the preintegrations from the prior mean, the
-  // landmarks at their first observation.
+  // landmarks at their first observation. With fixes, each keyframe's
+  // prediction is reset to them before the next is predicted from it: the
+  // attitude and position to a pose fix's, the position to a position fix's
+  // (less the lever arm) and the velocity to the fixes' (FixedVelocity); the
+  // attitude and biases of a position-fixed keyframe stay predicted.
   Estimate DeadReckoning() const;
   void SetEstimate(const Estimate& estimate);
   Estimate estimate() const;
@@ -134,8 +155,8 @@ class KeyframeProblem {
   void Preintegrate(int interval, const Eigen::Vector3d& gyro_bias,
                     const Eigen::Vector3d& accel_bias);
   ExtendedPoseBiasd PredictInterval(int interval, const ExtendedPoseBiasd& x) const;
-  // Keyframe index of a measurement's state.
-  int KeyframeOf(const LandmarkMeasurement& m) const;
+  // Keyframe index of a measured state (every measured state is one).
+  int KeyframeOf(int state) const;
 
   // Every residual block with the keyframes it involves, for the window
   // problems of the incremental start (which share the cost functions and
@@ -186,6 +207,9 @@ struct KeyframeSolution {
   // truth, solution.accuracy.within_3_sigma is the share of the per-axis
   // errors inside three of them.
   std::vector<Vector15> sigmas;
+  // The same marginals as whole 15 x 15 covariances in those axes (for the
+  // NEES of lieslam/imu/recording.h).
+  std::vector<Matrix15> covariances;
   std::string marginals_error;
   double marginals_time = 0.0;  // s
   double preintegration_time = 0.0;  // s
