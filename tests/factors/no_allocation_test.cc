@@ -1,6 +1,7 @@
 // Evaluate() of the SE(3) gyro-velocity and stereo factors, of every factor
 // of the IMU batch SLAM (six approaches, both Jacobian modes) and of the
-// keyframe SLAM (three preintegrated errors, both perturbations), and the stereo
+// keyframe SLAM (three preintegrated errors, both perturbations; the position,
+// pose and relative-pose fixes), and the stereo
 // camera model with the pseudo-measurement, allocate nothing on the heap:
 // this binary counts calls to the global operator new while they run
 // (testing/allocation_counter.h).
@@ -179,6 +180,35 @@ TEST(FactorNoAllocation, KeyframeSlamFactorsEvaluate) {
           << "approach " << approach << " " << error;
       EXPECT_TRUE(ok);
     }
+  }
+}
+
+// The aiding factors of recorded data: position (with a lever arm), pose
+// and relative-pose fixes, on both perturbations, in a keyframe problem.
+TEST(FactorNoAllocation, FixFactorsEvaluate) {
+  imu::Dataset data = ShortImuRun();
+  data.measurements.clear();
+  data.num_landmarks = 0;
+  const int last = data.num_states() - 1;
+  imu::PositionFix position;
+  position.state = last / 2;
+  position.lever_arm = Eigen::Vector3d(0.1, 0.0, -0.05);
+  data.position_fixes.push_back(position);
+  imu::PoseFix pose;
+  pose.state = last;
+  data.pose_fixes.push_back(pose);
+  imu::RelativePoseFix relative;
+  relative.first_state = 0;
+  relative.second_state = last;
+  data.relative_pose_fixes.push_back(relative);
+  for (int approach : {1, 3}) {
+    imu::KeyframeOptions options;
+    options.approach = approach;
+    imu::KeyframeProblem problem(data, options);
+    bool ok = false;
+    EXPECT_EQ(ProblemEvaluateAllocations(problem.problem(), &ok), 0)
+        << "approach " << approach;
+    EXPECT_TRUE(ok);
   }
 }
 

@@ -70,7 +70,7 @@ TEST(FilterNoAllocation, BiasFiltersPredictAndUpdate) {
   }
 }
 
-TEST(FilterNoAllocation, ImuSlamFilterPredictAndUpdate) {
+TEST(FilterNoAllocation, ImuSlamFilterPredictAndUpdates) {
   imu::ImuNoise noise;
   ImuSlamFilter filter(ExtendedPoseBiasd::Identity(), 1e-4 * imu::Matrix15::Identity(), 3, 3,
                        noise, Eigen::Vector3d(0, 0, -9.81));
@@ -82,9 +82,14 @@ TEST(FilterNoAllocation, ImuSlamFilterPredictAndUpdate) {
   u.gyro << 0.1, 0.2, 0.3;
   u.accel << 0, 0, 9.81;
   const long before = testing::AllocationCount(), mallocs_before = g_mallocs.load();
+  imu::PositionFix fix;
+  fix.position << 0.01, -0.02, 0.0;
+  fix.lever_arm << 0.1, 0.0, 0.05;
+  fix.covariance = 0.02 * 0.02 * Eigen::Matrix3d::Identity();
   for (int step = 0; step < 5; ++step) {
     filter.Predict(u);
     filter.Update(seen, 3);  // landmark 2 is placed at the first step
+    filter.UpdatePositionFix(fix);
   }
   EXPECT_EQ(testing::AllocationCount() - before, 0);
   EXPECT_EQ(g_mallocs.load() - mallocs_before, 0);
