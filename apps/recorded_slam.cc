@@ -34,6 +34,9 @@ DEFINE_double(imu_noise_scale, 1.0,
               "slam on a recorded folder: factor on sensor.yaml's four noise "
               "densities (the datasheet's are often optimistic on a vibrating "
               "vehicle)");
+DEFINE_bool(baselines, true,
+            "slam on a recorded folder: also evaluate the forward filter and "
+            "dead reckoning against the ground truth");
 DEFINE_string(evaluation_output, "",
               "slam on a recorded folder: CSV of each keyframe's errors "
               "against the ground truth and marginal sigmas (pose axes), for "
@@ -120,6 +123,7 @@ int RunRecordedSlam(const imu::InitializationOptions& options,
   solve.keyframes.approach = options.approach;
   solve.keyframes.mode = options.mode;
   solve.keyframes.incremental = options.incremental;
+  solve.baselines = FLAGS_baselines;
   AsUsageErrors([&] {
     if (!FLAGS_keyframes.empty()) {
       solve.keyframes.schedule = imu::ParseKeyframeSchedule(FLAGS_keyframes);
@@ -191,8 +195,10 @@ int RunRecordedSlam(const imu::InitializationOptions& options,
                 result.smoother.keyframes.size());
     PrintEvaluationHeader();
     PrintEvaluationRow("smoother", result.smoother_evaluation);
-    PrintEvaluationRow("forward filter", result.filter_evaluation);
-    PrintEvaluationRow("dead reckoning", result.dead_reckoning_evaluation);
+    if (solve.baselines) {
+      PrintEvaluationRow("forward filter", result.filter_evaluation);
+      PrintEvaluationRow("dead reckoning", result.dead_reckoning_evaluation);
+    }
   }
   std::printf("converged: %s\n", report.converged ? "yes" : "no");
   std::vector<double> seconds;

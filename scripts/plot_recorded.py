@@ -8,8 +8,11 @@ Usage: scripts/plot_recorded.py EVALUATION.csv TRAJECTORY.tum TRUTH.csv OUT.png
 EVALUATION.csv is slam's --evaluation_output (per estimator and keyframe: the
 errors and sigmas in the pose axes), TRAJECTORY.tum its --output, TRUTH.csv
 the folder's state_groundtruth_estimate0/data.csv (or mocap0 / leica0). The
-forward filter's position error is drawn beside the smoother's. Needs
-Debian's python3-matplotlib and python3-numpy.
+forward filter's position error is drawn beside the smoother's. Also prints
+the smoother's mean attitude error about the body axes (a constant one is a
+mounting offset between the ground truth's frame and the IMU's) and its
+attitude RMSE once that mean is removed. Needs Debian's python3-matplotlib
+and python3-numpy.
 """
 import math
 import os
@@ -31,7 +34,7 @@ BLOCKS = (("att", "attitude [deg]", 180.0 / math.pi),
 def save_figure(fig, path):
     """Renames a finished temporary file onto `path`: never half a figure."""
     temporary = path + ".part.png"
-    fig.savefig(temporary, dpi=110)
+    fig.savefig(temporary, dpi=70)
     os.replace(temporary, path)
 
 
@@ -52,6 +55,14 @@ def main(argv):
     truth = np.loadtxt(argv[3], delimiter=",", comments="#")
     title = argv[5] if len(argv) > 5 else ""
     other = read_evaluation(argv[1], "filter")
+    attitude = np.stack([evaluation[f"err_att_{a}"] for a in "xyz"], 1)
+    offset = attitude.mean(0)
+    rest = attitude - offset
+    print("smoother attitude error: mean about the body axes [deg] "
+          + " ".join(f"{math.degrees(v):+.3f}" for v in offset)
+          + f"; RMSE {math.degrees(np.sqrt((attitude ** 2).sum(1).mean())):.3f}"
+          + f" deg, {math.degrees(np.sqrt((rest ** 2).sum(1).mean())):.3f} deg"
+          + " without the mean")
     t0 = evaluation["t_ns"][0]
     seconds = (evaluation["t_ns"] - t0) * 1e-9
 

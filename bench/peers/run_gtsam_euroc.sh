@@ -81,8 +81,14 @@ time_runs() {
 # right after the peer. Until the tool takes a EuRoC folder and a fix file
 # (slam --fixes), only the peer is timed.
 lieslam_command() {  # SEQ_DIR FIXES_FILE; sets the array lieslam_cmd
+  # The smoother with its start and marginals, as the peer's whole program;
+  # the baselines (forward filter, dead reckoning) left out, as the peer has
+  # none. The outage needs keyframes in the gap (dt:0.1), as the peer's.
+  local keyframes=measurements
+  [[ "$2" == *outage* ]] && keyframes=dt:0.1
   lieslam_cmd=("$lieslam_bin" slam --data="$1" --fixes="$2"
-               --keyframes=measurements)
+               --keyframes="$keyframes" --solver=gauss_newton
+               --imu_noise_scale=10 --baselines=false)
 }
 lieslam_available() {
   local help

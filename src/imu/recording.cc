@@ -464,6 +464,7 @@ RecordedSolution SolveRecording(Dataset& data, const Recording& recording,
       EvaluateAgainstTruth(truth, result.keyframe_stamps,
                            result.smoother.solution.estimate.states,
                            result.smoother.covariances);
+  if (!options.baselines) return result;
   const Estimate dead_reckoning =
       EstimateAt(DeadReckon(data, data.prior.mean), result.smoother.keyframes);
   result.dead_reckoning_evaluation = EvaluateAgainstTruth(

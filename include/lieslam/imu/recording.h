@@ -133,6 +133,8 @@ struct RecordedSolveOptions {
     return o;
   }();
   SolveOptions solve;
+  // Also the forward filter and dead reckoning (RecordedSolution).
+  bool baselines = true;
 };
 
 struct RecordedSolution {
