@@ -1,13 +1,32 @@
 #!/usr/bin/env bash
-# Fuzzes the g2o and log readers: builds the libFuzzer targets of tests/fuzz
-# (clang-14, ASan + UBSan, LIESLAM_FUZZ=ON) in build-fuzz and runs each for
-# SECONDS seconds, one after the other, starting from the seeds in
-# data/ (small fixtures) and the hostile corpus in tests/corpus. New inputs go to
-# build-fuzz/corpus, findings to build-fuzz/findings. Exits non-zero on any
-# crash, leak, timeout, out-of-memory or sanitizer report.
+# Fuzzes the readers: builds the libFuzzer targets of tests/fuzz (clang-14,
+# ASan + UBSan, LIESLAM_FUZZ=ON) in build-fuzz and runs each for SECONDS
+# seconds, one after the other (all of them, or the TARGETs named: g2o,
+# imu_log, filter_log), starting from the seeds in data/ (small fixtures) and
+# the hostile corpus in tests/corpus. New inputs go to build-fuzz/corpus,
+# findings to build-fuzz/findings. Exits non-zero on any crash, leak,
+# timeout, out-of-memory or sanitizer report.
 #   scripts/fuzz.sh 300
+#   scripts/fuzz.sh 300 filter_log
 set -euo pipefail
-seconds=${1:?usage: scripts/fuzz.sh SECONDS}
+seconds=${1:?usage: scripts/fuzz.sh SECONDS [TARGET...]}
+shift
+# Each target, in the order they run, with the folder of data/ and of
+# tests/corpus/ its seeds come from.
+fuzzers=(g2o:g2o imu_log:log filter_log:log)
+for target in "$@"; do
+  if [[ " ${fuzzers[*]} " != *" $target:"* ]]; then
+    echo "fuzz.sh: unknown target '$target' (${fuzzers[*]%%:*})" >&2
+    exit 2
+  fi
+done
+selected=()
+for pair in "${fuzzers[@]}"; do
+  if [ "$#" -eq 0 ] || [[ " $* " == *" ${pair%%:*} "* ]]; then
+    selected+=("$pair")
+  fi
+done
+targets=("${selected[@]%%:*}")
 cd "$(dirname "$0")/.."
 launcher=()
 if command -v ccache > /dev/null; then
@@ -16,10 +35,11 @@ fi
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++-14 -DLIESLAM_FUZZ=ON -DLIESLAM_BUILD_TESTS=OFF \
   "${launcher[@]}" > /dev/null
-cmake --build build-fuzz -j2 --target g2o_fuzz imu_log_fuzz
+cmake --build build-fuzz -j2 --target "${targets[@]/%/_fuzz}"
 status=0
-for target in g2o imu_log; do
-  corpus_dir=$([ "$target" = g2o ] && echo g2o || echo log)
+for pair in "${selected[@]}"; do
+  target=${pair%%:*}
+  corpus_dir=${pair#*:}
   mkdir -p "build-fuzz/corpus/$target" build-fuzz/findings
   log=build-fuzz/$target.log
   # -malloc_limit_mb: a reader must never allocate what a header claims

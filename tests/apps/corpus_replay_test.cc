@@ -1,9 +1,10 @@
 // Replays the hostile-input corpus tests/corpus/{g2o,log} through the
-// command-line tool: every FILE must fail with exit status 1, print exactly
-// the one line in FILE.expected ("FILE:LINE: what is wrong", FILE as given
-// on the command line), write no output file and print no NaN. Also checks
-// that the corpus holds every failure class of bad input for both readers
-// (docs/RELIABILITY.md).
+// command-line tool (the logs of model se3_landmarks, se3_landmarks_*.log,
+// through `filter`, the others through `slam`): every FILE must fail with
+// exit status 1, print exactly the one line in FILE.expected ("FILE:LINE:
+// what is wrong", FILE as given on the command line), write no output file
+// and print no NaN. Also checks that the corpus holds every failure class of
+// bad input for both readers (docs/RELIABILITY.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,6 +42,22 @@ std::string Stem(const std::string& path) {
   return std::filesystem::path(path).stem().string();
 }
 
+// The logs of model se3_landmarks, which `filter` reads and `slam` refuses.
+bool IsSe3LandmarksLog(const std::string& path) {
+  return Stem(path).rfind("se3_landmarks_", 0) == 0;
+}
+
+// The log corpus of `filter` (se3_landmarks) or of `slam` (the others).
+std::vector<std::string> LogFiles(bool se3_landmarks) {
+  std::vector<std::string> files = CorpusFiles("log", ".log");
+  files.erase(std::remove_if(files.begin(), files.end(),
+                             [&](const std::string& file) {
+                               return IsSe3LandmarksLog(file) != se3_landmarks;
+                             }),
+              files.end());
+  return files;
+}
+
 // Whether `text`, without the echoed input path (nan.g2o), prints a NaN.
 bool HasNan(std::string text, const std::string& input) {
   for (size_t at; (at = text.find(input)) != std::string::npos;) {
@@ -52,9 +69,8 @@ bool HasNan(std::string text, const std::string& input) {
 
 // `command` is the tool's command line up to the input and the output flag;
 // `prefix` what the command puts before the reader's message.
-void ReplayCorpus(const std::string& reader, const std::string& extension,
+void ReplayCorpus(const std::vector<std::string>& files,
                   const std::string& command, const std::string& prefix) {
-  const std::vector<std::string> files = CorpusFiles(reader, extension);
   ASSERT_FALSE(files.empty());
   for (const std::string& file : files) {
     SCOPED_TRACE(file);
@@ -71,11 +87,15 @@ void ReplayCorpus(const std::string& reader, const std::string& extension,
 }
 
 TEST(HostileCorpus, EveryG2oFileFailsWithItsMessage) {
-  ReplayCorpus("g2o", ".g2o", "pgo ", "");
+  ReplayCorpus(CorpusFiles("g2o", ".g2o"), "pgo ", "");
 }
 
 TEST(HostileCorpus, EveryLogFileFailsWithItsMessage) {
-  ReplayCorpus("log", ".log", "slam --data=", "slam: ");
+  ReplayCorpus(LogFiles(false), "slam --data=", "slam: ");
+}
+
+TEST(HostileCorpus, EverySe3LandmarksLogFailsWithItsMessage) {
+  ReplayCorpus(LogFiles(true), "filter --data=", "filter: ");
 }
 
 TEST(HostileCorpus, CoversEveryFailureClassForBothReaders) {
@@ -116,6 +136,17 @@ TEST(HostileCorpus, CoversEveryFailureClassForBothReaders) {
        {"nan", "huge_header", "zero_quaternion", "noise_not_positive",
         "non_monotonic_time", "unknown_landmark"}) {
     EXPECT_TRUE(has(log, std::string("gyro_velocity_") + name)) << name;
+  }
+  // Model se3_landmarks (format version 3): those classes again, and its
+  // own records' (the bias walk, the bias prior, the position measurements,
+  // the map and the truth, each none or complete).
+  for (const char* name :
+       {"nan", "huge_header", "zero_quaternion", "noise_not_positive",
+        "non_monotonic_time", "unknown_landmark", "needs_version_3",
+        "bias_walk_negative", "gyro_bias_prior_not_positive",
+        "position_not_reached", "position_out_of_order", "landmark_count",
+        "true_pose_count"}) {
+    EXPECT_TRUE(has(log, std::string("se3_landmarks_") + name)) << name;
   }
 }
 

@@ -8,7 +8,15 @@ set(reader_sources_imu_log_fuzz ${PROJECT_SOURCE_DIR}/src/imu/imu_log.cc
   ${PROJECT_SOURCE_DIR}/src/gyro_velocity/gyro_velocity_log.cc
   ${PROJECT_SOURCE_DIR}/src/io/log_records.cc
   ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cc)
-foreach(target g2o_fuzz imu_log_fuzz)
+# filter_log.cc holds the filter pass of `lieslam filter` beside the reader,
+# so its filters and the chi-squared quantile come along for the link.
+set(reader_sources_filter_log_fuzz ${PROJECT_SOURCE_DIR}/src/filter/filter_log.cc
+  ${PROJECT_SOURCE_DIR}/src/filter/se3_filter.cc
+  ${PROJECT_SOURCE_DIR}/src/filter/se3_bias_filter.cc
+  ${PROJECT_SOURCE_DIR}/src/solver/chi_squared.cc
+  ${PROJECT_SOURCE_DIR}/src/io/log_records.cc
+  ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cc)
+foreach(target g2o_fuzz imu_log_fuzz filter_log_fuzz)
   add_executable(${target} ${target}.cc ${reader_sources_${target}})
   target_link_libraries(${target} PRIVATE lieslam_lie glog::glog)
   # The readers include their private helpers as "src/...".
