@@ -59,9 +59,8 @@ double GncNextMu(GncSurrogate surrogate, double mu, double step) {
              : std::max(1.0, mu / step);
 }
 
-std::vector<int> ReadEdgeIndices(const std::string& path, int num_edges) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, 0, "cannot open file");
+std::vector<int> ReadEdgeIndices(std::istream& in, const std::string& name,
+                                 int num_edges) {
   std::vector<int> indices;
   std::string line;
   int number = 0;
@@ -80,12 +79,12 @@ std::vector<int> ReadEdgeIndices(const std::string& path, int num_edges) {
     const auto [ptr, error] =
         std::from_chars(field.data(), field.data() + field.size(), index);
     if (error != std::errc() || ptr != field.data() + field.size()) {
-      throw InputError(path, number,
+      throw InputError(name, number,
                        "expected an edge index, got '" +
                            PrintableField(field) + "'");
     }
     if (index < 0 || index >= num_edges) {
-      throw InputError(path, number,
+      throw InputError(name, number,
                        "edge index " + field + " is outside the graph's " +
                            std::to_string(num_edges) + " edges (0-based)");
     }
@@ -94,6 +93,12 @@ std::vector<int> ReadEdgeIndices(const std::string& path, int num_edges) {
   std::sort(indices.begin(), indices.end());
   indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
   return indices;
+}
+
+std::vector<int> ReadEdgeIndices(const std::string& path, int num_edges) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "cannot open file");
+  return ReadEdgeIndices(in, path, num_edges);
 }
 
 }  // namespace lieslam

@@ -1,6 +1,7 @@
-// Replays the hostile-input corpus tests/corpus/{g2o,log} through the
-// command-line tool (the logs of model se3_landmarks, se3_landmarks_*.log,
-// through `filter`, the others through `slam`): every FILE must fail with
+// Replays the hostile-input corpus tests/corpus/{g2o,log,known_inliers}
+// through the command-line tool (the logs of model se3_landmarks,
+// se3_landmarks_*.log, through `filter`, the others through `slam`; the
+// edge lists through `pgo --known_inliers`): every FILE must fail with
 // exit status 1, print exactly the one line in FILE.expected ("FILE:LINE:
 // what is wrong", FILE as given on the command line), write no output file
 // and print no NaN. Also checks that the corpus holds every failure class of
@@ -96,6 +97,13 @@ TEST(HostileCorpus, EveryLogFileFailsWithItsMessage) {
 
 TEST(HostileCorpus, EverySe3LandmarksLogFailsWithItsMessage) {
   ReplayCorpus(LogFiles(true), "filter --data=", "filter: ");
+}
+
+// The lists name edges of data/g2o/intel-cut.g2o (7 edges).
+TEST(HostileCorpus, EveryKnownInliersListFailsWithItsMessage) {
+  ReplayCorpus(CorpusFiles("known_inliers", ".csv"),
+               "pgo data/g2o/intel-cut.g2o --robust=gnc_tls --known_inliers=",
+               "");
 }
 
 TEST(HostileCorpus, CoversEveryFailureClassForBothReaders) {

@@ -16,7 +16,8 @@ set(reader_sources_filter_log_fuzz ${PROJECT_SOURCE_DIR}/src/filter/filter_log.c
   ${PROJECT_SOURCE_DIR}/src/solver/chi_squared.cc
   ${PROJECT_SOURCE_DIR}/src/io/log_records.cc
   ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cc)
-foreach(target g2o_fuzz imu_log_fuzz filter_log_fuzz)
+set(reader_sources_known_inliers_fuzz ${PROJECT_SOURCE_DIR}/src/pgo/gnc.cc)
+foreach(target g2o_fuzz imu_log_fuzz filter_log_fuzz known_inliers_fuzz)
   add_executable(${target} ${target}.cc ${reader_sources_${target}})
   target_link_libraries(${target} PRIVATE lieslam_lie glog::glog)
   # The readers include their private helpers as "src/...".

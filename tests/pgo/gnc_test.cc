@@ -279,6 +279,20 @@ TEST(EdgeIndices, ReadsTheCorruptListAndRefusesInWords) {
   }
 }
 
+TEST(EdgeIndices, AStreamReadsAsTheFileAndIsNamedInTheMessages) {
+  std::istringstream list("index,from,to\n7 1 8\n\t3\n# 9\n7\n");
+  EXPECT_EQ(ReadEdgeIndices(list, "known", 10), (std::vector<int>{3, 7}));
+  std::istringstream outside("1\n\n-1\n");
+  try {
+    ReadEdgeIndices(outside, "known", 10);
+    FAIL() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(),
+                 "known:3: edge index -1 is outside the graph's 10 edges "
+                 "(0-based)");
+  }
+}
+
 TEST(GncCommand, ReportOutputAndRefusals) {
   const std::string directory = testing::MakeTestDirectory();
   const G2oGraph clean = Ring(60, 0.0, 1);

@@ -18,6 +18,7 @@
 #ifndef LIESLAM_PGO_GNC_H_
 #define LIESLAM_PGO_GNC_H_
 
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -112,11 +113,16 @@ struct GncReport {
   double variance_factor = 0;
 };
 
-// Edge indices from a file: one per line, the first comma- or
+// Edge indices, sorted and without repeats, from the list of
+// `pgo --known_inliers=FILE`: one per line, the first comma- or
 // space-separated field (the list `lieslam corrupt --truth` writes works);
 // '#' comments, blank lines and a header line starting with a letter are
-// skipped. Throws InputError naming the line for anything else, or an index
-// outside [0, num_edges).
+// skipped. Throws InputError "NAME:LINE: what" for anything else, or an
+// index outside [0, num_edges).
+std::vector<int> ReadEdgeIndices(std::istream& in, const std::string& name,
+                                 int num_edges);
+// The list in the file at `path` ("PATH: cannot open file" if it cannot be
+// opened).
 std::vector<int> ReadEdgeIndices(const std::string& path, int num_edges);
 
 }  // namespace lieslam
