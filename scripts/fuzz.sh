@@ -2,10 +2,10 @@
 # Fuzzes the readers: builds the libFuzzer targets of tests/fuzz (clang-14,
 # ASan + UBSan, LIESLAM_FUZZ=ON) in build-fuzz and runs each for SECONDS
 # seconds, one after the other (all of them, or the TARGETs named: g2o,
-# imu_log, filter_log, known_inliers), starting from the seeds in data/
-# (small fixtures) and the hostile corpus in tests/corpus. New inputs go to
-# build-fuzz/corpus, findings to build-fuzz/findings. Exits non-zero on any
-# crash, leak, timeout, out-of-memory or sanitizer report.
+# imu_log, filter_log, known_inliers, trials_csv), starting from the seeds
+# in data/ (small fixtures) and the hostile corpus in tests/corpus. New
+# inputs go to build-fuzz/corpus, findings to build-fuzz/findings. Exits
+# non-zero on any crash, leak, timeout, out-of-memory or sanitizer report.
 #   scripts/fuzz.sh 300
 #   scripts/fuzz.sh 300 filter_log
 set -euo pipefail
@@ -13,7 +13,8 @@ seconds=${1:?usage: scripts/fuzz.sh SECONDS [TARGET...]}
 shift
 # Each target, in the order they run, with the folder of data/ and of
 # tests/corpus/ its seeds come from.
-fuzzers=(g2o:g2o imu_log:log filter_log:log known_inliers:known_inliers)
+fuzzers=(g2o:g2o imu_log:log filter_log:log known_inliers:known_inliers
+  trials_csv:montecarlo)
 for target in "$@"; do
   if [[ " ${fuzzers[*]} " != *" $target:"* ]]; then
     echo "fuzz.sh: unknown target '$target' (${fuzzers[*]%%:*})" >&2

@@ -13,11 +13,11 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
-#include <tuple>
 
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/solver/marginals.h"
 #include "studies/monte_carlo_files.h"
+#include "studies/monte_carlo_rows.h"
 
 namespace lieslam::imu {
 namespace {
@@ -78,17 +78,6 @@ const SolveResult* EquivalentSolve(const TrialResult& result, JacobianMode mode,
 
 }  // namespace
 
-const char* NoiseSweepName(NoiseSweep sweep) {
-  switch (sweep) {
-    case NoiseSweep::kGyro: return "gyro";
-    case NoiseSweep::kAccel: return "accel";
-    case NoiseSweep::kGyroBias: return "gyro_bias";
-    case NoiseSweep::kAccelBias: return "accel_bias";
-    case NoiseSweep::kLandmark: return "landmark";
-  }
-  return "";
-}
-
 std::vector<NoiseSweep> ParseNoiseSweeps(const std::string& name) {
   if (name == "all") return {std::begin(kAllSweeps), std::end(kAllSweeps)};
   return {ParseOneSweep(name)};
@@ -137,17 +126,6 @@ ImuNoise NoiseAtLevel(const ImuNoise& base, NoiseSweep sweep, double level) {
     case NoiseSweep::kLandmark: noise.landmark = level; break;
   }
   return noise;
-}
-
-bool TrialKey::operator<(const TrialKey& other) const {
-  return std::make_tuple(static_cast<int>(sweep), level_index, trial) <
-         std::make_tuple(static_cast<int>(other.sweep), other.level_index,
-                         other.trial);
-}
-
-bool TrialKey::operator==(const TrialKey& other) const {
-  return sweep == other.sweep && level_index == other.level_index &&
-         trial == other.trial;
 }
 
 std::uint64_t TrialSeed(std::uint64_t seed, const TrialKey& key) {

@@ -8,213 +8,30 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/version.h"
 
 namespace lieslam::imu {
 
-NoiseSweep ParseOneSweep(const std::string& name) {
-  for (NoiseSweep sweep : kAllSweeps) {
-    if (name == NoiseSweepName(sweep)) return sweep;
-  }
-  throw std::invalid_argument(
-      "sweep must be gyro, accel, gyro_bias, accel_bias, landmark or all, "
-      "got '" + name + "'");
-}
-
-std::vector<std::string> Split(const std::string& text, char separator) {
-  std::vector<std::string> parts;
-  std::string part;
-  std::istringstream stream(text);
-  while (std::getline(stream, part, separator)) parts.push_back(part);
-  if (!text.empty() && text.back() == separator) parts.emplace_back();
-  return parts;
-}
-
-// Whole-string number parsing; false on trailing garbage.
-bool ParseDouble(const std::string& text, double* value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  *value = std::strtod(text.c_str(), &end);
-  return *end == '\0';
-}
-
-// The inverse of OptionalNumber; "nan" is read too (files of older versions).
-bool ParseOptionalDouble(const std::string& text, double* value) {
-  if (text.empty()) {
-    *value = std::numeric_limits<double>::quiet_NaN();
-    return true;
-  }
-  return ParseDouble(text, value);
-}
-
-bool ParseInt(const std::string& text, int* value) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  const long parsed = std::strtol(text.c_str(), &end, 10);
-  *value = static_cast<int>(parsed);
-  return *end == '\0';
-}
-
-// %.17g round-trips every double, so rows re-read by --resume and
-// montecarlo-merge are written back byte for byte.
-std::string Number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.17g", value);
-  return buffer;
-}
-
-// A value that may be absent (the NEES without --nees or without a
-// covariance): empty for NaN, so that no file holds "nan".
-std::string OptionalNumber(double value) {
-  return std::isnan(value) ? std::string() : Number(value);
-}
-
-std::string KeyColumns(const PlannedTrial& trial, const SolveResult& solve) {
-  return std::string(NoiseSweepName(trial.key.sweep)) + "," +
-         std::to_string(trial.key.level_index) + "," + Number(trial.level) +
-         "," + std::to_string(trial.key.trial) + "," +
-         std::to_string(solve.approach) + "," + JacobianModeName(solve.mode);
-}
-
-std::string AccuracyColumns(const Accuracy& r) {
-  return Number(r.attitude_rmse_deg) + "," + Number(r.velocity_rmse) + "," +
-         Number(r.position_rmse) + "," + Number(r.gyro_bias_rmse) + "," +
-         Number(r.accel_bias_rmse) + "," + Number(r.landmark_rmse);
-}
-
-std::string TrialRows(const TrialResult& result) {
-  std::string rows;
-  for (const SolveResult& s : result.solves) {
-    char time[32];
-    std::snprintf(time, sizeof(time), "%.6f", s.time);
-    rows += KeyColumns(result.planned, s) + "," + Number(s.final_cost) + "," +
-            std::to_string(s.iterations) + "," + (s.converged ? "1" : "0") +
-            "," + AccuracyColumns(s.accuracy) + "," + OptionalNumber(s.nees) + "," + time +
-            "\n";
-  }
-  return rows;
-}
-
-std::string IterationRows(const TrialResult& result) {
-  std::string rows;
-  for (const SolveResult& s : result.solves) {
-    for (size_t i = 0; i < s.history.size(); ++i) {
-      rows += KeyColumns(result.planned, s) + "," + std::to_string(i) + "," +
-              Number(s.history[i].cost) + "," +
-              AccuracyColumns(s.history[i].accuracy) + "\n";
-    }
-  }
-  return rows;
-}
-
-bool ParseAccuracy(const std::vector<std::string>& f, size_t first,
-                   Accuracy* r) {
-  return ParseDouble(f[first], &r->attitude_rmse_deg) &&
-         ParseDouble(f[first + 1], &r->velocity_rmse) &&
-         ParseDouble(f[first + 2], &r->position_rmse) &&
-         ParseDouble(f[first + 3], &r->gyro_bias_rmse) &&
-         ParseDouble(f[first + 4], &r->accel_bias_rmse) &&
-         ParseDouble(f[first + 5], &r->landmark_rmse);
-}
-
-// The key columns of a row; false if malformed.
-bool ParseKeyColumns(const std::vector<std::string>& f, PlannedTrial* trial,
-                     int* approach, JacobianMode* mode) {
-  try {
-    trial->key.sweep = ParseOneSweep(f[0]);
-    *mode = ParseJacobianMode(f[5]);
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
-  return ParseInt(f[1], &trial->key.level_index) &&
-         ParseDouble(f[2], &trial->level) && ParseInt(f[3], &trial->key.trial) &&
-         ParseInt(f[4], approach);
-}
-
-// The newline-terminated lines of a file after its header; a final line
-// without a newline (an interrupted write) is dropped.
-std::vector<std::string> CompleteLines(const std::string& path,
-                                       const std::string& header) {
-  std::ifstream file(path);
-  if (!file) return {};
-  std::stringstream text;
-  text << file.rdbuf();
-  const std::string content = text.str();
-  std::vector<std::string> lines;
-  size_t begin = 0;
-  while (true) {
-    const size_t end = content.find('\n', begin);
-    if (end == std::string::npos) break;
-    lines.push_back(content.substr(begin, end - begin));
-    begin = end + 1;
-  }
-  if (lines.empty()) return {};
-  if (lines.front() + "\n" != header) {
-    throw std::runtime_error(path + ": unexpected header");
-  }
-  lines.erase(lines.begin());
-  return lines;
-}
-
-// The trials found in DIR's trials.csv and iterations.csv whose solve rows
-// and iteration rows are all present; `solves_per_trial` = 0 accepts any
-// number of solves (a finished shard).
 std::map<TrialKey, TrialResult> ReadCompleteTrials(const std::string& dir,
                                                    size_t solves_per_trial) {
   std::map<TrialKey, TrialResult> trials;
-  for (const std::string& line :
-       CompleteLines(dir + "/trials.csv", kTrialsHeader)) {
-    const std::vector<std::string> f = Split(line, ',');
-    PlannedTrial planned;
-    SolveResult solve;
-    int converged = 0;
-    if (f.size() != kTrialsFields ||
-        !ParseKeyColumns(f, &planned, &solve.approach, &solve.mode) ||
-        !ParseDouble(f[6], &solve.final_cost) ||
-        !ParseInt(f[7], &solve.iterations) || !ParseInt(f[8], &converged) ||
-        !ParseAccuracy(f, 9, &solve.accuracy) || !ParseOptionalDouble(f[15], &solve.nees) ||
-        !ParseDouble(f[16], &solve.time)) {
-      continue;
-    }
-    solve.converged = converged == 1;
-    TrialResult& trial = trials[planned.key];
-    trial.planned = planned;
-    trial.solves.push_back(solve);
-  }
-  for (const std::string& line :
-       CompleteLines(dir + "/iterations.csv", kIterationsHeader)) {
-    const std::vector<std::string> f = Split(line, ',');
-    PlannedTrial planned;
-    int approach = 0;
-    JacobianMode mode;
-    int iteration = 0;
-    IterationResult record;
-    if (f.size() != kIterationsFields ||
-        !ParseKeyColumns(f, &planned, &approach, &mode) ||
-        !ParseInt(f[6], &iteration) || !ParseDouble(f[7], &record.cost) ||
-        !ParseAccuracy(f, 8, &record.accuracy)) {
-      continue;
-    }
-    const auto trial = trials.find(planned.key);
-    if (trial == trials.end()) continue;
-    for (SolveResult& solve : trial->second.solves) {
-      if (solve.approach == approach && solve.mode == mode &&
-          static_cast<int>(solve.history.size()) == iteration) {
-        solve.history.push_back(record);
-      }
-    }
+  const std::string trials_path = dir + "/trials.csv";
+  if (std::ifstream in(trials_path); in) trials = ReadTrialsCsv(in, trials_path);
+  const std::string iterations_path = dir + "/iterations.csv";
+  if (std::ifstream in(iterations_path); in) {
+    ReadIterationsCsv(in, iterations_path, &trials);
   }
   for (auto it = trials.begin(); it != trials.end();) {
     bool complete = solves_per_trial == 0 ||
                     it->second.solves.size() == solves_per_trial;
     for (const SolveResult& solve : it->second.solves) {
-      complete = complete && static_cast<int>(solve.history.size()) ==
-                                 solve.iterations + 1;
+      complete = complete && solve.history.size() ==
+                                 static_cast<size_t>(solve.iterations) + 1;
     }
     it = complete ? std::next(it) : trials.erase(it);
   }

@@ -1,5 +1,5 @@
-// The files of a Monte Carlo run (docs/MONTE_CARLO.md): the CSV rows of
-// trials and iterations, written and read back for --resume and
+// The files of a Monte Carlo run (docs/MONTE_CARLO.md): trials.csv and
+// iterations.csv (their rows: monte_carlo_rows.h) read back for --resume and
 // montecarlo-merge; summary.csv; run.json. Private to the studies target.
 #ifndef LIESLAM_STUDIES_MONTE_CARLO_FILES_H_
 #define LIESLAM_STUDIES_MONTE_CARLO_FILES_H_
@@ -10,64 +10,17 @@
 #include <vector>
 
 #include "studies/monte_carlo.h"
+#include "studies/monte_carlo_rows.h"
 
 namespace lieslam::imu {
 
-constexpr char kTrialsHeader[] =
-    "sweep,level_index,level,trial,approach,jacobians,final_cost,iterations,"
-    "converged,rmse_attitude_deg,rmse_velocity,rmse_position,rmse_gyro_bias,"
-    "rmse_accel_bias,rmse_landmark,nees,time_s\n";
-constexpr int kTrialsFields = 17;
-constexpr char kIterationsHeader[] =
-    "sweep,level_index,level,trial,approach,jacobians,iteration,cost,"
-    "rmse_attitude_deg,rmse_velocity,rmse_position,rmse_gyro_bias,"
-    "rmse_accel_bias,rmse_landmark\n";
-constexpr int kIterationsFields = 14;
 // The tangent dimension of the IMU state, the NEES degrees of freedom.
 constexpr int kTangentSize = 15;
 
-// Every sweep, in the order of Table 5.3.
-inline constexpr NoiseSweep kAllSweeps[] = {
-    NoiseSweep::kGyro, NoiseSweep::kAccel, NoiseSweep::kGyroBias,
-    NoiseSweep::kAccelBias, NoiseSweep::kLandmark};
-
-// One sweep by name; throws std::invalid_argument for another name.
-NoiseSweep ParseOneSweep(const std::string& name);
-
-std::vector<std::string> Split(const std::string& text, char separator);
-
-// Whole-string number parsing; false on trailing garbage.
-bool ParseDouble(const std::string& text, double* value);
-
-bool ParseInt(const std::string& text, int* value);
-
-// %.17g round-trips every double, so rows re-read by --resume and
-// montecarlo-merge are written back byte for byte.
-std::string Number(double value);
-
-std::string KeyColumns(const PlannedTrial& trial, const SolveResult& solve);
-
-std::string AccuracyColumns(const Accuracy& r);
-
-std::string TrialRows(const TrialResult& result);
-
-std::string IterationRows(const TrialResult& result);
-
-bool ParseAccuracy(const std::vector<std::string>& f, size_t first,
-                   Accuracy* r);
-
-// The key columns of a row; false if malformed.
-bool ParseKeyColumns(const std::vector<std::string>& f, PlannedTrial* trial,
-                     int* approach, JacobianMode* mode);
-
-// The newline-terminated lines of a file after its header; a final line
-// without a newline (an interrupted write) is dropped.
-std::vector<std::string> CompleteLines(const std::string& path,
-                                       const std::string& header);
-
-// The trials found in DIR's trials.csv and iterations.csv whose solve rows
-// and iteration rows are all present; `solves_per_trial` = 0 accepts any
-// number of solves (a finished shard).
+// The trials found in DIR's trials.csv and iterations.csv (ReadTrialsCsv,
+// ReadIterationsCsv; a missing file has no rows) whose solve rows and
+// iteration rows are all present; `solves_per_trial` = 0 accepts any number
+// of solves (a finished shard).
 std::map<TrialKey, TrialResult> ReadCompleteTrials(const std::string& dir,
                                                    size_t solves_per_trial);
 

@@ -17,7 +17,10 @@ set(reader_sources_filter_log_fuzz ${PROJECT_SOURCE_DIR}/src/filter/filter_log.c
   ${PROJECT_SOURCE_DIR}/src/io/log_records.cc
   ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cc)
 set(reader_sources_known_inliers_fuzz ${PROJECT_SOURCE_DIR}/src/pgo/gnc.cc)
-foreach(target g2o_fuzz imu_log_fuzz filter_log_fuzz known_inliers_fuzz)
+set(reader_sources_trials_csv_fuzz ${PROJECT_SOURCE_DIR}/studies/monte_carlo_rows.cc
+  ${PROJECT_SOURCE_DIR}/factors/jacobian_mode.cc)
+foreach(target g2o_fuzz imu_log_fuzz filter_log_fuzz known_inliers_fuzz
+    trials_csv_fuzz)
   add_executable(${target} ${target}.cc ${reader_sources_${target}})
   target_link_libraries(${target} PRIVATE lieslam_lie glog::glog)
   # The readers include their private helpers as "src/...".

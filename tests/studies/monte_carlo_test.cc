@@ -268,6 +268,31 @@ TEST(MonteCarloTest, ResumeWithOtherParametersIsRefused) {
   EXPECT_EQ(ReadText(dir + "/run/trials.csv"), trials);
 }
 
+// A complete row that does not parse is damage, not an interruption: --resume
+// and montecarlo-merge stop at it with its line instead of rerunning or
+// missing its trial.
+TEST(MonteCarloTest, ADamagedRowStopsResumeAndMergeWithItsLine) {
+  const std::string dir = MakeTestDirectory();
+  RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/run", dir);
+  std::vector<std::string> rows = Lines(ReadText(dir + "/run/trials.csv"));
+  rows[2].replace(0, rows[2].find(','), "wind");
+  std::string damaged;
+  for (const std::string& row : rows) damaged += row + "\n";
+  WriteText(dir + "/run/trials.csv", damaged);
+  const std::string message =
+      dir + "/run/trials.csv:3: sweep must be gyro, accel, gyro_bias, "
+            "accel_bias or landmark, got 'wind'\n";
+  const auto merged =
+      RunLieslam("montecarlo-merge --out=" + dir + "/merged " + dir + "/run", dir);
+  EXPECT_EQ(merged.exit_status, 1);
+  EXPECT_EQ(merged.err, "montecarlo-merge: " + message);
+  const auto resumed =
+      RunLieslam(std::string(kTinySweep) + "--resume --out=" + dir + "/run", dir);
+  EXPECT_EQ(resumed.exit_status, 1);
+  EXPECT_EQ(resumed.err, "montecarlo: " + message);
+  EXPECT_EQ(ReadText(dir + "/run/trials.csv"), damaged);
+}
+
 TEST(MonteCarloTest, OnlyRerunsOneTrialAlone) {
   const std::string dir = MakeTestDirectory();
   RunOrFail(std::string(kTinySweep) + "--out=" + dir + "/full", dir);
