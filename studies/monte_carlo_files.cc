@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -101,8 +100,6 @@ std::string SummaryText(const std::vector<TrialResult>& trials,
       nees.push_back(s->nees);
       converged += s->converged ? 1 : 0;
     }
-    char time[32];
-    std::snprintf(time, sizeof(time), "%.6f", Mean(times));
     text += std::string(NoiseSweepName(g.first->planned.key.sweep)) + "," +
             std::to_string(g.first->planned.key.level_index) + "," +
             Number(g.first->planned.level) + "," + JacobianModeName(g.mode) +
@@ -116,7 +113,7 @@ std::string SummaryText(const std::vector<TrialResult>& trials,
     const auto [lower, upper] =
         AverageNeesBounds(kTangentSize, static_cast<int>(g.solves.size()));
     text += "," + OptionalNumber(Mean(nees)) + "," + Number(lower) + "," +
-            Number(upper) + "," + time;
+            Number(upper) + "," + Seconds(Mean(times));
     for (int i = 0; i <= max_iterations; ++i) {
       int by_i = 0;
       for (const SolveResult* s : g.solves) {

@@ -194,6 +194,13 @@ std::string Number(double value) {
   return buffer;
 }
 
+std::string Seconds(double seconds) {
+  const int size = std::snprintf(nullptr, 0, "%.6f", seconds);
+  std::string text(static_cast<size_t>(size), '\0');
+  std::snprintf(text.data(), text.size() + 1, "%.6f", seconds);
+  return text;
+}
+
 std::string OptionalNumber(double value) {
   return std::isnan(value) ? std::string() : Number(value);
 }
@@ -214,12 +221,10 @@ std::string AccuracyColumns(const Accuracy& r) {
 std::string TrialRows(const TrialResult& result) {
   std::string rows;
   for (const SolveResult& s : result.solves) {
-    char time[32];
-    std::snprintf(time, sizeof(time), "%.6f", s.time);
     rows += KeyColumns(result.planned, s) + "," + Number(s.final_cost) + "," +
             std::to_string(s.iterations) + "," + (s.converged ? "1" : "0") +
-            "," + AccuracyColumns(s.accuracy) + "," + OptionalNumber(s.nees) + "," + time +
-            "\n";
+            "," + AccuracyColumns(s.accuracy) + "," + OptionalNumber(s.nees) +
+            "," + Seconds(s.time) + "\n";
   }
   return rows;
 }

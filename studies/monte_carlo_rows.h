@@ -46,6 +46,11 @@ bool ParseInt(const std::string& text, int* value);
 // montecarlo-merge are written back byte for byte.
 std::string Number(double value);
 
+// A wall time in seconds to the microsecond (the time_s and mean_time_s
+// columns), every digit of it: a fixed-size buffer would cut a large value
+// that a damaged row holds and write back another number.
+std::string Seconds(double seconds);
+
 // A value that may be absent (the NEES without --nees or without a
 // covariance): empty for NaN, so that no file holds "nan".
 std::string OptionalNumber(double value);

@@ -64,6 +64,25 @@ TEST(TrialsCsv, AWrittenFileReadsBackAndIsWrittenAgainByteForByte) {
   EXPECT_TRUE(std::isnan(first.solves[3].nees));
 }
 
+// The fuzz target found times of 1e24 s and more (over 31 characters with
+// their 6 decimals) written cut: another number, which --resume and
+// montecarlo-merge would have written back.
+TEST(TrialsCsv, ALargeTimeIsWrittenWithEveryDigit) {
+  const std::string text = ReadText("data/montecarlo/trials.csv");
+  const std::string header_and_row =
+      text.substr(0, text.find('\n', text.find('\n') + 1));
+  const std::map<TrialKey, TrialResult> trials = TrialsOf(
+      header_and_row.substr(0, header_and_row.rfind(',') + 1) + "1e40\n");
+  ASSERT_EQ(SolveCount(trials), 1u);
+  EXPECT_EQ(trials.begin()->second.solves[0].time, 1e40);
+  const std::string written = Written(trials);
+  EXPECT_NE(written.find(",10000000000000000303786028427003666890752.000000\n"),
+            std::string::npos)
+      << written;
+  EXPECT_EQ(Written(TrialsOf(written)), written);
+  EXPECT_EQ(Seconds(0.0123456789), "0.012346");
+}
+
 TEST(TrialsCsv, AnInterruptedLastLineIsDroppedAndNoCompleteLineIsNoRows) {
   const std::string text = ReadText("data/montecarlo/trials.csv");
   const size_t last_line = text.rfind('\n', text.size() - 2) + 1;
