@@ -23,7 +23,8 @@ foreach(target g2o_fuzz imu_log_fuzz filter_log_fuzz known_inliers_fuzz
     trials_csv_fuzz)
   add_executable(${target} ${target}.cc ${reader_sources_${target}})
   target_link_libraries(${target} PRIVATE lieslam_lie glog::glog)
-  # The readers include their private helpers as "src/...".
+  # The readers include their private helpers as "src/..." (the Monte Carlo
+  # rows theirs as "studies/...").
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
