@@ -278,11 +278,13 @@ FixFile DrawFixes(const GroundTruth& truth, const DrawFixOptions& options) {
   std::normal_distribution<double> normal(0.0, 1.0);
   const GroundTruthSample* previous = nullptr;
   double next = 0.0;  // s after the first row
+  // A quarter of the truth's period: rows jitter by a few hundred ns about
+  // their nominal times, so a row that far before a multiple takes it.
+  const double tolerance = 0.25 * truth_period;
   for (const GroundTruthSample& s : truth.samples) {
     const double t = 1e-9 * static_cast<double>(s.stamp - first);
-    // 1e-6 s: a row a rounding error before the multiple takes it.
-    if (t < next - 1e-6) continue;
-    next = (std::floor(t * options.rate_hz + 1e-6) + 1.0) / options.rate_hz;
+    if (t < next - tolerance) continue;
+    next = (std::floor((t + tolerance) * options.rate_hz) + 1.0) / options.rate_hz;
     if (options.outage && t >= options.outage->first && t < options.outage->second) {
       previous = nullptr;
       continue;

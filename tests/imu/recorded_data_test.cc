@@ -266,6 +266,36 @@ TEST(Recording, SmootherReachesTheTruthOfACleanRecording) {
   EXPECT_GT(e.within_3_sigma[2], 0.9);
 }
 
+// Rows jitter by a few hundred ns about their nominal 5 ms grid: a fix every
+// 0.05 s, not a row now and then one 5 ms later.
+TEST(FixFile, DrawsAtTheRateDespiteJitteredRows) {
+  Recording r = SyntheticRecording(0.0, Eigen::Vector3d::Zero());
+  for (size_t k = 0; k < r.truth.samples.size(); ++k) {
+    r.truth.samples[k].stamp += (k % 3 == 0 ? -256 : k % 3 == 1 ? 128 : 0);
+  }
+  DrawFixOptions draw;
+  draw.rate_hz = 20.0;
+  const FixFile fixes = DrawFixes(r.truth, draw);
+  ASSERT_EQ(fixes.fixes.size(), 401u);
+  for (size_t i = 1; i < fixes.fixes.size(); ++i) {
+    EXPECT_NEAR(1e-9 * (fixes.fixes[i].stamp - fixes.fixes[i - 1].stamp), 0.05, 1e-6);
+  }
+}
+
+// The shared fixes are every 20th ground-truth row from the first: drawing at
+// 10 Hz picks the same rows.
+TEST(FixFile, DrawsTheSharedFixesRows) {
+  LIESLAM_SKIP_WITHOUT_DATA("euroc/V1_02_medium/fixes/position_10hz_sigma0.02.csv");
+  const Recording r = ReadAslFolder(testing::DataFile("euroc/V1_02_medium"));
+  const FixFile shared =
+      ReadFixFile(testing::DataFile("euroc/V1_02_medium/fixes/position_10hz_sigma0.02.csv"));
+  const FixFile drawn = DrawFixes(r.truth, {});
+  ASSERT_EQ(drawn.fixes.size(), shared.fixes.size());
+  for (size_t i = 0; i < drawn.fixes.size(); ++i) {
+    ASSERT_EQ(drawn.fixes[i].stamp, shared.fixes[i].stamp) << i;
+  }
+}
+
 TEST(Recording, ReadsTheSharedEurocSequence) {
   LIESLAM_SKIP_WITHOUT_DATA("euroc/V2_01_easy/mav0/imu0/data.csv");
   const Recording r = ReadAslFolder(testing::DataFile("euroc/V2_01_easy"));
