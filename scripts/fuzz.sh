@@ -14,7 +14,7 @@ shift
 # Each target, in the order they run, with the folder of data/ and of
 # tests/corpus/ its seeds come from.
 fuzzers=(g2o:g2o imu_log:log filter_log:log known_inliers:known_inliers
-  trials_csv:montecarlo)
+  trials_csv:montecarlo recorded:recorded)
 for target in "$@"; do
   if [[ " ${fuzzers[*]} " != *" $target:"* ]]; then
     echo "fuzz.sh: unknown target '$target' (${fuzzers[*]%%:*})" >&2

@@ -19,8 +19,12 @@ set(reader_sources_filter_log_fuzz ${PROJECT_SOURCE_DIR}/src/filter/filter_log.c
 set(reader_sources_known_inliers_fuzz ${PROJECT_SOURCE_DIR}/src/pgo/gnc.cc)
 set(reader_sources_trials_csv_fuzz ${PROJECT_SOURCE_DIR}/studies/monte_carlo_rows.cc
   ${PROJECT_SOURCE_DIR}/factors/jacobian_mode.cc)
+set(reader_sources_recorded_fuzz ${PROJECT_SOURCE_DIR}/src/imu/asl_folder.cc
+  ${PROJECT_SOURCE_DIR}/src/imu/fix_file.cc
+  ${PROJECT_SOURCE_DIR}/src/io/csv.cc
+  ${PROJECT_SOURCE_DIR}/src/io/atomic_file.cc)
 foreach(target g2o_fuzz imu_log_fuzz filter_log_fuzz known_inliers_fuzz
-    trials_csv_fuzz)
+    trials_csv_fuzz recorded_fuzz)
   add_executable(${target} ${target}.cc ${reader_sources_${target}})
   target_link_libraries(${target} PRIVATE lieslam_lie glog::glog)
   # The readers include their private helpers as "src/..." (the Monte Carlo

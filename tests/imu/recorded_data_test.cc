@@ -4,7 +4,10 @@
 // bit; a fix between two samples splits that sample with the held input; the
 // start recovers the attitude, heading and gyro bias of a synthetic recording
 // drawn from a known motion; the evaluation interpolates the truth.
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <random>
 #include <sstream>
@@ -293,6 +296,45 @@ TEST(FixFile, DrawsTheSharedFixesRows) {
   ASSERT_EQ(drawn.fixes.size(), shared.fixes.size());
   for (size_t i = 0; i < drawn.fixes.size(); ++i) {
     ASSERT_EQ(drawn.fixes[i].stamp, shared.fixes[i].stamp) << i;
+  }
+}
+
+// The fuzz target's dispatch (tests/fuzz/recorded_fuzz.cc): the first byte
+// picks the reader.
+void ReadSelected(const std::string& bytes) {
+  std::istringstream in(bytes.substr(1));
+  switch (static_cast<unsigned char>(bytes[0]) % 6) {
+    case 0: ReadImuCsv(in, "data.csv"); break;
+    case 1: ReadGroundTruthCsv(in, "truth.csv", GroundTruthKind::kState); break;
+    case 2: ReadGroundTruthCsv(in, "truth.csv", GroundTruthKind::kPose); break;
+    case 3: ReadGroundTruthCsv(in, "truth.csv", GroundTruthKind::kPosition); break;
+    case 4: ReadSensorYaml(in, "sensor.yaml"); break;
+    default: ReadFixFile(in, "fixes.csv"); break;
+  }
+}
+
+std::vector<std::string> FilesIn(const std::string& folder) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.path().extension() != ".expected") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The fuzzer's seeds read; each hostile input of the corpus gives the
+// message of its .expected file.
+TEST(RecordedReaders, SeedsReadAndTheCorpusGivesItsMessages) {
+  for (const std::string& file : FilesIn("data/recorded")) {
+    SCOPED_TRACE(file);
+    EXPECT_NO_THROW(ReadSelected(testing::ReadText(file)));
+  }
+  const std::vector<std::string> corpus = FilesIn("tests/corpus/recorded");
+  ASSERT_FALSE(corpus.empty());
+  for (const std::string& file : corpus) {
+    SCOPED_TRACE(file);
+    EXPECT_EQ(MessageOf([&] { ReadSelected(testing::ReadText(file)); }),
+              testing::ReadText(file + ".expected"));
   }
 }
 
