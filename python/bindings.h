@@ -17,6 +17,8 @@
 #include <utility>
 #include <vector>
 
+#include "lieslam/solver/solve.h"
+
 namespace lieslam::python {
 
 void BindGroups(pybind11::module_& m);
@@ -26,6 +28,8 @@ void BindPreintegration(pybind11::module_& m);
 void BindSlam(pybind11::module_& m);
 void BindMonteCarlo(pybind11::module_& m);
 void BindFilters(pybind11::module_& m);
+// After BindPreintegration (ImuNoiseDensity).
+void BindRecorded(pybind11::module_& m);
 
 // N x C row-major arrays (numpy's layout).
 template <int C>
@@ -74,6 +78,22 @@ inline std::function<bool()> InterruptPoller() {
     }
     return *interrupted;
   };
+}
+
+// The solve options of the Python functions' solver, max_iterations and
+// threads arguments, stopping at Ctrl-C; std::invalid_argument (ValueError)
+// for a bad value.
+inline SolveOptions SolveOptionsOf(const std::string& solver, int max_iterations,
+                                   int threads) {
+  if (max_iterations < 0 || threads < 1) {
+    throw std::invalid_argument("max_iterations must be >= 0 and threads >= 1");
+  }
+  SolveOptions options;
+  options.solver = ParseSolverKind(solver);
+  options.max_iterations = max_iterations;
+  options.threads = threads;
+  options.should_stop = InterruptPoller();
+  return options;
 }
 
 // Runs `solve` without the GIL; raises the pending KeyboardInterrupt (set by

@@ -1,6 +1,7 @@
 // The compiled part of the Python package `lieslam`: the groups, the
 // pose-graph solve, IMU preintegration, batch SLAM (per sample and on
-// keyframes) with its data sets, the Monte Carlo runs and the filters.
+// keyframes) with its data sets, the Monte Carlo runs, the filters and
+// recorded IMU folders with fixes.
 // Reader errors become lieslam.InputError, a ValueError with the command
 // line's "FILE:LINE: what" message.
 #include <pybind11/pybind11.h>
@@ -20,4 +21,5 @@ PYBIND11_MODULE(_lieslam, m) {
   lieslam::python::BindSlam(m);
   lieslam::python::BindMonteCarlo(m);
   lieslam::python::BindFilters(m);
+  lieslam::python::BindRecorded(m);
 }

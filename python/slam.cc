@@ -43,19 +43,6 @@ namespace py = pybind11;
 namespace lieslam::python {
 namespace {
 
-SolveOptions SolveOptionsOf(const std::string& solver, int max_iterations,
-                            int threads) {
-  if (max_iterations < 0 || threads < 1) {
-    throw std::invalid_argument("max_iterations must be >= 0 and threads >= 1");
-  }
-  SolveOptions options;
-  options.solver = ParseSolverKind(solver);
-  options.max_iterations = max_iterations;
-  options.threads = threads;
-  options.should_stop = InterruptPoller();
-  return options;
-}
-
 IncrementalOptions IncrementalOptionsOf(const std::string& window_length,
                                         int window_lag) {
   if (window_lag < kAllWindows) {

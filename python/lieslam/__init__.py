@@ -10,7 +10,10 @@ ImuPreintegration, ForsterPreintegration, noise_density_of); and the Monte
 Carlo noise sweeps (montecarlo) of `lieslam montecarlo`, read back as numpy
 record arrays; the SE(3) filters
 (Se3Filter) and `lieslam filter`'s pass over a log (filter_log; the Section 4.2
-stereo filters over a gyro_velocity log: stereo_filter_log).
+stereo filters over a gyro_velocity log: stereo_filter_log); recorded IMU
+folders in the ASL layout (read_recording), fixes drawn from their ground
+truth (draw_fixes) and their solve with fixes on keyframes
+(solve_recording).
 """
 import os
 from typing import Any, NamedTuple, Optional
@@ -29,7 +32,8 @@ from ._lieslam import (SE2, SE3, SE23, SO2, SO3, Accuracy, Certificate,
                        simulate_continuous,
                        PoseGraphResult, Start, __version__, montecarlo_merge,
                        optimize_g2o, read_log, run_montecarlo, simulate,
-                       simulate_gyro_velocity, slam)
+                       simulate_gyro_velocity, slam, read_recording,
+                       draw_fixes, solve_recording)
 
 
 class MonteCarloResult(NamedTuple):
@@ -72,4 +76,5 @@ __all__ = ["SO2", "SE2", "SO3", "SE3", "SE23", "ExtendedPoseBias",
            "MonteCarloResult", "run_montecarlo", "montecarlo",
            "montecarlo_merge", "read_csv_records", "Se3Filter",
            "FilterLogResult", "filter_log", "PseudoMeasurementNoise", "StereoCamera",
-           "StereoFilterResult", "stereo_filter_log", "__version__"]
+           "StereoFilterResult", "stereo_filter_log", "read_recording",
+           "draw_fixes", "solve_recording", "__version__"]

@@ -427,3 +427,13 @@ class StereoFilterResult:
 def stereo_filter_log(path: str, *, filter: str = ...,
                       window: Optional[Tuple[int, int]] = ...,
                       pseudo_noise: str = ...) -> StereoFilterResult: ...
+
+def read_recording(folder: str) -> Dict[str, Any]: ...
+def draw_fixes(folder: str, output: str, *, kind: str = ..., rate_hz: float = ...,
+               sigma: float = ..., sigma_rotation: float = ..., seed: int = ...,
+               outage: Optional[Tuple[float, float]] = ...,
+               lever_arm: Optional[Array] = ...) -> int: ...
+def solve_recording(folder: str, fixes: List[str], *, keyframes: str = ...,
+                    solver: str = ..., max_iterations: int = ...,
+                    imu_noise_scale: float = ..., gravity: float = ...,
+                    baselines: bool = ..., threads: int = ...) -> Dict[str, Any]: ...
