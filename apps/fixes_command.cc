@@ -79,21 +79,11 @@ int RunFixesCommand(int argc, char** argv) {
     }
     return options;
   });
-  const imu::Recording recording = imu::ReadAslFolder(argv[1]);
-  if (recording.truth.kind == imu::GroundTruthKind::kNone) {
-    throw std::invalid_argument(std::string(argv[1]) +
-                                ": no ground truth to draw fixes from");
-  }
-  imu::FixFile file = imu::DrawFixes(recording.truth, options);
-  file.name = FLAGS_output;
-  imu::WriteFixFile(file, FLAGS_output);
-  std::printf("fixes: %zu %s fixes drawn from %s (%s, seed %llu) to %s; "
-              "synthetic aiding from the ground truth\n",
-              file.fixes.size(), imu::FixKindName(file.kind),
-              recording.truth.file.c_str(),
-              imu::GroundTruthKindName(recording.truth.kind),
-              static_cast<unsigned long long>(options.seed),
-              FLAGS_output.c_str());
+  const imu::FixFile file = imu::DrawFixFile(argv[1], options, FLAGS_output);
+  std::printf("fixes: %zu %s fixes drawn from the ground truth of %s (seed "
+              "%llu) to %s; synthetic aiding\n",
+              file.fixes.size(), imu::FixKindName(file.kind), argv[1],
+              static_cast<unsigned long long>(options.seed), FLAGS_output.c_str());
   return kExitSuccess;
 }
 

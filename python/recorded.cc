@@ -98,13 +98,7 @@ int DrawFixesToFile(const std::string& folder, const std::string& output,
     options.outage = outage;
   }
   if (lever_arm) options.lever_arm = *lever_arm;
-  const imu::Recording r = imu::ReadAslFolder(folder);
-  if (r.truth.kind == imu::GroundTruthKind::kNone) {
-    throw std::invalid_argument(folder + ": no ground truth to draw fixes from");
-  }
-  imu::FixFile file = imu::DrawFixes(r.truth, options);
-  file.name = output;
-  imu::WriteFixFile(file, output);
+  const imu::FixFile file = imu::DrawFixFile(folder, options, output);
   return static_cast<int>(file.fixes.size());
 }
 

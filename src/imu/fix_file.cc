@@ -320,4 +320,16 @@ FixFile DrawFixes(const GroundTruth& truth, const DrawFixOptions& options) {
   return file;
 }
 
+FixFile DrawFixFile(const std::string& folder, const DrawFixOptions& options,
+                    const std::string& output) {
+  const Recording recording = ReadAslFolder(folder);
+  if (recording.truth.kind == GroundTruthKind::kNone) {
+    throw std::invalid_argument(folder + ": no ground truth to draw fixes from");
+  }
+  FixFile file = DrawFixes(recording.truth, options);
+  file.name = output;
+  WriteFixFile(file, output);
+  return file;
+}
+
 }  // namespace lieslam::imu

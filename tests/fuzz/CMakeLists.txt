@@ -29,6 +29,7 @@ foreach(target g2o_fuzz imu_log_fuzz filter_log_fuzz known_inliers_fuzz
   target_link_libraries(${target} PRIVATE lieslam_lie glog::glog)
   # The readers include their private helpers as "src/..." (the Monte Carlo
   # rows theirs as "studies/...").
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}
+    ${PROJECT_SOURCE_DIR}/tests)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

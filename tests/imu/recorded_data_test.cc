@@ -22,6 +22,7 @@
 #include "lieslam/lie/rotation_math.h"
 #include "testing/command_line.h"
 #include "testing/data_folder.h"
+#include "testing/recorded_readers.h"
 
 namespace lieslam::imu {
 namespace {
@@ -299,20 +300,6 @@ TEST(FixFile, DrawsTheSharedFixesRows) {
   }
 }
 
-// The fuzz target's dispatch (tests/fuzz/recorded_fuzz.cc): the first byte
-// picks the reader.
-void ReadSelected(const std::string& bytes) {
-  std::istringstream in(bytes.substr(1));
-  switch (static_cast<unsigned char>(bytes[0]) % 6) {
-    case 0: ReadImuCsv(in, "data.csv"); break;
-    case 1: ReadGroundTruthCsv(in, "truth.csv", GroundTruthKind::kState); break;
-    case 2: ReadGroundTruthCsv(in, "truth.csv", GroundTruthKind::kPose); break;
-    case 3: ReadGroundTruthCsv(in, "truth.csv", GroundTruthKind::kPosition); break;
-    case 4: ReadSensorYaml(in, "sensor.yaml"); break;
-    default: ReadFixFile(in, "fixes.csv"); break;
-  }
-}
-
 std::vector<std::string> FilesIn(const std::string& folder) {
   std::vector<std::string> files;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
@@ -327,13 +314,13 @@ std::vector<std::string> FilesIn(const std::string& folder) {
 TEST(RecordedReaders, SeedsReadAndTheCorpusGivesItsMessages) {
   for (const std::string& file : FilesIn("data/recorded")) {
     SCOPED_TRACE(file);
-    EXPECT_NO_THROW(ReadSelected(testing::ReadText(file)));
+    EXPECT_NO_THROW(testing::ReadSelectedRecording(testing::ReadText(file)));
   }
   const std::vector<std::string> corpus = FilesIn("tests/corpus/recorded");
   ASSERT_FALSE(corpus.empty());
   for (const std::string& file : corpus) {
     SCOPED_TRACE(file);
-    EXPECT_EQ(MessageOf([&] { ReadSelected(testing::ReadText(file)); }),
+    EXPECT_EQ(MessageOf([&] { testing::ReadSelectedRecording(testing::ReadText(file)); }),
               testing::ReadText(file + ".expected"));
   }
 }

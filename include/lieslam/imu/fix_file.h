@@ -80,6 +80,12 @@ struct DrawFixOptions {
 // arm or a pose without attitude, a rate above the truth's).
 FixFile DrawFixes(const GroundTruth& truth, const DrawFixOptions& options);
 
+// `lieslam fixes`: reads the ASL folder, draws from its ground truth and
+// writes the fix file to `output`; InputError for a bad folder,
+// std::invalid_argument for one without a ground truth or for bad options.
+FixFile DrawFixFile(const std::string& folder, const DrawFixOptions& options,
+                    const std::string& output);
+
 }  // namespace lieslam::imu
 
 #endif  // LIESLAM_IMU_FIX_FILE_H_
