@@ -1,6 +1,7 @@
 // lieslam compare: the six approaches x both Jacobian modes on one seeded
 // scenario (or --data), as a table; with --keyframes on keyframes
-// (lieslam/imu/keyframes.h), plus Forster's error on each perturbation.
+// (lieslam/imu/keyframes.h), plus Forster's error on each perturbation; on a
+// recorded folder with --fixes, on its keyframes (apps/recorded_slam.h).
 #include <gflags/gflags.h>
 
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "apps/common_flags.h"
 #include "apps/imu_scenario.h"
 #include "apps/keyframe_slam.h"
+#include "apps/recorded_slam.h"
 #include "lieslam/imu/batch_slam.h"
 #include "lieslam/imu/keyframes.h"
 
@@ -20,6 +22,7 @@ namespace {
 int RunCompareCommand(int /*argc*/, char** /*argv*/) {
   KeepSolverBuffersMapped();
   RejectUnusedCommonFlags();
+  if (IsRecordingFolder()) return RunRecordedCompare(SolveOptionsFromFlags());
   imu::InitializationOptions init_options = InitializationOptionsFromFlags();
   if (FlagGiven("preintegration")) {
     throw std::invalid_argument(

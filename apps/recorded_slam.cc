@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -105,6 +106,56 @@ void WriteEvaluation(
   out.Commit();
 }
 
+// The folder, its fix files and the problem they make, from --data, --fixes,
+// --gravity and --imu_noise_scale; prints what was read.
+struct RecordedInput {
+  imu::Recording recording;
+  imu::Dataset data;
+};
+
+RecordedInput LoadRecordingFromFlags() {
+  RecordedInput input;
+  input.recording = imu::ReadAslFolder(FLAGS_data);
+  const imu::Recording& recording = input.recording;
+  std::vector<imu::FixFile> fixes;
+  for (const std::string& path : CommaSeparated(FLAGS_fixes)) {
+    fixes.push_back(imu::ReadFixFile(path));
+  }
+  if (fixes.empty()) {
+    throw std::invalid_argument(
+        "--fixes: a recorded folder needs at least one fix file (lieslam fixes "
+        "draws them from the ground truth)");
+  }
+  imu::RecordingOptions recording_options;
+  recording_options.gravity = FLAGS_gravity;
+  recording_options.noise_scale = FLAGS_imu_noise_scale;
+  input.data = imu::DatasetFromRecording(recording, fixes, recording_options);
+  std::printf("recording %s: %zu IMU samples, median period %.6f s; ground "
+              "truth: %s%s%s\n",
+              recording.folder.c_str(), recording.samples.size(),
+              recording.median_period,
+              imu::GroundTruthKindName(recording.truth.kind),
+              recording.truth.file.empty() ? "" : " ",
+              recording.truth.file.c_str());
+  for (const imu::FixFile& file : fixes) {
+    std::printf("fixes %s: %zu %s fixes\n", file.name.c_str(), file.fixes.size(),
+                imu::FixKindName(file.kind));
+  }
+  return input;
+}
+
+// The keyframe options of --keyframes and --preintegration (usage errors).
+void KeyframeFlagsInto(imu::KeyframeOptions* keyframes) {
+  AsUsageErrors([&] {
+    if (!FLAGS_keyframes.empty()) {
+      keyframes->schedule = imu::ParseKeyframeSchedule(FLAGS_keyframes);
+    }
+    if (!FLAGS_preintegration.empty()) {
+      keyframes->error = ParsePreintegratedError(FLAGS_preintegration);
+    }
+  });
+}
+
 }  // namespace
 
 bool IsRecordingFolder() {
@@ -124,39 +175,10 @@ int RunRecordedSlam(const imu::InitializationOptions& options,
   solve.keyframes.mode = options.mode;
   solve.keyframes.incremental = options.incremental;
   solve.baselines = FLAGS_baselines;
-  AsUsageErrors([&] {
-    if (!FLAGS_keyframes.empty()) {
-      solve.keyframes.schedule = imu::ParseKeyframeSchedule(FLAGS_keyframes);
-    }
-    if (!FLAGS_preintegration.empty()) {
-      solve.keyframes.error = ParsePreintegratedError(FLAGS_preintegration);
-    }
-  });
-  const imu::Recording recording = imu::ReadAslFolder(FLAGS_data);
-  std::vector<imu::FixFile> fixes;
-  for (const std::string& path : CommaSeparated(FLAGS_fixes)) {
-    fixes.push_back(imu::ReadFixFile(path));
-  }
-  if (fixes.empty()) {
-    throw std::invalid_argument(
-        "--fixes: a recorded folder needs at least one fix file (lieslam fixes "
-        "draws them from the ground truth)");
-  }
-  imu::RecordingOptions recording_options;
-  recording_options.gravity = FLAGS_gravity;
-  recording_options.noise_scale = FLAGS_imu_noise_scale;
-  imu::Dataset data = imu::DatasetFromRecording(recording, fixes, recording_options);
-  std::printf("recording %s: %zu IMU samples, median period %.6f s; ground "
-              "truth: %s%s%s\n",
-              recording.folder.c_str(), recording.samples.size(),
-              recording.median_period,
-              imu::GroundTruthKindName(recording.truth.kind),
-              recording.truth.file.empty() ? "" : " ",
-              recording.truth.file.c_str());
-  for (const imu::FixFile& file : fixes) {
-    std::printf("fixes %s: %zu %s fixes\n", file.name.c_str(), file.fixes.size(),
-                imu::FixKindName(file.kind));
-  }
+  KeyframeFlagsInto(&solve.keyframes);
+  const RecordedInput input = LoadRecordingFromFlags();
+  const imu::Recording& recording = input.recording;
+  imu::Dataset data = input.data;
   std::printf("noise: gyro %.4g rad/s/sqrt(Hz), accel %.4g m/s^2/sqrt(Hz), "
               "gyro walk %.4g rad/s^2/sqrt(Hz), accel walk %.4g m/s^3/sqrt(Hz); "
               "gravity %.4g m/s^2; %d states\n",
@@ -223,6 +245,59 @@ int RunRecordedSlam(const imu::InitializationOptions& options,
   return SolveExitStatus("slam", report.converged, report.termination,
                          report.iterations,
                          FLAGS_output.empty() ? "" : "converged: no");
+}
+
+int RunRecordedCompare(const SolveOptions& options) {
+  RejectGivenFlags({"simulator", "duration", "num_landmarks"},
+                   "is for simulated data, not a recorded folder");
+  if (FlagGiven("preintegration")) {
+    throw UsageError(
+        "compare runs each approach's own preintegrated error and Forster's; "
+        "--preintegration is for slam");
+  }
+  imu::RecordedSolveOptions solve;
+  solve.solve = options;
+  solve.solve.record_iterations = false;
+  solve.baselines = false;
+  solve.keyframes.marginals = false;
+  KeyframeFlagsInto(&solve.keyframes);
+  const RecordedInput input = LoadRecordingFromFlags();
+  std::printf("compare on keyframes %s, solver %s\n",
+              imu::KeyframeScheduleName(solve.keyframes.schedule).c_str(),
+              FLAGS_solver.c_str());
+  std::printf("%2s %-6s %-7s %18s %9s %5s %9s %9s %9s %9s %9s\n", "A", "jac",
+              "error", "final cost", "d cost", "iters", "att[deg]", "vel",
+              "pos", "bg", "ba");
+  double reference = 0.0;
+  const auto row = [&](int approach, JacobianMode mode,
+                       std::optional<PreintegratedError> error) {
+    imu::RecordedSolveOptions o = solve;
+    o.keyframes.approach = approach;
+    o.keyframes.mode = mode;
+    o.keyframes.error = error;
+    imu::Dataset data = input.data;
+    const imu::RecordedSolution r = imu::SolveRecording(data, input.recording, o);
+    const SolveReport& report = r.smoother.solution.report;
+    if (reference == 0.0) reference = report.final_cost;
+    const imu::RecordedEvaluation& e = r.smoother_evaluation;
+    std::printf("%2d %-6s %-7s %18.12g %9.2e %5d %9s %9s %9s %9s %9s\n", approach,
+                JacobianModeName(mode), PreintegratedErrorName(r.smoother.error),
+                report.final_cost, (report.final_cost - reference) / reference,
+                report.iterations, Cell(e.attitude_rmse_deg, 4).c_str(),
+                Cell(e.velocity_rmse, 5).c_str(), Cell(e.position_rmse, 5).c_str(),
+                Cell(e.gyro_bias_rmse, 6).c_str(), Cell(e.accel_bias_rmse, 5).c_str());
+  };
+  for (JacobianMode mode : {JacobianMode::kExact, JacobianMode::kThesis}) {
+    for (int approach = 1; approach <= imu::kNumApproaches; ++approach) {
+      row(approach, mode, std::nullopt);
+    }
+  }
+  row(1, JacobianMode::kExact, PreintegratedError::kForster);
+  row(3, JacobianMode::kExact, PreintegratedError::kForster);
+  std::printf("(cost = 0.5 sum r^2, d cost relative to exact Approach 1; RMSE "
+              "at the keyframes against the ground truth, units deg, m/s, m, "
+              "rad/s, m/s^2)\n");
+  return kExitSuccess;
 }
 
 }  // namespace lieslam::app

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lieslam/imu/initialization.h"
+#include "lieslam/solver/solve.h"
 
 namespace lieslam::app {
 
@@ -18,6 +19,11 @@ bool IsRecordingFolder();
 // std::invalid_argument for bad input.
 int RunRecordedSlam(const imu::InitializationOptions& options,
                     const std::string& sigma_output);
+
+// `lieslam compare --data=DIR --fixes=...`: the six approaches x both
+// Jacobian modes and Forster's error on each perturbation, on the recorded
+// folder's keyframes, as a table of final costs and RMSE.
+int RunRecordedCompare(const SolveOptions& options);
 
 }  // namespace lieslam::app
 

@@ -63,6 +63,11 @@ TEST(RecordedCommand, DrawsFixesAndSolves) {
   EXPECT_TRUE(testing::FileExists(dir + "/out.tum"));
   EXPECT_TRUE(testing::FileExists(dir + "/sigmas.csv"));
   EXPECT_NE(testing::ReadText(dir + "/eval.csv").find("smoother,"), std::string::npos);
+  const auto compare = RunLieslam(
+      "compare --data=" + seq + " --fixes=" + dir + "/fixes.csv", dir);
+  ASSERT_EQ(compare.exit_status, 0) << compare.err << compare.out;
+  EXPECT_NE(compare.out.find(" 6 thesis right"), std::string::npos) << compare.out;
+  EXPECT_NE(compare.out.find(" 3 exact  forster"), std::string::npos) << compare.out;
 }
 
 // Edits one file of the folder, then expects the message, exit 1 and no
