@@ -325,6 +325,25 @@ TEST(RecordedReaders, SeedsReadAndTheCorpusGivesItsMessages) {
   }
 }
 
+// A pose ground truth (TUM-VI's mocap0) and a position one (EuRoC's
+// leica0): the fields they give are evaluated, the others are NaN.
+TEST(Recording, EvaluatesWhatAPoseOrPositionTruthGives) {
+  const Recording full = SyntheticRecording(0.5, Eigen::Vector3d(0.0, 0.01, 0.02));
+  const FixFile fixes = DrawFixes(full.truth, {});
+  for (GroundTruthKind kind : {GroundTruthKind::kPose, GroundTruthKind::kPosition}) {
+    Recording r = full;
+    r.truth.kind = kind;
+    Dataset data = DatasetFromRecording(r, {fixes});
+    const RecordedEvaluation e = SolveRecording(data, r, {}).smoother_evaluation;
+    EXPECT_GT(e.evaluated, 0);
+    EXPECT_LT(e.position_rmse, 0.02);
+    EXPECT_TRUE(std::isnan(e.velocity_rmse));
+    EXPECT_TRUE(std::isnan(e.nees_pose));
+    EXPECT_EQ(std::isnan(e.attitude_rmse_deg), kind == GroundTruthKind::kPosition)
+        << GroundTruthKindName(kind);
+  }
+}
+
 TEST(Recording, ReadsTheSharedEurocSequence) {
   LIESLAM_SKIP_WITHOUT_DATA("euroc/V2_01_easy/mav0/imu0/data.csv");
   const Recording r = ReadAslFolder(testing::DataFile("euroc/V2_01_easy"));
