@@ -61,6 +61,15 @@ struct Command {
 
 std::vector<Command>& Commands();
 
+// A source file of flags that several commands use (besides
+// apps/common_flags.cc), and the commands whose "--help" lists them.
+struct SharedFlagFile {
+  std::string file;
+  std::vector<std::string> commands;
+};
+
+std::vector<SharedFlagFile>& SharedFlagFiles();
+
 // Exit statuses of every command (README "Exit status").
 constexpr int kExitSuccess = 0;
 // Bad input (FILE:LINE: message), a problem found singular before solving,
@@ -94,7 +103,18 @@ struct CommandRegistration {
   }
 };
 
+struct SharedFlagRegistration {
+  explicit SharedFlagRegistration(SharedFlagFile file) {
+    SharedFlagFiles().push_back(std::move(file));
+  }
+};
+
 }  // namespace lieslam::app
+
+// In a file of shared flags: the commands whose --help lists them.
+#define LIESLAM_REGISTER_SHARED_FLAGS(identifier, ...)          \
+  static const ::lieslam::app::SharedFlagRegistration identifier( \
+      ::lieslam::app::SharedFlagFile{__FILE__, {__VA_ARGS__}})
 
 #define LIESLAM_REGISTER_COMMAND(identifier, name, summary, run) \
   LIESLAM_REGISTER_COMMAND_WITH_ERROR_PREFIX(                    \

@@ -116,3 +116,6 @@ int RunKeyframeSlam(const imu::Dataset& data,
 }
 
 }  // namespace lieslam::app
+
+LIESLAM_REGISTER_SHARED_FLAGS(kKeyframeFlags, "slam", "compare", "montecarlo",
+                              "bench-keyframes");

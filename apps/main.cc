@@ -24,6 +24,11 @@ std::vector<Command>& Commands() {
   return commands;
 }
 
+std::vector<SharedFlagFile>& SharedFlagFiles() {
+  static std::vector<SharedFlagFile> files;
+  return files;
+}
+
 int SolveExitStatus(const char* command, bool converged,
                     const std::string& termination, int iterations,
                     const std::string& output_mark) {
@@ -68,10 +73,20 @@ void PrintCommandHelp(const Command& command) {
     std::cout << "  --" << flag.name << " (" << flag.description
               << ") default: " << quote << flag.default_value << quote << "\n";
   };
+  const auto from = [](const gflags::CommandLineFlagInfo& flag,
+                        const std::string& file) {
+    return EndsWith(file, flag.filename) || EndsWith(flag.filename, file);
+  };
   for (const gflags::CommandLineFlagInfo& flag : flags) {
-    if (EndsWith(command.flags_file, flag.filename) ||
-        EndsWith(flag.filename, command.flags_file)) {
-      print(flag);
+    if (from(flag, command.flags_file)) print(flag);
+  }
+  for (const SharedFlagFile& shared : SharedFlagFiles()) {
+    if (std::find(shared.commands.begin(), shared.commands.end(),
+                  command.name) == shared.commands.end()) {
+      continue;
+    }
+    for (const gflags::CommandLineFlagInfo& flag : flags) {
+      if (from(flag, shared.file)) print(flag);
     }
   }
   std::cout << "\nShared flags (used where they apply):\n";

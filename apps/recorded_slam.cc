@@ -301,3 +301,5 @@ int RunRecordedCompare(const SolveOptions& options) {
 }
 
 }  // namespace lieslam::app
+
+LIESLAM_REGISTER_SHARED_FLAGS(kRecordedFlags, "slam", "compare");
