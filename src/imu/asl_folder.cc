@@ -23,13 +23,6 @@ bool IsDirectory(const std::string& path) {
   return ::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode);
 }
 
-std::string Trim(const std::string& text) {
-  const size_t first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return "";
-  const size_t last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
 // One value of the YAML subset Kalibr's sensor files use: `key: scalar`, or
 // `key:` followed by indented `sub: scalar` / `sub: [a, b, ...]` lines (a
 // list may continue over lines until its `]`); comments from '#'. Nested keys
@@ -53,9 +46,9 @@ std::map<std::string, YamlValue> ParseYamlSubset(std::istream& in,
     }
     const size_t hash = line.find('#');
     if (hash != std::string::npos) line = line.substr(0, hash);
-    if (Trim(line).empty()) continue;
+    if (TrimmedField(line).empty()) continue;
     if (!open_list.empty()) {
-      values[open_list].text += " " + Trim(line);
+      values[open_list].text += " " + TrimmedField(line);
       if (line.find(']') != std::string::npos) open_list.clear();
       continue;
     }
@@ -64,10 +57,10 @@ std::map<std::string, YamlValue> ParseYamlSubset(std::istream& in,
     if (colon == std::string::npos) {
       throw InputError(name, number,
                        "expected 'key: value', got '" +
-                           PrintableField(Trim(line)) + "'");
+                           PrintableField(TrimmedField(line)) + "'");
     }
-    const std::string key_text = Trim(line.substr(0, colon));
-    const std::string value = Trim(line.substr(colon + 1));
+    const std::string key_text = TrimmedField(line.substr(0, colon));
+    const std::string value = TrimmedField(line.substr(colon + 1));
     if (key_text.empty()) throw InputError(name, number, "empty key");
     if (indented && parent.empty()) {
       throw InputError(name, number,
@@ -193,7 +186,7 @@ SensorYaml ReadSensorYaml(std::istream& in, const std::string& name) {
     size_t start = 0;
     for (;;) {
       const size_t comma = list.find(',', start);
-      const YamlValue entry{Trim(list.substr(start, comma - start)),
+      const YamlValue entry{TrimmedField(list.substr(start, comma - start)),
                             it->second.line};
       entries.push_back(YamlNumber(name, entry, "T_BS data"));
       if (comma == std::string::npos || entries.size() > 16) break;

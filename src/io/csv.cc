@@ -9,19 +9,12 @@
 namespace lieslam {
 namespace {
 
-std::string Trim(const std::string& text) {
-  const size_t first = text.find_first_not_of(" \t\r");
-  if (first == std::string::npos) return "";
-  const size_t last = text.find_last_not_of(" \t\r");
-  return text.substr(first, last - first + 1);
-}
-
 std::vector<std::string> SplitFields(const std::string& line) {
   std::vector<std::string> fields;
   size_t start = 0;
   for (;;) {
     const size_t comma = line.find(',', start);
-    fields.push_back(Trim(line.substr(start, comma - start)));
+    fields.push_back(TrimmedField(line.substr(start, comma - start)));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
@@ -33,7 +26,7 @@ std::string ColumnNameOf(const std::string& field) {
   std::string name = field;
   const size_t bracket = name.find('[');
   if (bracket != std::string::npos) name = name.substr(0, bracket);
-  return Trim(name);
+  return TrimmedField(name);
 }
 
 }  // namespace
@@ -47,10 +40,10 @@ CsvTable::CsvTable(std::istream& in, const std::string& name) : name_(name) {
       Fail(number, "line longer than " + std::to_string(kMaxLineLength) +
                        " bytes");
     }
-    if (Trim(line).empty()) continue;
+    if (TrimmedField(line).empty()) continue;
     if (header_line_ == 0) {
       header_line_ = number;
-      const std::string header = Trim(line);
+      const std::string header = TrimmedField(line);
       for (const std::string& field :
            SplitFields(header[0] == '#' ? header.substr(1) : header)) {
         const std::string column = ColumnNameOf(field);
@@ -146,6 +139,13 @@ double CsvTable::Positive(const Row& row, int column) const {
 
 void CsvTable::Fail(int line, const std::string& message) const {
   throw InputError(name_, line, message);
+}
+
+std::string TrimmedField(const std::string& text) {
+  const size_t first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  const size_t last = text.find_last_not_of(" \t\r");
+  return text.substr(first, last - first + 1);
 }
 
 std::string CsvDouble(double value) {

@@ -33,8 +33,9 @@
 namespace lieslam {
 
 // The pose (C, r) of a 15-DOF state.
-inline SE3d PosePartOf(const ExtendedPoseBiasd& x) {
-  SE3d pose;
+template <typename T, class Access>
+SE3<T> PosePartOf(const ExtendedPoseBias<T, Access>& x) {
+  SE3<T> pose;
   pose.quaternion() = x.quaternion();
   pose.vector(0) = x.vector(epb::kPosition);
   return pose;
@@ -94,11 +95,7 @@ struct PoseFixResidual {
   template <typename T>
   static SE3<T> PoseOf(const T* state) {
     using Group = ExtendedPoseBias<T>;
-    const Group x{typename Group::template ViewType<ConstMap>(state)};
-    SE3<T> out;
-    out.quaternion() = x.quaternion();
-    out.vector(0) = x.vector(epb::kPosition);
-    return out;
+    return PosePartOf(Group{typename Group::template ViewType<ConstMap>(state)});
   }
   SE3d pose;
   Eigen::Matrix<double, 6, 6> sqrt_information;

@@ -65,6 +65,9 @@ class CsvTable {
   std::vector<Row> rows_;
 };
 
+// `text` without leading and trailing spaces, tabs and carriage returns.
+std::string TrimmedField(const std::string& text);
+
 // Writes a double so that it reads back bit for bit (%.17g).
 std::string CsvDouble(double value);
 
