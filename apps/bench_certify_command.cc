@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "apps/certificate_flags.h"
 #include "apps/command.h"
 #include "apps/common_flags.h"
 #include "bench/certify_benchmark.h"
@@ -17,13 +18,15 @@ namespace {
 
 int RunBenchCertifyCommand(int argc, char** /*argv*/) {
   if (argc != 1 || FLAGS_g2o.empty()) {
-    std::fprintf(stderr, "usage: lieslam bench-certify --g2o=A,B [--repeats=R]\n");
+    std::fprintf(stderr, "usage: lieslam bench-certify --g2o=A,B [--repeats=R] "
+                 "[--certify_solver=trust_region|lm]\n");
     return kExitUsage;
   }
+  const CertifyOptions certify = AsUsageErrors(CertifyOptionsFromFlags);
   std::printf("%s\n", CertifyBenchmarkHeader().c_str());
   for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
     std::printf("%s\n",
-                CertifyBenchmarkLine(RunCertifyBenchmark(path, FLAGS_repeats))
+                CertifyBenchmarkLine(RunCertifyBenchmark(path, FLAGS_repeats, certify))
                     .c_str());
     std::fflush(stdout);
   }

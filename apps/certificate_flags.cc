@@ -20,6 +20,13 @@ DEFINE_string(certify_rotations, "unit",
               "certify: an SE3 edge's rotation from its quaternion: unit "
               "(renormalized) | raw (SE-Sync's matrix of the quaternion as "
               "written, to compare with SE-Sync's printed F)");
+DEFINE_string(certify_solver, "trust_region",
+              "certify: each rank's solver: trust_region (Riemannian, exact "
+              "Hessian, truncated CG) | lm (Ceres's Levenberg-Marquardt on "
+              "the lifted residuals, for comparison)");
+DEFINE_bool(certify_compare, false,
+            "pgo --certify: also solve from pgo's own start and say whether "
+            "both reach the same optimum (a second full solve)");
 DEFINE_double(certify_seconds, lieslam::CertifyOptions().max_seconds,
               "certify: wall-time limit of the staircase (s)");
 
@@ -42,6 +49,12 @@ CertifyOptions CertifyOptionsFromFlags() {
   options.eta = FLAGS_eta;
   options.max_seconds = FLAGS_certify_seconds;
   options.threads = FLAGS_threads;
+  options.solve_from_pgo_start = FLAGS_certify_compare;
+  if (FLAGS_certify_solver == "lm") {
+    options.solver = StaircaseSolver::kLevenbergMarquardt;
+  } else if (FLAGS_certify_solver != "trust_region") {
+    BadFlag("certify_solver", FLAGS_certify_solver, "trust_region | lm");
+  }
   if (FLAGS_certify_rotations == "raw") {
     options.rotations = MeasuredRotation::kRawQuaternion;
   } else if (FLAGS_certify_rotations != "unit") {
@@ -79,13 +92,16 @@ void PrintCertificate(const IsotropicGraph& graph,
   }
   std::printf("F_SDP: %.16g (lower bound)\n", c.f_sdp);
   std::printf("relative gap: %.6e\n", c.relative_gap);
-  std::printf("rank: %d (%d increases from %d), %d Ceres iterations\n", c.rank,
-              c.rank_increases, c.rank - c.rank_increases, c.ceres_iterations);
-  std::printf("times: chordal %.3f s, staircase %.3f s (linear solver %.3f "
-              "s), eigenvalue %.3f s, rounding %.3f s\n",
+  std::printf("rank: %d (%d increases from %d)\n", c.rank, c.rank_increases,
+              c.rank - c.rank_increases);
+  std::printf("staircase solver: %s, %d steps, %d CG iterations, %d "
+              "factorizations\n",
+              FLAGS_certify_solver.c_str(), c.iterations, c.cg_iterations,
+              c.factorizations);
+  std::printf("times: chordal %.3f s, staircase %.3f s, eigenvalue %.3f s, "
+              "rounding %.3f s\n",
               certificate.chordal_seconds, c.staircase_seconds,
-              c.linear_solver_seconds, c.eigenvalue_seconds,
-              c.rounding_seconds);
+              c.eigenvalue_seconds, c.rounding_seconds);
 }
 
 int CertificateExitStatus(const CertificationResult& result) {
@@ -93,3 +109,4 @@ int CertificateExitStatus(const CertificationResult& result) {
 }
 
 }  // namespace lieslam::app
+LIESLAM_REGISTER_SHARED_FLAGS(kCertificateFlags, "certify", "pgo", "bench-certify");

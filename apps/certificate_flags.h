@@ -7,7 +7,8 @@
 
 namespace lieslam::app {
 
-// --rank, --max_rank, --eta, --certify_seconds, --threads; throws
+// --rank, --max_rank, --eta, --certify_solver, --certify_rotations,
+// --certify_compare, --certify_seconds, --threads; throws
 // std::invalid_argument for bad values.
 CertifyOptions CertifyOptionsFromFlags();
 

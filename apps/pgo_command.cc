@@ -176,15 +176,17 @@ int RunPgoCommand(int argc, char** argv) {
                                                                      : "no");
     PrintCertificate(IsotropicGraphFromG2o(graph, certify.rotations),
                      certified.certificate);
-    std::printf("refinement under pgo's objective from the rounded poses "
-                "(%.3f s); pgo from its own start (%s): final cost %.17g, "
-                "%s\n",
-                certified.refinement_seconds,
-                InitStrategyName(certified.from_pgo_start.initialization),
-                certified.from_pgo_start.solve.final_cost,
-                certified.same_optimum
-                    ? "the same optimum"
-                    : "a worse optimum than the certified start's");
+    std::printf("refinement under pgo's objective from the rounded poses: "
+                "%.3f s\n",
+                certified.refinement_seconds);
+    if (certify.solve_from_pgo_start) {
+      std::printf("pgo from its own start (%s): final cost %.17g, %s\n",
+                  InitStrategyName(certified.from_pgo_start.initialization),
+                  certified.from_pgo_start.solve.final_cost,
+                  certified.same_optimum
+                      ? "the same optimum"
+                      : "a worse optimum than the certified start's");
+    }
     certificate_status = CertificateExitStatus(c);
   } else {
     summary = OptimizeG2o(argv[1], options, &optimized);

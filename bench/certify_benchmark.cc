@@ -10,19 +10,21 @@
 
 namespace lieslam {
 
-CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats) {
+CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats,
+                                        CertifyOptions certify) {
+  certify.solve_from_pgo_start = true;
   if (repeats < 1) throw std::invalid_argument("bench-certify: --repeats >= 1");
   std::vector<std::string> warnings;
   const G2oGraph graph = ReadG2o(path, G2oReadOptions(), &warnings);
   CertifyBenchmarkRow row;
   row.path = path;
-  std::vector<double> chordal, staircase, linear, eigenvalue, rounding,
+  std::vector<double> chordal, staircase, eigenvalue, rounding,
       refinement, total, pgo;
   for (int run = 0; run < repeats; ++run) {
     const auto start = std::chrono::steady_clock::now();
     G2oGraph optimized;
     const CertifiedPoseGraph result =
-        OptimizeG2oCertified(graph, PoseGraphOptions(), CertifyOptions(), &optimized);
+        OptimizeG2oCertified(graph, PoseGraphOptions(), certify, &optimized);
     // The pipeline without pgo's own comparison solve, which it also runs.
     const double pgo_seconds = result.from_pgo_start.solve.wall_time +
                                result.from_pgo_start.init_time;
@@ -31,7 +33,6 @@ CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats) {
     const CertificationResult& c = result.certificate.staircase;
     chordal.push_back(result.certificate.chordal_seconds);
     staircase.push_back(c.staircase_seconds);
-    linear.push_back(c.linear_solver_seconds);
     eigenvalue.push_back(c.eigenvalue_seconds);
     rounding.push_back(c.rounding_seconds);
     refinement.push_back(result.refinement_seconds);
@@ -39,11 +40,12 @@ CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats) {
     row.edges = static_cast<int>(graph.edges.size());
     row.certified = c.certified;
     row.rank = c.rank;
-    row.iterations = c.ceres_iterations;
+    row.iterations = c.iterations;
+    row.cg_iterations = c.cg_iterations;
+    row.factorizations = c.factorizations;
   }
   row.chordal = Median(chordal);
   row.staircase = Median(staircase);
-  row.linear_solver = Median(linear);
   row.eigenvalue = Median(eigenvalue);
   row.rounding = Median(rounding);
   row.refinement = Median(refinement);
@@ -53,21 +55,22 @@ CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats) {
 }
 
 std::string CertifyBenchmarkHeader() {
-  return "| file | poses | edges | certified | rank | iterations | chordal | "
-         "staircase (linear solver) | eigenvalue | rounding | refinement | "
-         "total | pgo alone |\n|---|---|---|---|---|---|---|---|---|---|---|"
-         "---|---|";
+  return "| file | poses | edges | certified | rank | steps | CG iterations | "
+         "factorizations | chordal | staircase | eigenvalue | rounding | "
+         "refinement | total | pgo alone |\n|---|---|---|---|---|---|---|---|"
+         "---|---|---|---|---|---|---|";
 }
 
 std::string CertifyBenchmarkLine(const CertifyBenchmarkRow& row) {
   char line[512];
   std::snprintf(line, sizeof(line),
-                "| %s | %d | %d | %s | %d | %d | %.3f | %.3f (%.3f) | %.3f | "
+                "| %s | %d | %d | %s | %d | %d | %d | %d | %.3f | %.3f | %.3f | "
                 "%.3f | %.3f | %.3f | %.3f |",
                 row.path.c_str(), row.poses, row.edges,
                 row.certified ? "yes" : "no", row.rank, row.iterations,
-                row.chordal, row.staircase, row.linear_solver, row.eigenvalue,
-                row.rounding, row.refinement, row.total, row.pgo);
+                row.cg_iterations, row.factorizations, row.chordal,
+                row.staircase, row.eigenvalue, row.rounding, row.refinement,
+                row.total, row.pgo);
   return line;
 }
 

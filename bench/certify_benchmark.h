@@ -1,14 +1,17 @@
 // The certification benchmark behind `lieslam bench-certify`: the whole
 // `pgo --certify` pipeline (lieslam/pgo/certification.h) per g2o file,
-// repeated, with the median of each stage: chordal start, staircase (and of
-// it Ceres's linear solver, one factorization per iteration: the floor),
-// eigenvalue, rounding, refinement under pgo's objective; next to pgo's own
-// solve from its chordal start, the cost of answering without a certificate.
+// repeated, with the median of each stage: chordal start, staircase,
+// eigenvalue, rounding, refinement under pgo's objective, and the
+// staircase's work (outer steps, CG iterations, factorizations); next to
+// pgo's own solve from its chordal start, the cost of answering without a
+// certificate.
 #ifndef LIESLAM_BENCH_CERTIFY_BENCHMARK_H_
 #define LIESLAM_BENCH_CERTIFY_BENCHMARK_H_
 
 #include <string>
 #include <vector>
+
+#include "lieslam/pgo/certification.h"
 
 namespace lieslam {
 
@@ -18,11 +21,12 @@ struct CertifyBenchmarkRow {
   int edges = 0;
   bool certified = false;
   int rank = 0;
-  int iterations = 0;
+  int iterations = 0;  // outer steps
+  int cg_iterations = 0;
+  int factorizations = 0;
   // Medians over the repeats (s).
   double chordal = 0.0;
   double staircase = 0.0;
-  double linear_solver = 0.0;
   double eigenvalue = 0.0;
   double rounding = 0.0;
   double refinement = 0.0;
@@ -30,7 +34,10 @@ struct CertifyBenchmarkRow {
   double pgo = 0.0;
 };
 
-CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats);
+// `certify` as the command's flags give it; the comparison solve from pgo's
+// start is always run (its time is the last column, not in the total).
+CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats,
+                                        CertifyOptions certify);
 
 std::string CertifyBenchmarkHeader();
 std::string CertifyBenchmarkLine(const CertifyBenchmarkRow& row);

@@ -87,8 +87,11 @@ PoseGraphResult OptimizeG2oFile(const std::string& path,
     }
     std::vector<std::string> warnings;
     const G2oGraph graph = ReadG2o(path, options.read, &warnings);
+    // same_optimum is part of the Python result: always compare.
+    CertifyOptions certify;
+    certify.solve_from_pgo_start = true;
     CertifiedPoseGraph certified =
-        OptimizeG2oCertified(graph, options, CertifyOptions(), &result.graph);
+        OptimizeG2oCertified(graph, options, certify, &result.graph);
     result.summary = certified.refined;
     result.certificate = certified.certificate;
     result.same_optimum = certified.same_optimum;

@@ -30,92 +30,57 @@
 #include "lieslam/solver/timing.h"
 #include "src/pgo/disjoint_sets.h"
 #include "src/pgo/metis_ordering.h"
+#include "src/pgo/riemannian_trust_region.h"
 
 namespace lieslam {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// Column of t_i in X; Y_i follows in the next d columns.
-int TranslationColumn(int pose, int dim) { return (dim + 1) * pose; }
-
-// The sparse data matrix M with F(X) = tr(X M X^T) (header comment). Per
-// edge: kappa A A^T with A (N x d) = I on Y_j's columns and -R_ij on Y_i's;
-// tau a a^T with a = +1 at t_j, -1 at t_i, -t_ij on Y_i's columns.
-SparseMatrix DataMatrix(const IsotropicGraph& graph) {
-  const int d = graph.dim;
-  const int n = static_cast<int>(graph.vertex_of_pose.size());
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(graph.edges.size() * (4 * d * d + (d + 2) * (d + 2)));
-  for (const IsotropicEdge& e : graph.edges) {
-    const int yi = TranslationColumn(e.i, d) + 1, yj = TranslationColumn(e.j, d) + 1;
-    const Eigen::Matrix3d& r = e.rotation;
-    const Eigen::Matrix3d rrt = r * r.transpose();  // I unless raw
-    for (int a = 0; a < d; ++a) {
-      entries.emplace_back(yj + a, yj + a, e.kappa);
-      for (int b = 0; b < d; ++b) {
-        entries.emplace_back(yi + a, yi + b, e.kappa * rrt(a, b));
-        entries.emplace_back(yi + a, yj + b, -e.kappa * r(a, b));
-        entries.emplace_back(yj + b, yi + a, -e.kappa * r(a, b));
-      }
-    }
-    // a's nonzeros: (column, value).
-    std::pair<int, double> a[5];
-    int size = 0;
-    a[size++] = {TranslationColumn(e.j, d), 1.0};
-    a[size++] = {TranslationColumn(e.i, d), -1.0};
-    for (int c = 0; c < d; ++c) a[size++] = {yi + c, -e.translation(c)};
-    for (int p = 0; p < size; ++p) {
-      for (int q = 0; q < size; ++q) {
-        entries.emplace_back(a[p].first, a[q].first,
-                             e.tau * a[p].second * a[q].second);
-      }
-    }
+// X = [t_1 Y_1 ... t_n Y_n] (r x (d + 1) n) of poses lifted as [t_i; 0]
+// and [R_i; 0].
+Eigen::MatrixXd Lift(const IsotropicPoses& poses, int dim, int rank) {
+  const int n = static_cast<int>(poses.rotations.size());
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(rank, (dim + 1) * n);
+  for (int i = 0; i < n; ++i) {
+    const int c = TranslationColumn(i, dim);
+    x.block(0, c, dim, 1) = poses.translations[i].head(dim);
+    x.block(0, c + 1, dim, dim) = poses.rotations[i].topLeftCorner(dim, dim);
   }
-  const int columns = (d + 1) * n;
-  SparseMatrix m(columns, columns);
-  m.setFromTriplets(entries.begin(), entries.end());
-  return m;
+  return x;
 }
 
-// The lifted poses: t (r per pose) and Y (r x d column-major per pose).
+// X's blocks in Ceres's parameter layout: t_i (r each) and Y_i (r x d
+// column-major each).
 struct LiftedPoses {
-  int rank = 0;
-  int dim = 0;
+  LiftedPoses(const Eigen::MatrixXd& x, int dim)
+      : rank(static_cast<int>(x.rows())),
+        dim(dim),
+        t(static_cast<size_t>(x.cols() / (dim + 1)) * rank),
+        y(t.size() * dim) {
+    for (int i = 0; i < num_poses(); ++i) {
+      Eigen::Map<Eigen::VectorXd>(translation(i), rank) = x.col(TranslationColumn(i, dim));
+      Eigen::Map<Eigen::MatrixXd>(rotation(i), rank, dim) =
+          x.middleCols(TranslationColumn(i, dim) + 1, dim);
+    }
+  }
+  int rank;
+  int dim;
   std::vector<double> t;
   std::vector<double> y;
   int num_poses() const { return static_cast<int>(t.size()) / rank; }
   double* translation(int i) { return t.data() + rank * i; }
   double* rotation(int i) { return y.data() + rank * dim * i; }
-  // X, r x (d + 1) n.
-  Eigen::MatrixXd Matrix() const {
-    const int n = static_cast<int>(t.size()) / rank;
-    Eigen::MatrixXd x(rank, (dim + 1) * n);
-    for (int i = 0; i < n; ++i) {
-      x.col(TranslationColumn(i, dim)) =
-          Eigen::Map<const Eigen::VectorXd>(t.data() + rank * i, rank);
+  Eigen::MatrixXd Matrix() {
+    Eigen::MatrixXd x(rank, (dim + 1) * num_poses());
+    for (int i = 0; i < num_poses(); ++i) {
+      x.col(TranslationColumn(i, dim)) = Eigen::Map<Eigen::VectorXd>(translation(i), rank);
       x.middleCols(TranslationColumn(i, dim) + 1, dim) =
-          Eigen::Map<const Eigen::MatrixXd>(y.data() + rank * dim * i, rank, dim);
+          Eigen::Map<Eigen::MatrixXd>(rotation(i), rank, dim);
     }
     return x;
   }
 };
-
-LiftedPoses Lift(const IsotropicPoses& poses, int dim, int rank) {
-  LiftedPoses lifted;
-  lifted.rank = rank;
-  lifted.dim = dim;
-  const int n = static_cast<int>(poses.rotations.size());
-  lifted.t.assign(static_cast<size_t>(rank) * n, 0.0);
-  lifted.y.assign(static_cast<size_t>(rank) * dim * n, 0.0);
-  for (int i = 0; i < n; ++i) {
-    Eigen::Map<Eigen::VectorXd>(lifted.translation(i), rank).head(dim) =
-        poses.translations[i].head(dim);
-    Eigen::Map<Eigen::MatrixXd>(lifted.rotation(i), rank, dim).topRows(dim) =
-        poses.rotations[i].topLeftCorner(dim, dim);
-  }
-  return lifted;
-}
 
 double Objective(const SparseMatrix& m, const Eigen::MatrixXd& x) {
   return (x * m).cwiseProduct(x).sum();
@@ -134,10 +99,14 @@ ceres::Solver::Options SolverOptions(int threads, int max_iterations) {
   return options;
 }
 
-// Minimizes F over the lifted poses at their rank (t_1 held); adds its
-// iterations and linear-solver time to *result.
-void SolveAtRank(const IsotropicGraph& graph, int threads, LiftedPoses* x,
-                 CertificationResult* result) {
+// Minimizes F over X at its rank by Ceres's Levenberg-Marquardt on the
+// lifted residuals (t_1 held); adds its iterations (one factorization each)
+// to *result.
+void SolveByLevenbergMarquardt(const IsotropicGraph& graph, int threads,
+                               Eigen::MatrixXd* matrix,
+                               CertificationResult* result) {
+  LiftedPoses lifted(*matrix, graph.dim);
+  LiftedPoses* x = &lifted;
   const int r = x->rank, d = x->dim;
   ceres::Problem::Options problem_options;
   problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -179,25 +148,46 @@ void SolveAtRank(const IsotropicGraph& graph, int threads, LiftedPoses* x,
                              std::to_string(r) + " solve failed: " +
                              summary.message);
   }
-  result->ceres_iterations += static_cast<int>(summary.iterations.size()) - 1;
-  result->linear_solver_seconds += summary.linear_solver_time_in_seconds;
+  const int iterations = static_cast<int>(summary.iterations.size()) - 1;
+  result->iterations += iterations;
+  result->factorizations += iterations;
+  *matrix = lifted.Matrix();
 }
 
-// S = M - blockdiag(Lambda) at X; tr(Lambda) in *trace.
-SparseMatrix CertificateMatrix(const SparseMatrix& m, const Eigen::MatrixXd& x,
-                               int dim, double* trace) {
-  const Eigen::MatrixXd xm = x * m;
-  const int n = static_cast<int>(x.cols()) / (dim + 1);
+// The same by the Riemannian trust region (src/pgo/riemannian_trust_region.h)
+// on `problem`, whose preconditioner serves every rank; X's translations
+// leave as T(V).
+void SolveByTrustRegion(const LiftedProblem& problem, Eigen::MatrixXd* x,
+                        CertificationResult* result) {
+  Eigen::MatrixXd v = problem.RotationsOf(*x);
+  const TrustRegionSummary summary =
+      MinimizeTrustRegion(problem, TrustRegionOptions(), &v);
+  result->iterations += summary.iterations;
+  result->cg_iterations += summary.cg_iterations;
+  *x = problem.LiftedOf(v);
+}
+
+// S = M - blockdiag(Lambda) at X; tr(Lambda) in *trace. Lambda_i =
+// sym(Y_i^T (X M)_{Y_i}) from the residuals at X (X M itself cancels).
+SparseMatrix CertificateMatrix(const LiftedProblem& problem, const SparseMatrix& m,
+                               const Eigen::MatrixXd& x, double* trace) {
+  const int dim = problem.dim(), n = problem.num_poses();
+  const Eigen::MatrixXd v = problem.RotationsOf(x);
+  Eigen::MatrixXd t(n, x.rows());
+  for (int i = 0; i < n; ++i) t.row(i) = x.col(TranslationColumn(i, dim)).transpose();
+  Eigen::MatrixXd gradient;
+  problem.EvaluateResiduals(t, v, &gradient);
+  const Eigen::MatrixXd multipliers = problem.Multipliers(v, gradient);
   std::vector<Eigen::Triplet<double>> lambda;
+  lambda.reserve(static_cast<size_t>(dim) * dim * n);
   *trace = 0.0;
   for (int i = 0; i < n; ++i) {
     const int c = TranslationColumn(i, dim) + 1;
-    const Eigen::MatrixXd product =
-        x.middleCols(c, dim).transpose() * xm.middleCols(c, dim);
-    const Eigen::MatrixXd block = 0.5 * (product + product.transpose());
-    *trace += block.trace();
+    *trace += multipliers.middleCols(dim * i, dim).trace();
     for (int a = 0; a < dim; ++a) {
-      for (int b = 0; b < dim; ++b) lambda.emplace_back(c + a, c + b, block(a, b));
+      for (int b = 0; b < dim; ++b) {
+        lambda.emplace_back(c + a, c + b, multipliers(a, dim * i + b));
+      }
     }
   }
   SparseMatrix blocks(m.rows(), m.cols());
@@ -264,44 +254,78 @@ MinimumEigenpair MinimumEigen(const SparseMatrix& s, double eta) {
   return pair;
 }
 
-// [X; alpha v^T] retracted blockwise onto St(d, r + 1), alpha halved from 1
-// until F decreases (v is a direction of negative curvature of S).
-LiftedPoses Escape(const SparseMatrix& m, const LiftedPoses& x,
-                   const Eigen::VectorXd& v) {
-  const int r = x.rank, d = x.dim, n = x.num_poses();
-  const double f = Objective(m, x.Matrix());
-  const StiefelManifold stiefel(r + 1, d);
+// [X; alpha v^T] (r + 1 rows) with each Y block retracted onto St(d, r + 1),
+// alpha halved from 1 until F decreases (v is a direction of negative
+// curvature of S).
+Eigen::MatrixXd Escape(const SparseMatrix& m, const Eigen::MatrixXd& x,
+                       const Eigen::VectorXd& v, int dim) {
+  const int r = static_cast<int>(x.rows());
+  const int n = static_cast<int>(x.cols()) / (dim + 1);
+  const double f = Objective(m, x);
+  const StiefelManifold stiefel(r + 1, dim);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(stiefel.TangentSize());
   for (double alpha = 1.0; alpha > 1e-12; alpha /= 2) {
-    LiftedPoses next;
-    next.rank = r + 1;
-    next.dim = d;
-    next.t.resize(static_cast<size_t>(r + 1) * n);
-    next.y.resize(static_cast<size_t>(r + 1) * d * n);
+    Eigen::MatrixXd next(r + 1, x.cols());
+    next.topRows(r) = x;
+    next.row(r) = alpha * v.transpose();
     for (int i = 0; i < n; ++i) {
-      const int c = TranslationColumn(i, d);
-      Eigen::Map<Eigen::VectorXd> t(next.translation(i), r + 1);
-      t.head(r) = Eigen::Map<const Eigen::VectorXd>(x.t.data() + r * i, r);
-      t(r) = alpha * v(c);
-      Eigen::MatrixXd y(r + 1, d);
-      y.topRows(r) = Eigen::Map<const Eigen::MatrixXd>(x.y.data() + r * d * i, r, d);
-      y.row(r) = alpha * v.segment(c + 1, d).transpose();
+      const Eigen::MatrixXd y = next.middleCols(TranslationColumn(i, dim) + 1, dim);
+      Eigen::MatrixXd retracted(r + 1, dim);
       // Plus with a zero step is the polar retraction of y itself.
-      stiefel.Plus(y.data(), zero.data(), next.rotation(i));
+      stiefel.Plus(y.data(), zero.data(), retracted.data());
+      next.middleCols(TranslationColumn(i, dim) + 1, dim) = retracted;
     }
-    if (Objective(m, next.Matrix()) < f) return next;
+    if (Objective(m, next) < f) return next;
   }
   throw std::runtime_error("certify: no descent along the negative-curvature "
                            "direction (lambda_min is at rounding level)");
 }
 
-// The rounded rotations and, with them fixed, the least-squares translations.
-IsotropicPoses Round(const IsotropicGraph& graph, const LiftedPoses& x,
-                     int threads) {
-  const int r = x.rank, d = x.dim, n = x.num_poses();
+// With the rotations fixed, F's translations: the normal equations
+// L T = B of the translation terms, L the tau-weighted graph Laplacian and
+// B_j += tau R_i t_ij, B_i -= tau R_i t_ij per edge i -> j, solved by sparse
+// Cholesky with t_1 = 0 (L's null vector is the common shift; the graph is
+// connected, so L without pose 1's row and column is positive definite).
+void SolveTranslations(const IsotropicGraph& graph, IsotropicPoses* poses) {
+  const int d = graph.dim;
+  const int n = static_cast<int>(poses->rotations.size());
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(4 * graph.edges.size());
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, d);
+  // Pose k > 0 is unknown k - 1.
+  auto add = [&](int p, int q, double value) {
+    if (p > 0 && q > 0) entries.emplace_back(p - 1, q - 1, value);
+  };
+  for (const IsotropicEdge& e : graph.edges) {
+    add(e.i, e.i, e.tau);
+    add(e.j, e.j, e.tau);
+    add(e.i, e.j, -e.tau);
+    add(e.j, e.i, -e.tau);
+    const Eigen::VectorXd rotated = poses->rotations[e.i].topLeftCorner(d, d) *
+                                    e.translation.head(d);
+    b.row(e.j) += e.tau * rotated.transpose();
+    b.row(e.i) -= e.tau * rotated.transpose();
+  }
+  poses->translations.assign(n, Eigen::Vector3d::Zero());
+  if (n == 1) return;
+  SparseMatrix laplacian(n - 1, n - 1);
+  laplacian.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::SimplicialLLT<SparseMatrix> factor(laplacian);
+  if (factor.info() != Eigen::Success) {
+    throw std::runtime_error(graph.path + ": certify: the translation "
+                             "Laplacian is not positive definite");
+  }
+  const Eigen::MatrixXd t = factor.solve(b.bottomRows(n - 1));
+  for (int k = 1; k < n; ++k) poses->translations[k].head(d) = t.row(k - 1).transpose();
+}
+
+// The rounded rotations of X and, with them fixed, F's translations.
+IsotropicPoses Round(const IsotropicGraph& graph, const Eigen::MatrixXd& x) {
+  const int d = graph.dim, r = static_cast<int>(x.rows());
+  const int n = static_cast<int>(x.cols()) / (d + 1);
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(r, r);
   for (int i = 0; i < n; ++i) {
-    const Eigen::Map<const Eigen::MatrixXd> y(x.y.data() + r * d * i, r, d);
+    const auto y = x.middleCols(TranslationColumn(i, d) + 1, d);
     gram += y * y.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(gram);
@@ -311,13 +335,11 @@ IsotropicPoses Round(const IsotropicGraph& graph, const LiftedPoses& x,
   std::vector<Eigen::MatrixXd> blocks(n);
   int positive = 0;
   for (int i = 0; i < n; ++i) {
-    blocks[i] = top.transpose() *
-                Eigen::Map<const Eigen::MatrixXd>(x.y.data() + r * d * i, r, d);
+    blocks[i] = top.transpose() * x.middleCols(TranslationColumn(i, d) + 1, d);
     if (blocks[i].determinant() > 0) ++positive;
   }
   IsotropicPoses poses;
   poses.rotations.assign(n, Eigen::Matrix3d::Identity());
-  poses.translations.assign(n, Eigen::Vector3d::Zero());
   for (int i = 0; i < n; ++i) {
     if (2 * positive < n) blocks[i].row(d - 1) *= -1.0;
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
@@ -328,26 +350,7 @@ IsotropicPoses Round(const IsotropicGraph& graph, const LiftedPoses& x,
     poses.rotations[i].topLeftCorner(d, d) =
         svd.matrixU() * sign * svd.matrixV().transpose();
   }
-  // Translations: the linear least squares of the translation terms.
-  LiftedPoses fixed = Lift(poses, d, d);
-  ceres::Problem problem;
-  for (int i = 0; i < n; ++i) {
-    problem.AddParameterBlock(fixed.translation(i), d);
-    problem.AddParameterBlock(fixed.rotation(i), d * d);
-    problem.SetParameterBlockConstant(fixed.rotation(i));
-  }
-  problem.SetParameterBlockConstant(fixed.translation(0));
-  for (const IsotropicEdge& e : graph.edges) {
-    problem.AddResidualBlock(
-        new LiftedTranslationFactor(e.translation, d, e.tau, d), nullptr,
-        fixed.translation(e.i), fixed.translation(e.j), fixed.rotation(e.i));
-  }
-  ceres::Solver::Summary summary;
-  ceres::Solve(SolverOptions(threads, 20), &problem, &summary);
-  for (int i = 0; i < n; ++i) {
-    poses.translations[i].head(d) =
-        Eigen::Map<const Eigen::VectorXd>(fixed.translation(i), d);
-  }
+  SolveTranslations(graph, &poses);
   return poses;
 }
 
@@ -524,44 +527,53 @@ CertificationResult Certify(const IsotropicGraph& graph,
         std::to_string(kMaxStiefelRank) + " and eta > 0");
   }
   const SparseMatrix m = DataMatrix(graph);
+  auto stage = std::chrono::steady_clock::now();
+  // CHOLMOD's supernodal kernels run on the BLAS's threads.
+  SetBlasThreads(options.threads);
+  const LiftedProblem problem(graph, m);
   CertificationResult result;
-  LiftedPoses x = Lift(start, d, options.initial_rank);
+  result.factorizations = 1;  // the preconditioner's
+  result.staircase_seconds = SecondsSince(stage);
+  Eigen::MatrixXd x = Lift(start, d, options.initial_rank);
   const auto begin = std::chrono::steady_clock::now();
   while (true) {
-    auto stage = std::chrono::steady_clock::now();
-    SolveAtRank(graph, options.threads, &x, &result);
+    stage = std::chrono::steady_clock::now();
+    if (options.solver == StaircaseSolver::kTrustRegion) {
+      SolveByTrustRegion(problem, &x, &result);
+    } else {
+      SolveByLevenbergMarquardt(graph, options.threads, &x, &result);
+    }
     result.staircase_seconds += SecondsSince(stage);
     stage = std::chrono::steady_clock::now();
-    const Eigen::MatrixXd matrix = x.Matrix();
     double trace = 0.0;
-    const SparseMatrix s = CertificateMatrix(m, matrix, d, &trace);
+    const SparseMatrix s = CertificateMatrix(problem, m, x, &trace);
     const MinimumEigenpair eigen = MinimumEigen(s, options.eta);
     result.eigenvalue_seconds += SecondsSince(stage);
-    result.rank = x.rank;
+    result.rank = static_cast<int>(x.rows());
     result.lambda_min = eigen.value;
     result.lambda_min_per_rank.push_back(eigen.value);
-    result.lifted = matrix;
     result.f_sdp = trace;
-    result.f_relaxed = Objective(m, matrix);
+    result.f_relaxed = Objective(m, x);
     if (eigen.certified) {
       result.certified = true;
       break;
     }
-    if (x.rank >= options.max_rank || SecondsSince(begin) > options.max_seconds) {
+    if (result.rank >= options.max_rank || SecondsSince(begin) > options.max_seconds) {
       result.hit_limit = true;
       break;
     }
     stage = std::chrono::steady_clock::now();
-    x = Escape(m, x, eigen.vector);
+    x = Escape(m, x, eigen.vector, d);
     result.staircase_seconds += SecondsSince(stage);
     ++result.rank_increases;
   }
-  const auto stage = std::chrono::steady_clock::now();
-  result.rounded = Round(graph, x, options.threads);
+  stage = std::chrono::steady_clock::now();
+  result.rounded = Round(graph, x);
   result.f_rounded = IsotropicObjective(graph, result.rounded);
   result.relative_gap =
       (result.f_rounded - result.f_sdp) / GapScale(graph, result.f_sdp);
   result.rounding_seconds = SecondsSince(stage);
+  result.lifted = std::move(x);
   return result;
 }
 
@@ -628,6 +640,7 @@ CertifiedPoseGraph OptimizeG2oCertified(const G2oGraph& graph,
   const auto start = std::chrono::steady_clock::now();
   result.refined = OptimizeG2o(rounded, refine, optimized);
   result.refinement_seconds = SecondsSince(start);
+  if (!certify.solve_from_pgo_start) return result;
   G2oGraph usual;
   result.from_pgo_start = OptimizeG2o(graph, options, &usual);
   // Relative 1e-6 as the starts compare; or, for graphs solved to zero
@@ -643,8 +656,9 @@ CertifiedPoseGraph OptimizeG2oCertified(const G2oGraph& graph,
 double MinimumEigenvalue(const IsotropicGraph& graph, const Eigen::MatrixXd& x,
                          double eta, bool* certified) {
   double trace = 0.0;
-  const MinimumEigenpair eigen = MinimumEigen(
-      CertificateMatrix(DataMatrix(graph), x, graph.dim, &trace), eta);
+  const SparseMatrix m = DataMatrix(graph);
+  const MinimumEigenpair eigen =
+      MinimumEigen(CertificateMatrix(LiftedProblem(graph, m), m, x, &trace), eta);
   *certified = eigen.certified;
   return eigen.value;
 }
@@ -652,8 +666,8 @@ double MinimumEigenvalue(const IsotropicGraph& graph, const Eigen::MatrixXd& x,
 Eigen::MatrixXd DenseCertificateMatrix(const IsotropicGraph& graph,
                                        const Eigen::MatrixXd& x,
                                        double* trace_lambda) {
-  return Eigen::MatrixXd(
-      CertificateMatrix(DataMatrix(graph), x, graph.dim, trace_lambda));
+  const SparseMatrix m = DataMatrix(graph);
+  return Eigen::MatrixXd(CertificateMatrix(LiftedProblem(graph, m), m, x, trace_lambda));
 }
 
 }  // namespace lieslam

@@ -75,10 +75,14 @@ TEST(CertifyCommand, PgoCertifyWritesTheRefinedGraph) {
   const std::string dir = MakeTestDirectory();
   WriteText(dir + "/moved.g2o", ExactRing(true));
   const testing::CommandResult result = RunLieslam(
-      "pgo " + dir + "/moved.g2o --certify --output " + dir + "/out.g2o", dir);
+      "pgo " + dir + "/moved.g2o --certify --certify_compare --output " + dir +
+          "/out.g2o",
+      dir);
   EXPECT_EQ(result.exit_status, 0) << result.out << result.err;
   EXPECT_NE(result.out.find("certified: yes\n"), std::string::npos) << result.out;
   EXPECT_NE(result.out.find("the same optimum"), std::string::npos);
+  // The trust region's work is printed.
+  EXPECT_NE(result.out.find("staircase solver: trust_region, "), std::string::npos);
   EXPECT_TRUE(FileExists(dir + "/out.g2o"));
   // The refined vertices are the exact ring again: certified.
   const testing::CommandResult again =

@@ -13,16 +13,19 @@
 // reproduce SE-Sync's numbers, Eigen's matrix of the raw quaternion (see
 // SeSyncPrintedObjective).
 //
-// Relaxation. Translations are kept, not eliminated: X = [t_1 Y_1 ... t_n
-// Y_n] (r x (d + 1) n) with Y_i in St(d, r) and t_i in R^r, and
-// F(X) = tr(X M X^T), M the sparse (d + 1) n square data matrix (the
-// eliminated form's Schur complement is dense, and Ceres wants residuals).
-// Each rank r is a Ceres solve of the residuals of
+// Relaxation. X = [t_1 Y_1 ... t_n Y_n] (r x (d + 1) n) with Y_i in
+// St(d, r) and t_i in R^r, and F(X) = tr(X M X^T), M the sparse (d + 1) n
+// square data matrix. Each rank is minimized by a Riemannian trust region on
+// the rotations with the translations eliminated (docs/THEORY.md 8.2,
+// src/pgo/riemannian_trust_region.h: exact Hessian, truncated CG, one
+// preconditioner factorization for the whole staircase), or, for
+// comparison, by Ceres's Levenberg-Marquardt on the residuals of
 // lieslam/factors/lifted_rotation_factor.h and lifted_translation_factor.h
 // (t_1 held: the translation gauge). At its critical point,
 //   Lambda_i = sym(Y_i^T (X M)_{Y_i}),  S = M - blockdiag(Lambda) (zero on
 //   the translation coordinates),
-// and tr(Lambda) = F(X). S >= -eta I certifies that X solves the relaxation
+// (X M from the edge residuals, which do not cancel) and tr(Lambda) = F(X).
+// S >= -eta I certifies that X solves the relaxation
 // and tr(Lambda) is the optimal value of the semidefinite program, a lower
 // bound F_SDP on F over SE(d)^n (positive semidefiniteness of the full S
 // is equivalent to that of SE-Sync's translation-eliminated S, its Schur
@@ -34,7 +37,8 @@
 //
 // Rounding: the top d rows of U^T Y (Y Y^T = U Sigma^2 U^T), flipped if fewer
 // than half its blocks have positive determinant, each block projected onto
-// SO(d), then the translations solved with the rotations fixed.
+// SO(d), then the translations solved with the rotations fixed (a sparse
+// Cholesky factorization of the tau-Laplacian).
 #ifndef LIESLAM_PGO_CERTIFICATION_H_
 #define LIESLAM_PGO_CERTIFICATION_H_
 
@@ -105,6 +109,12 @@ double IsotropicObjective(const IsotropicGraph& graph,
 double SeSyncPrintedObjective(const IsotropicGraph& graph,
                               const IsotropicPoses& poses);
 
+// How each rank of the staircase is minimized: the Riemannian trust region
+// with the exact Hessian (docs/THEORY.md 8.2), or Ceres's Levenberg-
+// Marquardt on the lifted residuals (Gauss-Newton's J^T J: no curvature
+// term), kept for comparison.
+enum class StaircaseSolver { kTrustRegion, kLevenbergMarquardt };
+
 struct CertifyOptions {
   // SE-Sync's default first rank; the staircase stops at max_rank.
   int initial_rank = 5;
@@ -114,6 +124,10 @@ struct CertifyOptions {
   // Wall-time limit of the staircase (s).
   double max_seconds = 600.0;
   int threads = 1;
+  StaircaseSolver solver = StaircaseSolver::kTrustRegion;
+  // OptimizeG2oCertified: also solve pgo's objective from pgo's own start
+  // and compare the optima (a second full solve).
+  bool solve_from_pgo_start = false;
   // The graph's measured rotations, for OptimizeG2oCertified.
   MeasuredRotation rotations = MeasuredRotation::kUnitQuaternion;
 };
@@ -135,10 +149,13 @@ struct CertificationResult {
   Eigen::MatrixXd lifted;
   // lambda_min(S) at each rank solved, in order.
   std::vector<double> lambda_min_per_rank;
-  int ceres_iterations = 0;
-  // Of staircase_seconds, Ceres's linear solver (one sparse Cholesky
-  // factorization of J^T J per iteration: the floor of the staircase).
-  double linear_solver_seconds = 0.0;
+  // The staircase's work over all ranks: outer steps (trust-region steps or
+  // Ceres iterations), Hessian-vector products of the truncated CG (trust
+  // region only), and sparse Cholesky factorizations (the trust region's
+  // preconditioner, one per staircase; Ceres's J^T J, one per iteration).
+  int iterations = 0;
+  int cg_iterations = 0;
+  int factorizations = 0;
   double staircase_seconds = 0.0;
   double eigenvalue_seconds = 0.0;
   double rounding_seconds = 0.0;
@@ -186,14 +203,16 @@ VertexCertificate CertifyVertices(const IsotropicGraph& graph,
 
 // `lieslam pgo --certify`: the staircase from the chordal start, rounding,
 // then `options`' own objective solved from the rounded poses (refined) and,
-// for comparison, from pgo's usual start (its chordal initialization).
+// with certify.solve_from_pgo_start, also from pgo's usual start (its
+// chordal initialization) for comparison.
 struct CertifiedPoseGraph {
   VertexCertificate certificate;
   PoseGraphSummary refined;
+  // With solve_from_pgo_start only.
   PoseGraphSummary from_pgo_start;
   double refinement_seconds = 0.0;
   // Both solves end at the same cost (lieslam/solver/multi_start.h
-  // ReachesOptimum).
+  // ReachesOptimum); false without solve_from_pgo_start.
   bool same_optimum = false;
 };
 // The refined graph goes to *optimized. Throws as IsotropicGraphFromG2o and
