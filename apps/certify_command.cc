@@ -28,7 +28,7 @@ int RunCertifyCommand(int argc, char** argv) {
                                 ": no VERTEX lines: nothing to certify");
   }
   const IsotropicGraph graph = IsotropicGraphFromG2o(g2o, options.rotations);
-  const VertexCertificate certificate = CertifyVertices(graph, g2o, options);
+  const VertexCertificate certificate = CertifyVertices(graph, options);
   std::printf("input: %s\n", argv[1]);
   std::printf("certified: %s\n", certificate.vertices_optimal ? "yes" : "no");
   PrintCertificate(graph, certificate);

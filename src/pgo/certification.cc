@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -24,7 +25,6 @@
 #include "lieslam/io/g2o_lie.h"
 #include "lieslam/io/input_error.h"
 #include "lieslam/lie/stiefel_manifold.h"
-#include "lieslam/pgo/chordal_initialization.h"
 #include "lieslam/solver/blas.h"
 #include "lieslam/solver/multi_start.h"
 #include "lieslam/solver/timing.h"
@@ -226,6 +226,10 @@ MinimumEigenpair MinimumEigen(const SparseMatrix& s, double eta) {
   const Eigen::Index size = s.rows();
   SparseMatrix shifted = s;
   for (Eigen::Index k = 0; k < size; ++k) shifted.coeffRef(k, k) += eta;
+  // Eigen's simplicial factor, not CHOLMOD's supernodal one: the Lanczos
+  // steps solve one vector at a time, where CHOLMOD's per-call setup made
+  // this stage twice as slow on the 2D benchmark graphs (manhattan 0.018 s
+  // against 0.035 s).
   const Eigen::SimplicialLLT<SparseMatrix> factor(shifted);
   MinimumEigenpair pair;
   const Eigen::Index ncv = std::min<Eigen::Index>(size, 20);
@@ -279,6 +283,24 @@ Eigen::MatrixXd Escape(const SparseMatrix& m, const Eigen::MatrixXd& x,
   }
   throw std::runtime_error("certify: no descent along the negative-curvature "
                            "direction (lambda_min is at rounding level)");
+}
+
+// The rotation of SO(d) nearest to the d x d block a in the Frobenius norm
+// (U diag(1, .., det(U V^T)) V^T of a = U S V^T), in a 3 x 3 (identity
+// outside d x d).
+Eigen::Matrix3d NearestRotation(const Eigen::MatrixXd& a) {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  if (a.rows() == 2) {
+    // a = [p -q; q p] + [u v; v -u]: the rotation part's angle.
+    rotation.topLeftCorner<2, 2>() =
+        Eigen::Rotation2Dd(std::atan2(a(1, 0) - a(0, 1), a(0, 0) + a(1, 1))).matrix();
+    return rotation;
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(Eigen::Matrix3d(a),
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d sign = Eigen::Matrix3d::Identity();
+  sign(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0 ? 1 : -1;
+  return svd.matrixU() * sign * svd.matrixV().transpose();
 }
 
 // With the rotations fixed, F's translations: the normal equations
@@ -342,13 +364,7 @@ IsotropicPoses Round(const IsotropicGraph& graph, const Eigen::MatrixXd& x) {
   poses.rotations.assign(n, Eigen::Matrix3d::Identity());
   for (int i = 0; i < n; ++i) {
     if (2 * positive < n) blocks[i].row(d - 1) *= -1.0;
-    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(
-        blocks[i], Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::MatrixXd sign = Eigen::MatrixXd::Identity(d, d);
-    sign(d - 1, d - 1) =
-        (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0 ? 1 : -1;
-    poses.rotations[i].topLeftCorner(d, d) =
-        svd.matrixU() * sign * svd.matrixV().transpose();
+    poses.rotations[i] = NearestRotation(blocks[i]);
   }
   SolveTranslations(graph, &poses);
   return poses;
@@ -577,20 +593,56 @@ CertificationResult Certify(const IsotropicGraph& graph,
   return result;
 }
 
-IsotropicPoses ChordalStart(const IsotropicGraph& graph, G2oGraph g2o) {
-  std::vector<bool> constant(g2o.vertices.size(), false);
-  constant[graph.vertex_of_pose[0]] = true;
-  if (!g2o.has_vertex_lines) {
-    for (G2oVertex& vertex : g2o.vertices) {
-      vertex.estimate = graph.dim == 2 ? Eigen::VectorXd::Zero(3)
-                                       : (Eigen::VectorXd(7) << 0, 0, 0, 0, 0, 0, 1)
-                                             .finished();
-    }
+IsotropicPoses ChordalStart(const IsotropicGraph& graph) {
+  // Unknowns W_i = R_i^T (rows of pose i, i > 0; R_1 = I holds the gauge),
+  // residuals sqrt(kappa) (W_j - R_ij^T W_i): the normal equations are the
+  // kappa part of M's rotation block, the connection Laplacian.
+  const int d = graph.dim;
+  const int n = static_cast<int>(graph.vertex_of_pose.size());
+  IsotropicPoses poses;
+  poses.rotations.assign(n, Eigen::Matrix3d::Identity());
+  if (n == 1) {
+    SolveTranslations(graph, &poses);
+    return poses;
   }
-  std::vector<std::string> notes;
-  InitializeChordal(constant, InformationSemantics::kG2o, &g2o, &notes);
-  g2o.has_vertex_lines = true;
-  return IsotropicGraphFromG2o(g2o).file_poses;
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(4 * d * d * graph.edges.size());
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(d * (n - 1), d);
+  // Block (p, q) += value for unknown poses; a known R_1 moves to the rhs.
+  auto add = [&](int p, int q, const Eigen::MatrixXd& value) {
+    if (p == 0) return;
+    if (q == 0) {
+      rhs.middleRows(d * (p - 1), d) -= value;  // times W_1 = I
+      return;
+    }
+    for (int a = 0; a < d; ++a) {
+      for (int b = 0; b < d; ++b) {
+        entries.emplace_back(d * (p - 1) + a, d * (q - 1) + b, value(a, b));
+      }
+    }
+  };
+  for (const IsotropicEdge& e : graph.edges) {
+    const Eigen::MatrixXd r = e.rotation.topLeftCorner(d, d);
+    add(e.j, e.j, e.kappa * Eigen::MatrixXd::Identity(d, d));
+    add(e.i, e.i, e.kappa * r * r.transpose());
+    add(e.i, e.j, -e.kappa * r);
+    add(e.j, e.i, -e.kappa * r.transpose());
+  }
+  SparseMatrix laplacian(d * (n - 1), d * (n - 1));
+  laplacian.setFromTriplets(entries.begin(), entries.end());
+  Eigen::CholmodSupernodalLLT<SparseMatrix> factor;
+  factor.cholmod().print = 0;  // the failure is reported below
+  factor.compute(laplacian);
+  if (factor.info() != Eigen::Success) {
+    throw std::runtime_error(graph.path + ": certify: the chordal relaxation's "
+                             "connection Laplacian is not positive definite");
+  }
+  const Eigen::MatrixXd w = factor.solve(rhs);
+  for (int i = 1; i < n; ++i) {
+    poses.rotations[i] = NearestRotation(w.middleRows(d * (i - 1), d).transpose());
+  }
+  SolveTranslations(graph, &poses);
+  return poses;
 }
 
 void StorePoses(const IsotropicGraph& isotropic, const IsotropicPoses& poses,
@@ -611,11 +663,10 @@ void StorePoses(const IsotropicGraph& isotropic, const IsotropicPoses& poses,
 }
 
 VertexCertificate CertifyVertices(const IsotropicGraph& graph,
-                                  const G2oGraph& g2o,
                                   const CertifyOptions& options) {
   VertexCertificate result;
   const auto start = std::chrono::steady_clock::now();
-  const IsotropicPoses chordal = ChordalStart(graph, g2o);
+  const IsotropicPoses chordal = ChordalStart(graph);
   result.chordal_seconds = SecondsSince(start);
   result.staircase = Certify(graph, chordal, options);
   result.f_vertices = IsotropicObjective(graph, graph.file_poses);
@@ -632,7 +683,7 @@ CertifiedPoseGraph OptimizeG2oCertified(const G2oGraph& graph,
                                         G2oGraph* optimized) {
   const IsotropicGraph isotropic = IsotropicGraphFromG2o(graph, certify.rotations);
   CertifiedPoseGraph result;
-  result.certificate = CertifyVertices(isotropic, graph, certify);
+  result.certificate = CertifyVertices(isotropic, certify);
   G2oGraph rounded = graph;
   StorePoses(isotropic, result.certificate.staircase.rounded, &rounded);
   PoseGraphOptions refine = options;

@@ -120,6 +120,7 @@ LiftedProblem::LiftedProblem(const IsotropicGraph& graph, const SparseMatrix& da
   }
   const double shift = row_sums.maxCoeff() / kPreconditionerConditionNumber;
   for (int k = 0; k < ordered.rows(); ++k) ordered.coeffRef(k, k) += shift;
+  factors_->preconditioner.cholmod().print = 0;  // the failure is reported below
   factors_->preconditioner.compute(ordered);
   if (factors_->preconditioner.info() != Eigen::Success) {
     throw std::runtime_error(graph.path + ": certify: the preconditioner's "

@@ -241,7 +241,7 @@ TEST_P(BenchmarkCertification, CertifiesAtRankFiveWithSeSyncsValue) {
   // SE-Sync's own measured rotations, to compare with its numbers.
   const IsotropicGraph graph =
       IsotropicGraphFromG2o(g2o, MeasuredRotation::kRawQuaternion);
-  const VertexCertificate certificate = CertifyVertices(graph, g2o, {});
+  const VertexCertificate certificate = CertifyVertices(graph, {});
   const CertificationResult& result = certificate.staircase;
   EXPECT_TRUE(result.certified);
   EXPECT_EQ(result.rank, 5);

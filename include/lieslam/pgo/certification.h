@@ -167,9 +167,12 @@ CertificationResult Certify(const IsotropicGraph& graph,
                             const IsotropicPoses& start,
                             const CertifyOptions& options);
 
-// The chordal initialization of the graph's poses (lieslam/pgo/
-// chordal_initialization.h), as isotropic poses.
-IsotropicPoses ChordalStart(const IsotropicGraph& graph, G2oGraph g2o);
+// SE-Sync's chordal initialization in the isotropic weights: the rotations
+// minimizing sum kappa ||R_j - R_i R_ij||_F^2 over d x d matrices (R_1 = I;
+// a sparse Cholesky solve of the connection Laplacian), each projected onto
+// SO(d), then F's translations for them. Throws std::runtime_error when the
+// Laplacian is singular (a graph whose rotations the edges do not fix).
+IsotropicPoses ChordalStart(const IsotropicGraph& graph);
 
 // Writes `poses` into the pose vertices of `graph` (g2o's layouts).
 void StorePoses(const IsotropicGraph& isotropic, const IsotropicPoses& poses,
@@ -198,7 +201,6 @@ struct VertexCertificate {
   bool vertices_optimal = false;
 };
 VertexCertificate CertifyVertices(const IsotropicGraph& graph,
-                                  const G2oGraph& g2o,
                                   const CertifyOptions& options);
 
 // `lieslam pgo --certify`: the staircase from the chordal start, rounding,
