@@ -164,6 +164,7 @@ void SolveByTrustRegion(const LiftedProblem& problem, Eigen::MatrixXd* x,
       MinimizeTrustRegion(problem, TrustRegionOptions(), &v);
   result->iterations += summary.iterations;
   result->cg_iterations += summary.cg_iterations;
+  result->factorizations = problem.factorizations();
   *x = problem.LiftedOf(v);
 }
 
@@ -548,7 +549,6 @@ CertificationResult Certify(const IsotropicGraph& graph,
   SetBlasThreads(options.threads);
   const LiftedProblem problem(graph, m);
   CertificationResult result;
-  result.factorizations = 1;  // the preconditioner's
   result.staircase_seconds = SecondsSince(stage);
   Eigen::MatrixXd x = Lift(start, d, options.initial_rank);
   const auto begin = std::chrono::steady_clock::now();

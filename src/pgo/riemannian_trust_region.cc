@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace lieslam {
@@ -82,7 +83,11 @@ Eigen::SparseMatrix<double> DataMatrix(const IsotropicGraph& graph) {
 
 struct LiftedProblem::Factors {
   Eigen::SimplicialLLT<SparseMatrix> laplacian;
+  // P, factored on the first Precondition (Levenberg-Marquardt never asks).
+  SparseMatrix shifted_data;
   Eigen::CholmodSupernodalLLT<SparseMatrix> preconditioner;
+  int factorizations = 0;
+  std::string path;
 };
 
 LiftedProblem::~LiftedProblem() = default;
@@ -120,13 +125,11 @@ LiftedProblem::LiftedProblem(const IsotropicGraph& graph, const SparseMatrix& da
   }
   const double shift = row_sums.maxCoeff() / kPreconditionerConditionNumber;
   for (int k = 0; k < ordered.rows(); ++k) ordered.coeffRef(k, k) += shift;
-  factors_->preconditioner.cholmod().print = 0;  // the failure is reported below
-  factors_->preconditioner.compute(ordered);
-  if (factors_->preconditioner.info() != Eigen::Success) {
-    throw std::runtime_error(graph.path + ": certify: the preconditioner's "
-                             "Cholesky factorization failed");
-  }
+  factors_->shifted_data = std::move(ordered);
+  factors_->path = graph.path;
 }
+
+int LiftedProblem::factorizations() const { return factors_->factorizations; }
 
 LiftedProblem::Matrix LiftedProblem::OptimalTranslations(const Matrix& v) const {
   const int n = num_poses_;
@@ -234,6 +237,15 @@ LiftedProblem::Matrix LiftedProblem::Precondition(const Matrix& v,
                                                   const Matrix& r) const {
   Matrix rhs = Matrix::Zero(num_poses_ + r.rows(), r.cols());
   rhs.bottomRows(r.rows()) = r;
+  if (factors_->factorizations == 0) {
+    factors_->preconditioner.cholmod().print = 0;  // the failure is reported below
+    factors_->preconditioner.compute(factors_->shifted_data);
+    ++factors_->factorizations;
+    if (factors_->preconditioner.info() != Eigen::Success) {
+      throw std::runtime_error(factors_->path + ": certify: the preconditioner's "
+                               "Cholesky factorization failed");
+    }
+  }
   Matrix z = factors_->preconditioner.solve(rhs).bottomRows(r.rows());
   Project(v, &z);
   return z;

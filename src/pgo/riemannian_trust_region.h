@@ -69,8 +69,7 @@ class LiftedProblem {
   using Matrix = Eigen::MatrixXd;
   using SparseMatrix = Eigen::SparseMatrix<double>;
   // data: the graph's data matrix (certification.h layout, both triangles).
-  // Throws std::runtime_error if the Laplacian or the preconditioner cannot
-  // be factored.
+  // Throws std::runtime_error if the Laplacian cannot be factored.
   LiftedProblem(const IsotropicGraph& graph, const SparseMatrix& data);
   ~LiftedProblem();
 
@@ -95,8 +94,11 @@ class LiftedProblem {
   // Proj_V in place.
   void Project(const Matrix& v, Matrix* z) const;
   Matrix Retract(const Matrix& v, const Matrix& z) const;
-  // Proj_V of the Y block of P^{-1} [0; r].
+  // Proj_V of the Y block of P^{-1} [0; r]. P is factored on the first
+  // call; throws std::runtime_error if that fails.
   Matrix Precondition(const Matrix& v, const Matrix& r) const;
+  // Factorizations of P so far (0 or 1).
+  int factorizations() const;
 
   // V of X (r x (d + 1) n, certification.h's layout), and X of V with T(V).
   Matrix RotationsOf(const Eigen::MatrixXd& x) const;
