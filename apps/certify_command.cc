@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "apps/certificate_flags.h"
@@ -21,15 +22,24 @@ int RunCertifyCommand(int argc, char** argv) {
     return kExitUsage;
   }
   const CertifyOptions options = AsUsageErrors(CertifyOptionsFromFlags);
+  // The certificate uses only the information's rotation and translation
+  // blocks: a matrix that is not positive definite for want of a smaller
+  // coupling between them is counted, not refused.
+  G2oReadOptions read;
+  read.accept_block_positive_definite = true;
   std::vector<std::string> warnings;
-  const G2oGraph g2o = ReadG2o(argv[1], G2oReadOptions(), &warnings);
+  const G2oGraph g2o = ReadG2o(argv[1], read, &warnings);
   if (!g2o.has_vertex_lines) {
     throw std::invalid_argument(std::string(argv[1]) +
                                 ": no VERTEX lines: nothing to certify");
   }
   const IsotropicGraph graph = IsotropicGraphFromG2o(g2o, options.rotations);
-  const VertexCertificate certificate = CertifyVertices(graph, g2o, options);
   std::printf("input: %s\n", argv[1]);
+  for (const std::string& warning : warnings) {
+    std::printf("%s\n", warning.c_str());
+  }
+  std::fflush(stdout);
+  const VertexCertificate certificate = CertifyVertices(graph, g2o, options);
   std::printf("certified: %s\n", certificate.vertices_optimal ? "yes" : "no");
   PrintCertificate(graph, certificate);
   std::printf("file's vertices: F %.16g, relative gap to F_SDP %.6e: %s\n",

@@ -250,6 +250,104 @@ std::string FormatShort(double value) {
   return buffer;
 }
 
+// EDGE_SE2 and EDGE_SE3:QUAT: whether the information's rotation and
+// translation blocks, all that SE-Sync's isotropic weights use, are positive
+// definite (the test of the certificate's weights: a Cholesky factorization);
+// false for the other edge types, which have no such pair.
+bool BlocksPositiveDefinite(const G2oEdge& edge) {
+  const Eigen::MatrixXd& m = edge.information;
+  switch (edge.type) {
+    case G2oEdgeType::kSE2:
+      return m(2, 2) > 0 &&
+             m.topLeftCorner(2, 2).llt().info() == Eigen::Success;
+    case G2oEdgeType::kSE3Quat:
+      return m.topLeftCorner(3, 3).llt().info() == Eigen::Success &&
+             m.bottomRightCorner(3, 3).llt().info() == Eigen::Success;
+    default:
+      return false;
+  }
+}
+
+// Edges whose information is not positive definite, in file order.
+struct Indefinite {
+  int count = 0;
+  const G2oEdge* first = nullptr;
+  double first_min_eigenvalue = 0;
+
+  void Add(const G2oEdge& edge, double min_eigenvalue) {
+    if (count++ == 0) {
+      first = &edge;
+      first_min_eigenvalue = min_eigenvalue;
+    }
+  }
+};
+
+// The error at the first of `refused`; `accepting_blocks`: the edges with
+// positive definite blocks were accepted, so the refused ones have none.
+[[noreturn]] void FailIndefinite(const std::string& path,
+                                 const Indefinite& refused, size_t num_edges,
+                                 bool accepting_blocks) {
+  const std::string which =
+      accepting_blocks
+          ? " without positive definite rotation and translation blocks"
+          : "";
+  throw InputError(path, refused.first->line,
+                   "information matrix is not symmetric positive definite "
+                   "(smallest eigenvalue " +
+                       FormatShort(refused.first_min_eigenvalue) + "); " +
+                       std::to_string(refused.count) + " of " +
+                       std::to_string(num_edges) + " edges have such a matrix" +
+                       which + " (--repair_information clamps their "
+                       "eigenvalues)");
+}
+
+// Information matrices must be symmetric positive definite (symmetric by
+// construction from the upper triangle), unless `options` repair them or
+// accept those with positive definite blocks; each of these is one warning.
+void CheckInformation(const G2oReadOptions& options, G2oGraph* graph,
+                      std::vector<std::string>* warnings) {
+  Indefinite repaired, accepted, refused;
+  for (G2oEdge& edge : graph->edges) {
+    double min_eigenvalue;
+    if (IsPositiveDefinite(edge.information, &min_eigenvalue)) continue;
+    // Repairing first: a repaired graph is what every later step sees, the
+    // certificate's weights included, as --repair_information promises.
+    if (options.repair_information) {
+      repaired.Add(edge, min_eigenvalue);
+      edge.information = ClampEigenvalues(edge.information);
+      continue;
+    }
+    const bool definite_blocks = BlocksPositiveDefinite(edge);
+    if (options.accept_block_positive_definite && definite_blocks) {
+      accepted.Add(edge, min_eigenvalue);
+    } else {
+      refused.Add(edge, min_eigenvalue);
+    }
+  }
+  const std::string& path = graph->path;
+  const size_t num_edges = graph->edges.size();
+  if (refused.count > 0) {
+    FailIndefinite(path, refused, num_edges,
+                   options.accept_block_positive_definite);
+  }
+  if (repaired.count > 0) {
+    warnings->push_back(
+        path + ": repaired " + std::to_string(repaired.count) + " of " +
+        std::to_string(num_edges) +
+        " information matrices that were not positive definite (eigenvalues "
+        "clamped to 1e-9 of the largest)");
+  }
+  if (accepted.count > 0) {
+    warnings->push_back(
+        path + ": warning: " + std::to_string(accepted.count) + " of " +
+        std::to_string(num_edges) +
+        " edges have an information matrix that is not positive definite "
+        "(the first at line " +
+        std::to_string(accepted.first->line) +
+        "); their rotation and translation blocks are, which is all "
+        "SE-Sync's isotropic weights use");
+  }
+}
 
 Eigen::VectorXd IdentityEstimate(G2oVertexType type) {
   Eigen::VectorXd estimate = Eigen::VectorXd::Zero(EstimateSize(type));
@@ -415,40 +513,7 @@ G2oGraph ReadG2o(std::istream& file, const std::string& path,
     graph.fixed.push_back(id);
   }
 
-  // Information matrices must be symmetric positive definite (symmetric by
-  // construction from the upper triangle).
-  int num_not_spd = 0;
-  const G2oEdge* first_not_spd = nullptr;
-  double first_min_eigenvalue = 0;
-  for (G2oEdge& edge : graph.edges) {
-    double min_eigenvalue;
-    if (IsPositiveDefinite(edge.information, &min_eigenvalue)) continue;
-    if (num_not_spd++ == 0) {
-      first_not_spd = &edge;
-      first_min_eigenvalue = min_eigenvalue;
-    }
-    if (options.repair_information) {
-      edge.information = ClampEigenvalues(edge.information);
-    }
-  }
-  if (num_not_spd > 0 && !options.repair_information) {
-    throw InputError(
-        path, first_not_spd->line,
-        "information matrix is not symmetric positive definite (smallest "
-        "eigenvalue " +
-            FormatShort(first_min_eigenvalue) + "); " +
-            std::to_string(num_not_spd) + " of " +
-            std::to_string(graph.edges.size()) +
-            " edges have such a matrix (--repair_information clamps their "
-            "eigenvalues)");
-  }
-  if (num_not_spd > 0) {
-    warnings->push_back(
-        path + ": repaired " + std::to_string(num_not_spd) + " of " +
-        std::to_string(graph.edges.size()) +
-        " information matrices that were not positive definite (eigenvalues "
-        "clamped to 1e-9 of the largest)");
-  }
+  CheckInformation(options, &graph, warnings);
   return graph;
 }
 

@@ -113,6 +113,41 @@ TEST(CertifyCommand, BadInputAndBadFlags) {
             std::string::npos);
 }
 
+// How often `needle` occurs in `text`.
+int Count(const std::string& text, const std::string& needle) {
+  int count = 0;
+  for (size_t at = text.find(needle); at != std::string::npos;
+       at = text.find(needle, at + needle.size())) {
+    ++count;
+  }
+  return count;
+}
+
+TEST(CertifyCommand, InformationWhosePositiveDefiniteBlocksAreAllItUses) {
+  // The first edge (line 9): translation block 10 I and rotation entry 100,
+  // coupled by 40, so the matrix is not positive definite; the certificate
+  // uses only the blocks.
+  std::string text = ExactRing(false);
+  const std::string isotropic = " 10 0 0 10 0 100\n";
+  text.replace(text.find(isotropic), isotropic.size(), " 10 0 40 10 0 100\n");
+  const std::string dir = MakeTestDirectory();
+  const std::string input = dir + "/in.g2o";
+  WriteText(input, text);
+  const std::string warning =
+      input +
+      ": warning: 1 of 8 edges have an information matrix that is not "
+      "positive definite (the first at line 9); their rotation and "
+      "translation blocks are, which is all SE-Sync's isotropic "
+      "weights use\n";
+  testing::CommandResult result = RunLieslam("certify " + input, dir);
+  EXPECT_EQ(result.exit_status, 0) << result.out << result.err;
+  EXPECT_NE(result.out.find("certified: yes\n"), std::string::npos)
+      << result.out;
+  EXPECT_EQ(Count(result.out, warning), 1) << result.out;
+  EXPECT_EQ(Count(result.out + result.err, "not positive definite"), 1);
+
+}
+
 TEST(CertifyCommand, AnisotropicInformationIsWarnedAbout) {
   const std::string dir = MakeTestDirectory();
   std::string text = ExactRing(false);

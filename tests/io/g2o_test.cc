@@ -150,6 +150,85 @@ TEST(G2oReader, ReportsFileAndLine) {
   }
 }
 
+// Two 3D poses: an edge with identity information (line 3), one whose
+// rotation and translation blocks are 100 I but coupled by 150 I, so that
+// the matrix has eigenvalues 250 and -50 (line 4), and `extra`.
+std::string CoupledEdges(const std::string& extra = "") {
+  return "VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n"
+         "VERTEX_SE3:QUAT 1 1 0 0 0 0 0 1\n"
+         "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 "
+         "1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n"
+         "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 "
+         "100 0 0 150 0 0 100 0 0 150 0 100 0 0 150 100 0 0 100 0 100\n" +
+         extra;
+}
+
+// What the reader makes of `text` under `options`: the error, or the
+// warnings.
+std::string ReadOutcome(const std::string& text, const G2oReadOptions& options,
+                        G2oGraph* graph = nullptr) {
+  std::istringstream in(text);
+  std::vector<std::string> warnings;
+  try {
+    const G2oGraph read = ReadG2o(in, "graph.g2o", options, &warnings);
+    if (graph != nullptr) *graph = read;
+  } catch (const InputError& error) {
+    return std::string("error: ") + error.what();
+  }
+  std::string joined;
+  for (const std::string& warning : warnings) joined += warning + "\n";
+  return joined;
+}
+
+TEST(G2oReader, AcceptsInformationWithPositiveDefiniteBlocksOnRequest) {
+  EXPECT_EQ(ReadOutcome(CoupledEdges(), {}),
+            "error: graph.g2o:4: information matrix is not symmetric positive "
+            "definite (smallest eigenvalue -50); 1 of 2 edges have such a "
+            "matrix (--repair_information clamps their eigenvalues)");
+
+  G2oReadOptions accept;
+  accept.accept_block_positive_definite = true;
+  G2oGraph graph;
+  EXPECT_EQ(ReadOutcome(CoupledEdges(), accept, &graph),
+            "graph.g2o: warning: 1 of 2 edges have an information matrix that "
+            "is not positive definite (the first at line 4); their rotation "
+            "and translation blocks are, which is all SE-Sync's isotropic "
+            "weights use\n");
+  EXPECT_EQ(graph.edges[1].information(0, 3), 150.0);  // kept as written
+
+  // 2D: translation block 10 I, rotation entry 100, coupled by 40.
+  EXPECT_NE(ReadOutcome("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
+                        "EDGE_SE2 0 1 1 0 0 10 0 40 10 0 100\n",
+                        accept)
+                .find("warning: 1 of 1 edges have an information matrix"),
+            std::string::npos);
+}
+
+TEST(G2oReader, RefusesOrRepairsInformationWithABadBlock) {
+  // Line 5: translation block diag(1, -1, 1).
+  const std::string bad_block =
+      "EDGE_SE3:QUAT 0 1 1 0 0 0 0 0 1 "
+      "1 0 0 0 0 0 -1 0 0 0 0 1 0 0 0 1 0 0 1 0 1\n";
+  G2oReadOptions accept;
+  accept.accept_block_positive_definite = true;
+  EXPECT_EQ(ReadOutcome(CoupledEdges(bad_block), accept),
+            "error: graph.g2o:5: information matrix is not symmetric positive "
+            "definite (smallest eigenvalue -1); 1 of 3 edges have such a "
+            "matrix without positive definite rotation and translation blocks "
+            "(--repair_information clamps their eigenvalues)");
+  // Without acceptance: every such matrix is refused.
+  EXPECT_EQ(ReadOutcome(CoupledEdges(bad_block), {}),
+            "error: graph.g2o:4: information matrix is not symmetric positive "
+            "definite (smallest eigenvalue -50); 2 of 3 edges have such a "
+            "matrix (--repair_information clamps their eigenvalues)");
+  // Repair, asked for, takes every such matrix.
+  G2oReadOptions both = accept;
+  both.repair_information = true;
+  EXPECT_EQ(ReadOutcome(CoupledEdges(bad_block), both),
+            "graph.g2o: repaired 2 of 3 information matrices that were not "
+            "positive definite (eigenvalues clamped to 1e-9 of the largest)\n");
+}
+
 TEST(G2oWriter, RoundTripsEveryTag) {
   const G2oGraph graph = Read(kAllTags);
   ExpectSameGraph(graph, ReadBack(graph));

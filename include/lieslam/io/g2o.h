@@ -87,10 +87,17 @@ struct G2oReadOptions {
   // Project information matrices that are not symmetric positive definite
   // onto SPD matrices by clamping their eigenvalues, instead of failing.
   bool repair_information = false;
+  // Keep an EDGE_SE2 or EDGE_SE3:QUAT information matrix that is not
+  // positive definite when its rotation and translation blocks are: SE-Sync's
+  // isotropic weights (lieslam/pgo/certification.h), which the certificate
+  // uses, need only those blocks. One warning
+  // counts such edges; others still fail. repair_information, when also set,
+  // repairs them instead.
+  bool accept_block_positive_definite = false;
 };
 
 // Reads `path`; throws InputError on any defect. Warnings (ignored tags,
-// repaired matrices) are appended to `warnings`.
+// repaired or accepted matrices) are appended to `warnings`.
 G2oGraph ReadG2o(const std::string& path, const G2oReadOptions& options,
                  std::vector<std::string>* warnings);
 // The same from a stream; `path` names it in messages (the fuzz target's
