@@ -20,7 +20,11 @@ DEFINE_string(trajectory_format, "tum",
               "tum (id x y z qx qy qz qw) | kitti (3x4 [C t] row-major)");
 DEFINE_string(information, "g2o",
               "g2o (match g2o's cost to second order) | lie (the file's "
-              "matrix on lieslam's error, blocks reordered)");
+              "matrix on lieslam's error, blocks reordered) | isotropic "
+              "(the certificate's weights, SE-Sync's, from each edge's "
+              "rotation and translation blocks, which alone need be positive "
+              "definite: chi2 = 2 cost is the certificate's F to second "
+              "order; --output keeps the file's matrices)");
 DEFINE_bool(ignore_unknown_tags, false,
             "skip lines with unknown tags (warn once per tag)");
 DEFINE_bool(repair_information, false,
@@ -54,7 +58,8 @@ DEFINE_int32(gnc_cg_iterations, lieslam::GncOptions().inner_cg_iterations,
              "solves (0: sparse Cholesky)");
 DEFINE_bool(certify, false,
             "certify, round, refine: SE-Sync's staircase from the chordal "
-            "start, its rounded poses refined under this objective and "
+            "start, its rounded poses refined under this objective (with "
+            "--information=isotropic, the certificate's to second order) and "
             "compared with the solve from pgo's own start (exit 5 at the "
             "staircase's rank or time limit)");
 DEFINE_bool(keep_rejected, false,
@@ -95,8 +100,10 @@ PoseGraphOptions OptionsFromFlags(TrajectoryFormat* format) {
   }
   if (FLAGS_information == "lie") {
     options.information = InformationSemantics::kLie;
+  } else if (FLAGS_information == "isotropic") {
+    options.weights = InformationWeights::kIsotropic;
   } else if (FLAGS_information != "g2o") {
-    BadFlag("information", FLAGS_information, "g2o | lie");
+    BadFlag("information", FLAGS_information, "g2o | lie | isotropic");
   }
   if (FLAGS_trajectory_format == "kitti") {
     *format = TrajectoryFormat::kKitti;
@@ -122,6 +129,12 @@ PoseGraphOptions OptionsFromFlags(TrajectoryFormat* format) {
   FLAGS_v = 0;
   options.read.ignore_unknown_tags = FLAGS_ignore_unknown_tags;
   options.read.repair_information = FLAGS_repair_information;
+  // Only the isotropic weights are defined for a matrix whose blocks alone
+  // are positive definite; pgo's objective with the file's matrix needs all
+  // of it (with --certify too, which refines under that objective), so the
+  // reader refuses such a file then, before any solve, naming the remedies.
+  options.read.accept_block_positive_definite =
+      options.weights == InformationWeights::kIsotropic;
   return options;
 }
 
@@ -167,6 +180,11 @@ int RunPgoCommand(int argc, char** argv) {
   if (FLAGS_certify) {
     std::vector<std::string> warnings;
     const G2oGraph graph = ReadG2o(argv[1], options.read, &warnings);
+    // Before the staircase, which may take minutes.
+    for (const std::string& warning : warnings) {
+      std::printf("%s\n", warning.c_str());
+    }
+    std::fflush(stdout);
     const CertifiedPoseGraph certified =
         OptimizeG2oCertified(graph, options, certify, &optimized);
     summary = certified.refined;

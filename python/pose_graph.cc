@@ -11,6 +11,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "lieslam/pgo/certification.h"
@@ -47,10 +49,17 @@ PoseGraphResult OptimizeG2oFile(const std::string& path,
   options.error = Choose<InvariantError>("error", error,
                          {{"left", InvariantError::kLeft},
                           {"right", InvariantError::kRight}});
-  options.information =
-      Choose<InformationSemantics>("information", information,
-             {{"g2o", InformationSemantics::kG2o},
-              {"lie", InformationSemantics::kLie}});
+  std::tie(options.information, options.weights) =
+      Choose<std::pair<InformationSemantics, InformationWeights>>(
+          "information", information,
+          {{"g2o", {InformationSemantics::kG2o, InformationWeights::kFile}},
+           {"lie", {InformationSemantics::kLie, InformationWeights::kFile}},
+           {"isotropic",
+            {InformationSemantics::kG2o, InformationWeights::kIsotropic}}});
+  // As `lieslam pgo`: only the isotropic weights are defined for a matrix
+  // whose blocks alone are positive definite.
+  options.read.accept_block_positive_definite =
+      options.weights == InformationWeights::kIsotropic;
   options.gnc = GncOptionsFromNames(robust, known_inliers);
   if (!options.gnc) {
     options.robust = ParseRobustLoss(robust);
@@ -90,6 +99,8 @@ PoseGraphResult OptimizeG2oFile(const std::string& path,
     CertifiedPoseGraph certified =
         OptimizeG2oCertified(graph, options, CertifyOptions(), &result.graph);
     result.summary = certified.refined;
+    result.summary.notes.insert(result.summary.notes.begin(), warnings.begin(),
+                                warnings.end());
     result.certificate = certified.certificate;
     result.same_optimum = certified.same_optimum;
     return result;
@@ -230,8 +241,9 @@ void BindPoseGraph(py::module_& m) {
         py::arg("certify") = false,
         "Reads a g2o file and optimizes it with the options of `lieslam pgo` "
         "(robust: none | huber | cauchy | gnc_tls | gnc_gm; init: file | "
-        "spanning_tree | chordal | compare; certify: as `pgo --certify`, the "
-        "refined solve with its certificate). Raises lieslam.InputError for a "
+        "spanning_tree | chordal | compare; information: g2o | lie | "
+        "isotropic; certify: as `pgo --certify`, the refined solve with its "
+        "certificate). Raises lieslam.InputError for a "
         "bad file, ValueError for a bad option.");
 }
 

@@ -271,6 +271,9 @@ bool BlocksPositiveDefinite(const G2oEdge& edge) {
 // Edges whose information is not positive definite, in file order.
 struct Indefinite {
   int count = 0;
+  // Of those, how many have positive definite blocks (BlocksPositiveDefinite);
+  // counted for the refused edges only.
+  int with_definite_blocks = 0;
   const G2oEdge* first = nullptr;
   double first_min_eigenvalue = 0;
 
@@ -287,18 +290,24 @@ struct Indefinite {
 [[noreturn]] void FailIndefinite(const std::string& path,
                                  const Indefinite& refused, size_t num_edges,
                                  bool accepting_blocks) {
-  const std::string which =
-      accepting_blocks
-          ? " without positive definite rotation and translation blocks"
-          : "";
+  std::string which;
+  std::string remedy = "--repair_information clamps their eigenvalues";
+  if (accepting_blocks) {
+    which = " without positive definite rotation and translation blocks";
+  } else if (refused.with_definite_blocks == refused.count) {
+    which = ", all with positive definite rotation and translation blocks";
+    remedy =
+        "--information=isotropic takes SE-Sync's isotropic weights from "
+        "those blocks alone; " +
+        remedy;
+  }
   throw InputError(path, refused.first->line,
                    "information matrix is not symmetric positive definite "
                    "(smallest eigenvalue " +
                        FormatShort(refused.first_min_eigenvalue) + "); " +
                        std::to_string(refused.count) + " of " +
                        std::to_string(num_edges) + " edges have such a matrix" +
-                       which + " (--repair_information clamps their "
-                       "eigenvalues)");
+                       which + " (" + remedy + ")");
 }
 
 // Information matrices must be symmetric positive definite (symmetric by
@@ -322,6 +331,7 @@ void CheckInformation(const G2oReadOptions& options, G2oGraph* graph,
       accepted.Add(edge, min_eigenvalue);
     } else {
       refused.Add(edge, min_eigenvalue);
+      if (definite_blocks) ++refused.with_definite_blocks;
     }
   }
   const std::string& path = graph->path;
@@ -356,6 +366,19 @@ Eigen::VectorXd IdentityEstimate(G2oVertexType type) {
 }
 
 }  // namespace
+
+void RequirePositiveDefiniteInformation(const G2oGraph& graph) {
+  Indefinite indefinite;
+  for (const G2oEdge& edge : graph.edges) {
+    double min_eigenvalue;
+    if (IsPositiveDefinite(edge.information, &min_eigenvalue)) continue;
+    indefinite.Add(edge, min_eigenvalue);
+    if (BlocksPositiveDefinite(edge)) ++indefinite.with_definite_blocks;
+  }
+  if (indefinite.count > 0) {
+    FailIndefinite(graph.path, indefinite, graph.edges.size(), false);
+  }
+}
 
 G2oGraph ReadG2o(const std::string& path, const G2oReadOptions& options,
                  std::vector<std::string>* warnings) {

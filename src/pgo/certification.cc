@@ -378,6 +378,58 @@ double GapScale(const IsotropicGraph& graph, double f_sdp) {
   return std::max(std::abs(f_sdp), 1e-10 * total_weight);
 }
 
+IsotropicWeights IsotropicWeightsOf(const G2oEdge& edge,
+                                    const std::string& path) {
+  const Eigen::MatrixXd& info = edge.information;
+  IsotropicWeights weights;
+  switch (edge.type) {
+    case G2oEdgeType::kSE2:
+      if (!(info(2, 2) > 0)) {
+        throw InputError(path, edge.line,
+                         "the information's rotation entry is not positive");
+      }
+      weights.kappa = info(2, 2);
+      weights.tau = 2.0 / TraceOfInverse(info.topLeftCorner(2, 2), path,
+                                         edge.line, "translation");
+      return weights;
+    case G2oEdgeType::kSE3Quat:
+      weights.kappa = 3.0 / (2.0 * TraceOfInverse(info.bottomRightCorner(3, 3),
+                                                  path, edge.line, "rotation"));
+      weights.tau = 3.0 / TraceOfInverse(info.topLeftCorner(3, 3), path,
+                                         edge.line, "translation");
+      return weights;
+    default:
+      throw InputError(path, edge.line,
+                       std::string(G2oTag(edge.type)) +
+                           ": SE-Sync's isotropic weights are for pose-pose "
+                           "edges only");
+  }
+}
+
+Eigen::MatrixXd IsotropicInformation(G2oEdgeType type,
+                                     const IsotropicWeights& weights,
+                                     InformationSemantics semantics) {
+  if (type == G2oEdgeType::kSE2) {
+    return Eigen::Vector3d(weights.tau, weights.tau, 2 * weights.kappa)
+        .asDiagonal();
+  }
+  // g2o's rotation error is the quaternion's vector part, phi / 2 to first
+  // order, so its weight is 4 times that of phi.
+  const double rotation =
+      (semantics == InformationSemantics::kG2o ? 8 : 2) * weights.kappa;
+  Eigen::Matrix<double, 6, 1> diagonal;
+  diagonal << Eigen::Vector3d::Constant(weights.tau),
+      Eigen::Vector3d::Constant(rotation);
+  return diagonal.asDiagonal();
+}
+
+void UseIsotropicInformation(InformationSemantics semantics, G2oGraph* graph) {
+  for (G2oEdge& edge : graph->edges) {
+    edge.information = IsotropicInformation(
+        edge.type, IsotropicWeightsOf(edge, graph->path), semantics);
+  }
+}
+
 IsotropicGraph IsotropicGraphFromG2o(const G2oGraph& g2o,
                                      MeasuredRotation rotations) {
   IsotropicGraph graph;
@@ -418,18 +470,15 @@ IsotropicGraph IsotropicGraphFromG2o(const G2oGraph& g2o,
     IsotropicEdge e;
     e.i = pose_of_id.at(edge.vertices[0]);
     e.j = pose_of_id.at(edge.vertices[1]);
+    const IsotropicWeights weights = IsotropicWeightsOf(edge, g2o.path);
+    e.kappa = weights.kappa;
+    e.tau = weights.tau;
     const Eigen::MatrixXd& info = edge.information;
     if (dim == 2) {
       const double angle = edge.measurement(2);
       e.rotation.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(angle).matrix();
       e.translation.head<2>() = edge.measurement.head<2>();
       const Eigen::MatrixXd it = info.topLeftCorner(2, 2);
-      if (!(info(2, 2) > 0)) {
-        throw InputError(g2o.path, edge.line,
-                         "the information's rotation entry is not positive");
-      }
-      e.kappa = info(2, 2);
-      e.tau = 2.0 / TraceOfInverse(it, g2o.path, edge.line, "translation");
       const double coupling = info.block(0, 2, 2, 1).norm();
       if (Anisotropic(it) ||
           coupling * kAnisotropyLimit > std::min(it.norm(), info(2, 2))) {
@@ -446,8 +495,6 @@ IsotropicGraph IsotropicGraphFromG2o(const G2oGraph& g2o,
       }
       const Eigen::MatrixXd it = info.topLeftCorner(3, 3);
       const Eigen::MatrixXd ir = info.bottomRightCorner(3, 3);
-      e.kappa = 3.0 / (2.0 * TraceOfInverse(ir, g2o.path, edge.line, "rotation"));
-      e.tau = 3.0 / TraceOfInverse(it, g2o.path, edge.line, "translation");
       const double coupling = info.topRightCorner(3, 3).norm();
       if (Anisotropic(it) || Anisotropic(ir) ||
           coupling * kAnisotropyLimit > std::min(it.norm(), ir.norm())) {

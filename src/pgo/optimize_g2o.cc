@@ -11,6 +11,7 @@
 
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/tum.h"
+#include "lieslam/pgo/certification.h"
 #include "lieslam/pgo/pose_graph.h"
 #include "lieslam/solver/marginals.h"
 #include "lieslam/solver/timing.h"
@@ -36,6 +37,17 @@ PoseGraphSummary OptimizeG2o(const std::string& path,
 PoseGraphSummary OptimizeG2o(G2oGraph graph, const PoseGraphOptions& options,
                              G2oGraph* optimized,
                              const std::vector<std::string>& warnings) {
+  // The file's matrices, which the optimized graph keeps: `lieslam certify`
+  // of the output measures it against the input's own certificate.
+  std::vector<Eigen::MatrixXd> file_information;
+  if (options.weights == InformationWeights::kIsotropic) {
+    for (const G2oEdge& edge : graph.edges) {
+      file_information.push_back(edge.information);
+    }
+    UseIsotropicInformation(options.information, &graph);
+  } else if (options.read.accept_block_positive_definite) {
+    RequirePositiveDefiniteInformation(graph);
+  }
   PoseGraphSummary summary;
   std::unique_ptr<PoseGraph> kept;
   if (RequestedStart(options) != InitStrategy::kCompare) {
@@ -67,6 +79,9 @@ PoseGraphSummary OptimizeG2o(G2oGraph graph, const PoseGraphOptions& options,
     summary.comparison = std::move(starts.runs);
   }
   *optimized = kept->graph();
+  for (size_t e = 0; e < file_information.size(); ++e) {
+    optimized->edges[e].information = std::move(file_information[e]);
+  }
   if (options.marginals) {
     const auto start = std::chrono::steady_clock::now();
     try {

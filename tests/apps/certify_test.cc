@@ -132,6 +132,7 @@ TEST(CertifyCommand, InformationWhosePositiveDefiniteBlocksAreAllItUses) {
   text.replace(text.find(isotropic), isotropic.size(), " 10 0 40 10 0 100\n");
   const std::string dir = MakeTestDirectory();
   const std::string input = dir + "/in.g2o";
+  const std::string output = dir + "/out.g2o";
   WriteText(input, text);
   const std::string warning =
       input +
@@ -146,6 +147,32 @@ TEST(CertifyCommand, InformationWhosePositiveDefiniteBlocksAreAllItUses) {
   EXPECT_EQ(Count(result.out, warning), 1) << result.out;
   EXPECT_EQ(Count(result.out + result.err, "not positive definite"), 1);
 
+  // pgo's objective needs the whole matrix, also to refine a certificate:
+  // refused before any solve unless the isotropic weights are asked for.
+  const std::string refused =
+      input +
+      ":9: information matrix is not symmetric positive definite "
+      "(smallest eigenvalue -5.20797); 1 of 8 edges have such a "
+      "matrix, all with positive definite rotation and translation "
+      "blocks (--information=isotropic takes SE-Sync's isotropic "
+      "weights from those blocks alone; --repair_information clamps "
+      "their eigenvalues)\n";
+  for (const std::string flags : {"", " --certify"}) {
+    SCOPED_TRACE(flags);
+    result = RunLieslam("pgo " + input + flags + " --output " + output, dir);
+    EXPECT_EQ(result.exit_status, 1);
+    EXPECT_EQ(result.err, refused);
+    EXPECT_FALSE(FileExists(output));
+  }
+  result = RunLieslam(
+      "pgo " + input + " --certify --information=isotropic --output " + output,
+      dir);
+  EXPECT_EQ(result.exit_status, 0) << result.out << result.err;
+  EXPECT_NE(result.out.find("certified: yes\n"), std::string::npos)
+      << result.out;
+  EXPECT_NE(result.out.find("the same optimum"), std::string::npos);
+  EXPECT_EQ(Count(result.out, warning), 1) << result.out;
+  EXPECT_TRUE(FileExists(output));
 }
 
 TEST(CertifyCommand, AnisotropicInformationIsWarnedAbout) {

@@ -81,6 +81,15 @@ INSTANTIATE_TEST_SUITE_P(
                      "(smallest eigenvalue -1); 1 of 2 edges "
                      "have such a matrix (--repair_information clamps their "
                      "eigenvalues)"},
+        BadInputCase{"InformationBlocksPositiveDefinite",
+                     std::string(kVertices) + Edge(0, 1) +
+                         "EDGE_SE2 0 1 1 0 0 10 0 40 10 0 100\n",
+                     "4: information matrix is not symmetric positive definite "
+                     "(smallest eigenvalue -5.20797); 1 of 2 edges have such a "
+                     "matrix, all with positive definite rotation and "
+                     "translation blocks (--information=isotropic takes "
+                     "SE-Sync's isotropic weights from those blocks alone; "
+                     "--repair_information clamps their eigenvalues)"},
         BadInputCase{
             "DuplicateVertex",
             std::string(kVertices) + "VERTEX_SE2 1 2 0 0\n" + Edge(0, 1),
@@ -143,6 +152,12 @@ INSTANTIATE_TEST_SUITE_P(
                          "EDGE_SE2 0 1 1 0 0 1 2 0 1 0 1\n",
                      "--repair_information",
                      "repaired 1 of 2 information matrices"},
+        AcceptedCase{"IsotropicInformation",
+                     std::string(kVertices) + Edge(0, 1) +
+                         "EDGE_SE2 0 1 1 0 0 10 0 40 10 0 100\n",
+                     "--information=isotropic",
+                     ": warning: 1 of 2 edges have an information matrix that "
+                     "is not positive definite (the first at line 4)"},
         AcceptedCase{"FixEachComponent",
                      std::string(kVertices) +
                          "VERTEX_SE2 2 0 1 0\nVERTEX_SE2 3 1 1 0\n" +

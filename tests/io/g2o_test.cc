@@ -181,10 +181,13 @@ std::string ReadOutcome(const std::string& text, const G2oReadOptions& options,
 }
 
 TEST(G2oReader, AcceptsInformationWithPositiveDefiniteBlocksOnRequest) {
-  EXPECT_EQ(ReadOutcome(CoupledEdges(), {}),
-            "error: graph.g2o:4: information matrix is not symmetric positive "
-            "definite (smallest eigenvalue -50); 1 of 2 edges have such a "
-            "matrix (--repair_information clamps their eigenvalues)");
+  const std::string refused =
+      "error: graph.g2o:4: information matrix is not symmetric positive "
+      "definite (smallest eigenvalue -50); 1 of 2 edges have such a matrix, "
+      "all with positive definite rotation and translation blocks "
+      "(--information=isotropic takes SE-Sync's isotropic weights from those "
+      "blocks alone; --repair_information clamps their eigenvalues)";
+  EXPECT_EQ(ReadOutcome(CoupledEdges(), {}), refused);
 
   G2oReadOptions accept;
   accept.accept_block_positive_definite = true;
@@ -195,6 +198,13 @@ TEST(G2oReader, AcceptsInformationWithPositiveDefiniteBlocksOnRequest) {
             "and translation blocks are, which is all SE-Sync's isotropic "
             "weights use\n");
   EXPECT_EQ(graph.edges[1].information(0, 3), 150.0);  // kept as written
+  // Where the whole matrix is used, the graph is refused as by default.
+  try {
+    RequirePositiveDefiniteInformation(graph);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_EQ(std::string("error: ") + error.what(), refused);
+  }
 
   // 2D: translation block 10 I, rotation entry 100, coupled by 40.
   EXPECT_NE(ReadOutcome("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
@@ -216,7 +226,8 @@ TEST(G2oReader, RefusesOrRepairsInformationWithABadBlock) {
             "definite (smallest eigenvalue -1); 1 of 3 edges have such a "
             "matrix without positive definite rotation and translation blocks "
             "(--repair_information clamps their eigenvalues)");
-  // Without acceptance: every such matrix is refused.
+  // Without acceptance the message offers the isotropic weights only when
+  // they would take every refused matrix; here one has a bad block.
   EXPECT_EQ(ReadOutcome(CoupledEdges(bad_block), {}),
             "error: graph.g2o:4: information matrix is not symmetric positive "
             "definite (smallest eigenvalue -50); 2 of 3 edges have such a "

@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -219,6 +220,166 @@ TEST(Certification, IsotropicWeightsAreSeSyncs) {
   EXPECT_DOUBLE_EQ(spatial.edges[0].tau, 3.0 / (1 + 0.5 + 0.25));
   EXPECT_DOUBLE_EQ(spatial.edges[0].kappa, 3.0 / (2 * (0.01 + 0.005 + 0.0025)));
 }
+
+TEST(Certification, IsotropicInformationIsSeSyncsWeightsAsG2oMatrices) {
+  const IsotropicWeights w{2.0, 3.0};
+  Eigen::MatrixXd planar = Eigen::Vector3d(3, 3, 4).asDiagonal();
+  EXPECT_EQ(
+      IsotropicInformation(G2oEdgeType::kSE2, w, InformationSemantics::kG2o),
+      planar);
+  Eigen::VectorXd g2o(6), lie(6);
+  g2o << 3, 3, 3, 16, 16, 16;
+  lie << 3, 3, 3, 4, 4, 4;
+  EXPECT_EQ(IsotropicInformation(G2oEdgeType::kSE3Quat, w,
+                                 InformationSemantics::kG2o),
+            Eigen::MatrixXd(g2o.asDiagonal()));
+  EXPECT_EQ(IsotropicInformation(G2oEdgeType::kSE3Quat, w,
+                                 InformationSemantics::kLie),
+            Eigen::MatrixXd(lie.asDiagonal()));
+  // Only pose-pose edges have SE-Sync weights.
+  G2oGraph landmarks = ReadText(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_XY 1 1 0\n"
+      "EDGE_SE2_XY 0 1 1 0 1 0 1\n");
+  try {
+    UseIsotropicInformation(InformationSemantics::kG2o, &landmarks);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& error) {
+    EXPECT_STREQ(error.what(),
+                 "graph.g2o:3: EDGE_SE2_XY: SE-Sync's isotropic "
+                 "weights are for pose-pose edges only");
+  }
+}
+
+// A noisy pose graph as g2o text: 20 poses on a helix (2D: a spiral) of 8
+// per turn, odometry and a loop closure from each pose to the one a turn
+// on, each measurement perturbed by a rotation and a translation of 0.05
+// (rad, m) per axis; the information is diag(50 I, 200 I) but for the first
+// edge's, whose blocks 100 I are coupled by 150 I (eigenvalue -50).
+std::string NoisyHelix(int dim) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  const int n = 20;
+  std::vector<Eigen::Matrix3d> r(n);
+  std::vector<Eigen::Vector3d> t(n);
+  std::string text;
+  char line[512];
+  for (int i = 0; i < n; ++i) {
+    const double a = M_PI / 4 * i;
+    r[i] = Eigen::AngleAxisd(a + M_PI / 2, Eigen::Vector3d::UnitZ()).matrix();
+    t[i] = Eigen::Vector3d((3 + 0.1 * i) * std::cos(a),
+                           (3 + 0.1 * i) * std::sin(a), dim == 3 ? 0.2 * i : 0);
+    if (dim == 2) {
+      std::snprintf(line, sizeof(line), "VERTEX_SE2 %d %.17g %.17g %.17g\n", i,
+                    t[i].x(), t[i].y(), a + M_PI / 2);
+    } else {
+      const Eigen::Quaterniond q(r[i]);
+      std::snprintf(line, sizeof(line),
+                    "VERTEX_SE3:QUAT %d %.17g %.17g %.17g %.17g %.17g %.17g "
+                    "%.17g\n",
+                    i, t[i].x(), t[i].y(), t[i].z(), q.x(), q.y(), q.z(),
+                    q.w());
+    }
+    text += line;
+  }
+  bool first = true;
+  const auto edge = [&](int i, int j) {
+    Eigen::Vector3d dt = r[i].transpose() * (t[j] - t[i]);
+    Eigen::Vector3d phi(noise(rng), noise(rng), noise(rng));
+    for (int k = 0; k < 3; ++k) dt(k) += noise(rng);
+    if (dim == 2) {
+      const double dtheta = M_PI / 4 * (j - i) + phi.z();
+      std::snprintf(line, sizeof(line), "EDGE_SE2 %d %d %.17g %.17g %.17g %s\n",
+                    i, j, dt.x(), dt.y(), dtheta,
+                    first ? "100 0 150 100 0 100" : "50 0 0 50 0 200");
+    } else {
+      const Eigen::Quaterniond q(
+          r[i].transpose() * r[j] *
+          Eigen::AngleAxisd(phi.norm(), phi.normalized()).matrix());
+      std::snprintf(
+          line, sizeof(line),
+          "EDGE_SE3:QUAT %d %d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %s\n",
+          i, j, dt.x(), dt.y(), dt.z(), q.x(), q.y(), q.z(), q.w(),
+          first ? "100 0 0 150 0 0 100 0 0 150 0 100 0 0 150 100 0 0 100 0 100"
+                : "50 0 0 0 0 0 50 0 0 0 0 50 0 0 0 200 0 0 200 0 200");
+    }
+    first = false;
+    text += line;
+  };
+  for (int i = 0; i + 1 < n; ++i) edge(i, i + 1);
+  for (int i = 0; i + 8 < n; ++i) edge(i, i + 8);
+  return text;
+}
+
+// The smallest sinc^2(theta / 2) over the edges at `poses`, theta the angle
+// of R_j^T R_i R_ij: s in s chi2 <= F <= chi2 (IsotropicInformation).
+double SmallestSincSquared(const IsotropicGraph& graph,
+                           const IsotropicPoses& poses) {
+  double smallest = 1.0;
+  for (const IsotropicEdge& e : graph.edges) {
+    const double half = Eigen::AngleAxisd(poses.rotations[e.j].transpose() *
+                                          poses.rotations[e.i] * e.rotation)
+                            .angle() /
+                        2;
+    if (half > 0) {
+      smallest = std::min(smallest, std::pow(std::sin(half) / half, 2));
+    }
+  }
+  return smallest;
+}
+
+class IsotropicPgo : public ::testing::TestWithParam<int> {};
+
+// pgo under the isotropic information solves the certificate's problem to
+// second order: at its optimum F <= chi2 = 2 cost <= F / s exactly, and its
+// chi2 is within a factor 1 / s(argmin F) of the certified F*, on a graph
+// that the file's own information would not let pgo solve.
+TEST_P(IsotropicPgo, FinalCostIsTheCertifiedFToSecondOrder) {
+  const int dim = GetParam();
+  G2oReadOptions read;
+  read.accept_block_positive_definite = true;
+  std::istringstream in(NoisyHelix(dim));
+  std::vector<std::string> warnings;
+  const G2oGraph g2o = ReadG2o(in, "helix.g2o", read, &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  PoseGraphOptions options;
+  options.read = read;
+  G2oGraph optimized;
+  // The file's matrix is refused where pgo would use all of it.
+  EXPECT_THROW(OptimizeG2o(g2o, options, &optimized), InputError);
+  options.weights = InformationWeights::kIsotropic;
+  const CertifiedPoseGraph certified =
+      OptimizeG2oCertified(g2o, options, {}, &optimized);
+  const CertificationResult& c = certified.certificate.staircase;
+  ASSERT_TRUE(c.certified);
+  EXPECT_TRUE(certified.same_optimum);
+  // The optimized graph keeps the file's matrices.
+  EXPECT_EQ(optimized.edges[0].information, g2o.edges[0].information);
+
+  const IsotropicGraph isotropic = IsotropicGraphFromG2o(g2o);
+  const IsotropicPoses refined = IsotropicGraphFromG2o(optimized).file_poses;
+  const double chi2 = 2 * certified.refined.solve.final_cost;
+  const double f_refined = IsotropicObjective(isotropic, refined);
+  // At the same poses the inequalities are exact: rounding only.
+  EXPECT_LE(f_refined, chi2 * (1 + 1e-12));
+  EXPECT_GE(f_refined,
+            SmallestSincSquared(isotropic, refined) * chi2 * (1 - 1e-12));
+  // At the optima, F* <= chi2* <= F* / s; the slack 1e-8 covers the
+  // convergence of the staircase (relative gap below 1e-9) and of pgo's
+  // solve (function tolerance 1e-10).
+  const double s = SmallestSincSquared(isotropic, c.rounded);
+  EXPECT_GE(f_refined, c.f_sdp * (1 - 1e-8));
+  EXPECT_GE(chi2, c.f_sdp * (1 - 1e-8));
+  EXPECT_LE(chi2, c.f_rounded / s * (1 + 1e-8));
+  // The residual angles of this noise keep the factor near 1: 1 / s - 1 is
+  // about theta_max^2 / 12.
+  EXPECT_LT(1 / s - 1, 2e-3) << "s " << s;
+  EXPECT_GT(chi2, c.f_rounded);
+}
+
+INSTANTIATE_TEST_SUITE_P(TwoAndThreeD, IsotropicPgo, ::testing::Values(2, 3),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::to_string(info.param) + "D";
+                         });
 
 struct Reference {
   const char* file;

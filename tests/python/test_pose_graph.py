@@ -104,3 +104,20 @@ def test_certify_from_python_equals_the_command_line(tmp_path):
     assert f"F_SDP: {result.certificate.f_sdp:.16g}" in out
     with pytest.raises(ValueError, match="certify is for the plain"):
         lieslam.optimize_g2o(BUNDLED, certify=True, robust="huber")
+
+
+def test_isotropic_information_from_python(tmp_path):
+    # The second edge's blocks (10 I, 100) are coupled by 40: the matrix is
+    # not positive definite, its blocks are.
+    path = tmp_path / "coupled.g2o"
+    path.write_text("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n"
+                    "EDGE_SE2 0 1 1 0 0 10 0 0 10 0 100\n"
+                    "EDGE_SE2 0 1 1 0 0 10 0 40 10 0 100\n")
+    with pytest.raises(lieslam.InputError, match="--information=isotropic"):
+        lieslam.optimize_g2o(str(path))
+    warning = "1 of 2 edges have an information matrix that is not positive"
+    for certify in (False, True):
+        result = lieslam.optimize_g2o(str(path), information="isotropic",
+                                      certify=certify)
+        assert result.converged
+        assert sum(warning in line for line in result.summary_lines) == 1

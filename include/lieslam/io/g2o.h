@@ -90,7 +90,7 @@ struct G2oReadOptions {
   // Keep an EDGE_SE2 or EDGE_SE3:QUAT information matrix that is not
   // positive definite when its rotation and translation blocks are: SE-Sync's
   // isotropic weights (lieslam/pgo/certification.h), which the certificate
-  // uses, need only those blocks. One warning
+  // and pgo's isotropic information use, need only those blocks. One warning
   // counts such edges; others still fail. repair_information, when also set,
   // repairs them instead.
   bool accept_block_positive_definite = false;
@@ -105,6 +105,12 @@ G2oGraph ReadG2o(const std::string& path, const G2oReadOptions& options,
 G2oGraph ReadG2o(std::istream& in, const std::string& path,
                  const G2oReadOptions& options,
                  std::vector<std::string>* warnings);
+
+// Throws the reader's InputError (FILE:LINE of the first such edge, the
+// count, the remedies) if an edge's information is not symmetric positive
+// definite: for graphs read with accept_block_positive_definite that go where
+// the full matrix is used.
+void RequirePositiveDefiniteInformation(const G2oGraph& graph);
 
 // Writes offsets, vertices, FIX and edges, in that order (each in file
 // order), every double with %.17g. Edge e with commented[e] is written as a

@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "lieslam/io/g2o.h"
+#include "lieslam/io/g2o_lie.h"
 #include "lieslam/pgo/pose_graph.h"
 
 namespace lieslam {
@@ -84,6 +85,42 @@ struct IsotropicGraph {
   int anisotropic_edges = 0;
 };
 constexpr double kAnisotropyLimit = 10.0;
+
+// SE-Sync's weights of one EDGE_SE2 or EDGE_SE3:QUAT (formulas above), from
+// its information's rotation and translation blocks alone. Throws InputError
+// ("FILE:LINE: what") when a block is not positive definite.
+struct IsotropicWeights {
+  double kappa = 0.0;
+  double tau = 0.0;
+};
+IsotropicWeights IsotropicWeightsOf(const G2oEdge& edge,
+                                    const std::string& path);
+
+// SE-Sync's weights as a g2o information matrix (over g2o's error,
+// translation first) under `semantics`, so that pgo's objective is F to
+// second order. pgo's cost is chi2 / 2, chi2 = sum e^T Lambda e over
+// lieslam's error e = [phi; rho] of Log(T_j^-1 T_i Z) (docs/CONVENTIONS.md
+// "g2o information"); this matrix makes Lambda = diag(2 kappa I, tau I).
+// With theta = |phi|, exactly,
+//   ||R_j - R_i R_ij||_F^2 = ||I - Exp(phi)||_F^2 = 4 (1 - cos theta)
+//                          = sinc^2(theta / 2) 2 theta^2,
+//   ||t_j - t_i - R_i t_ij|| = |J rho|, J the left Jacobian of the rotation
+//   (2D: V), whose singular values lie in [sinc(theta / 2), 1],
+// so sinc^2(theta / 2) chi2_ij <= F_ij <= chi2_ij edge by edge (the
+// right-invariant error has the same chi2), and over the graph
+// s chi2 <= F <= chi2 with s the smallest sinc^2(theta_ij / 2) at those
+// poses (s >= 1 - theta_max^2 / 12). Hence the optima satisfy
+// F* <= chi2* = 2 cost* <= F* / s(argmin F). The matrix: 2D diag(tau, tau,
+// 2 kappa); 3D diag(tau I, 8 kappa I) for kG2o (whose rotation block is over
+// the quaternion's vector part, phi / 2) or diag(tau I, 2 kappa I) for kLie.
+Eigen::MatrixXd IsotropicInformation(G2oEdgeType type,
+                                     const IsotropicWeights& weights,
+                                     InformationSemantics semantics);
+
+// Replaces every edge's information by IsotropicInformation of its weights.
+// Throws InputError for a block that is not positive definite and for edges
+// other than EDGE_SE2 and EDGE_SE3:QUAT (SE-Sync has weights for no others).
+void UseIsotropicInformation(InformationSemantics semantics, G2oGraph* graph);
 
 // The isotropic problem of a pose graph. Throws InputError ("FILE:LINE:
 // what") for point landmarks, priors, a mix of 2D and 3D poses, an

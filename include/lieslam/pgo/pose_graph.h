@@ -83,6 +83,13 @@ struct VertexCovariance {
   Eigen::MatrixXd covariance;
 };
 
+// What each edge is weighed by: kFile, its information matrix (as
+// PoseGraphOptions::information reads it); kIsotropic, SE-Sync's isotropic
+// weights from its rotation and translation blocks, as the g2o matrix of
+// UseIsotropicInformation (lieslam/pgo/certification.h), so that chi2 is the
+// certificate's F to second order.
+enum class InformationWeights { kFile, kIsotropic };
+
 struct PoseGraphOptions {
   Perturbation perturbation = Perturbation::kRight;
   InvariantError error = InvariantError::kLeft;
@@ -103,6 +110,9 @@ struct PoseGraphOptions {
   // (the outliers are in every other start).
   std::optional<InitStrategy> initialization;
   InformationSemantics information = InformationSemantics::kG2o;
+  // Applied by OptimizeG2o, which writes the file's matrices back into the
+  // optimized graph: the weights change the objective, not the file.
+  InformationWeights weights = InformationWeights::kFile;
   bool autodiff = false;
   bool fix_each_component = false;
   // One line per solver iteration on stdout.
@@ -204,10 +214,14 @@ class PoseGraph {
 };
 
 // Reads `path`, optimizes, and returns the summary; the optimized graph is
-// stored in *optimized. With InitStrategy::kCompare it solves from the
-// file's vertices (if the file has any), the spanning tree and chordal, in
-// that order, and returns the solve with the lowest final cost (the first
-// of equal ones), with every solve listed in summary.comparison.
+// stored in *optimized. With InformationWeights::kIsotropic every edge must
+// be EDGE_SE2 or EDGE_SE3:QUAT (InputError otherwise); with kFile, a graph
+// read with options.read.accept_block_positive_definite is refused here if
+// an edge's matrix is not positive definite
+// (RequirePositiveDefiniteInformation). With InitStrategy::kCompare it solves
+// from the file's vertices (if the file has any), the spanning tree and
+// chordal, in that order, and returns the solve with the lowest final cost (the
+// first of equal ones), with every solve listed in summary.comparison.
 PoseGraphSummary OptimizeG2o(const std::string& path,
                              const PoseGraphOptions& options,
                              G2oGraph* optimized);
