@@ -12,6 +12,7 @@
 #include "bench/certify_benchmark.h"
 
 DECLARE_string(g2o);
+DECLARE_string(information);
 
 namespace lieslam::app {
 namespace {
@@ -19,14 +20,21 @@ namespace {
 int RunBenchCertifyCommand(int argc, char** /*argv*/) {
   if (argc != 1 || FLAGS_g2o.empty()) {
     std::fprintf(stderr, "usage: lieslam bench-certify --g2o=A,B [--repeats=R] "
-                 "[--certify_solver=trust_region|lm]\n");
+                 "[--certify_solver=trust_region|lm] [--information=g2o|isotropic]\n");
     return kExitUsage;
   }
   const CertifyOptions certify = AsUsageErrors(CertifyOptionsFromFlags);
+  if (FLAGS_information != "g2o" && FLAGS_information != "isotropic") {
+    std::fprintf(stderr, "bench-certify: --information=g2o|isotropic\n");
+    return kExitUsage;
+  }
+  const InformationWeights weights = FLAGS_information == "isotropic"
+                                         ? InformationWeights::kIsotropic
+                                         : InformationWeights::kFile;
   std::printf("%s\n", CertifyBenchmarkHeader().c_str());
   for (const std::string& path : CommaSeparated(FLAGS_g2o)) {
     std::printf("%s\n",
-                CertifyBenchmarkLine(RunCertifyBenchmark(path, FLAGS_repeats, certify))
+                CertifyBenchmarkLine(RunCertifyBenchmark(path, FLAGS_repeats, certify, weights))
                     .c_str());
     std::fflush(stdout);
   }

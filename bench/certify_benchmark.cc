@@ -11,11 +11,16 @@
 namespace lieslam {
 
 CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats,
-                                        CertifyOptions certify) {
+                                        CertifyOptions certify,
+                                        InformationWeights weights) {
   certify.solve_from_pgo_start = true;
+  PoseGraphOptions options;
+  options.weights = weights;
+  options.read.accept_block_positive_definite =
+      weights == InformationWeights::kIsotropic;
   if (repeats < 1) throw std::invalid_argument("bench-certify: --repeats >= 1");
   std::vector<std::string> warnings;
-  const G2oGraph graph = ReadG2o(path, G2oReadOptions(), &warnings);
+  const G2oGraph graph = ReadG2o(path, options.read, &warnings);
   CertifyBenchmarkRow row;
   row.path = path;
   std::vector<double> chordal, staircase, eigenvalue, rounding,
@@ -24,7 +29,7 @@ CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats,
     const auto start = std::chrono::steady_clock::now();
     G2oGraph optimized;
     const CertifiedPoseGraph result =
-        OptimizeG2oCertified(graph, PoseGraphOptions(), certify, &optimized);
+        OptimizeG2oCertified(graph, options, certify, &optimized);
     // The pipeline without pgo's own comparison solve, which it also runs.
     const double pgo_seconds = result.from_pgo_start.solve.wall_time +
                                result.from_pgo_start.init_time;

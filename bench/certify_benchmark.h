@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lieslam/pgo/certification.h"
+#include "lieslam/pgo/pose_graph.h"
 
 namespace lieslam {
 
@@ -34,10 +35,13 @@ struct CertifyBenchmarkRow {
   double pgo = 0.0;
 };
 
-// `certify` as the command's flags give it; the comparison solve from pgo's
-// start is always run (its time is the last column, not in the total).
+// `certify` as the command's flags give it, pgo's objective with `weights`
+// (kIsotropic reads files whose information is positive definite only
+// blockwise, as pgo does); the comparison solve from pgo's start is always
+// run (its time is the last column, not in the total).
 CertifyBenchmarkRow RunCertifyBenchmark(const std::string& path, int repeats,
-                                        CertifyOptions certify);
+                                        CertifyOptions certify,
+                                        InformationWeights weights);
 
 std::string CertifyBenchmarkHeader();
 std::string CertifyBenchmarkLine(const CertifyBenchmarkRow& row);
