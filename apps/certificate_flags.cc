@@ -24,6 +24,9 @@ DEFINE_string(certify_solver, "trust_region",
               "certify: each rank's solver: trust_region (Riemannian, exact "
               "Hessian, truncated CG) | lm (Ceres's Levenberg-Marquardt on "
               "the lifted residuals, for comparison)");
+DEFINE_double(certify_tolerance, lieslam::CertifyOptions().gradient_tolerance,
+              "certify: the trust region stops a rank at ||grad f|| <= this "
+              "times max(1, its starting ||grad f||)");
 DEFINE_bool(certify_compare, false,
             "pgo --certify: also solve from pgo's own start and say whether "
             "both reach the same optimum (a second full solve)");
@@ -40,8 +43,9 @@ CertifyOptions CertifyOptionsFromFlags() {
                                 "max_rank <= " +
                                 std::to_string(kMaxStiefelRank));
   }
-  if (!(FLAGS_eta > 0) || !(FLAGS_certify_seconds > 0)) {
-    throw std::invalid_argument("--eta and --certify_seconds must be > 0");
+  if (!(FLAGS_eta > 0) || !(FLAGS_certify_seconds > 0) || !(FLAGS_certify_tolerance > 0)) {
+    throw std::invalid_argument(
+        "--eta, --certify_seconds and --certify_tolerance must be > 0");
   }
   if (FLAGS_threads < 1) BadFlag("threads", std::to_string(FLAGS_threads), ">= 1");
   options.initial_rank = FLAGS_rank;
@@ -50,6 +54,7 @@ CertifyOptions CertifyOptionsFromFlags() {
   options.max_seconds = FLAGS_certify_seconds;
   options.threads = FLAGS_threads;
   options.solve_from_pgo_start = FLAGS_certify_compare;
+  options.gradient_tolerance = FLAGS_certify_tolerance;
   if (FLAGS_certify_solver == "lm") {
     options.solver = StaircaseSolver::kLevenbergMarquardt;
   } else if (FLAGS_certify_solver != "trust_region") {

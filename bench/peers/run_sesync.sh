@@ -3,8 +3,11 @@
 # beside `lieslam pgo --certify` on the shared g2o files: both solve SE-Sync's
 # semidefinite relaxation by the Riemannian staircase from the chordal start
 # and certify the result, so their whole-process times compare. lieslam's
-# process does more: it also refines the rounded poses under its own
-# objective and solves the graph from pgo's own start.
+# process does more: it also refines the rounded poses under pgo's own
+# objective. A file whose information matrices are positive definite only
+# blockwise (cubicle) has no such objective with its own matrices: lieslam
+# refuses it, and the script then times it with --information=isotropic,
+# pgo's objective in SE-Sync's weights.
 #
 # SE-Sync itself is not built here: the repository carries no recipe that
 # builds a third-party snapshot. The script expects SE-Sync's example driver
@@ -155,14 +158,20 @@ details=()
 for file in "${files[@]}"; do
   name=$(basename "$file" .g2o)
   lw=() lc=() sw=() sc=() ow=() oc=()
+  information=()
+  if ! "$tmp/lieslam" pgo "$file" --max_iterations=0 \
+       --output="$tmp/lieslam.g2o" >/dev/null 2>"$tmp/refusal" &&
+     grep -q -- '--information=isotropic' "$tmp/refusal"; then
+    information=(--information=isotropic)
+  fi
   for ((i = 0; i < runs; ++i)); do
     read -r w c rc < <(time_once "$tmp/lieslam" pgo "$file" --certify \
-                                 --output="$tmp/lieslam.g2o")
+                                 "${information[@]}" --output="$tmp/lieslam.g2o")
     # Exit 4: not certified, 5: the staircase's rank or time limit; both
     # still solved, so timed. Any other failure is a refusal of the file,
     # whose reason is the last line printed.
     case $rc in
-      0) lieslam_status=ok ;;
+      0) lieslam_status="ok${information:+, ${information[*]}}" ;;
       4) lieslam_status="not certified (exit 4)" ;;
       5) lieslam_status="staircase limit (exit 5)" ;;
       *) lieslam_status="refused (exit $rc: $(tail -1 "$out"))" ;;

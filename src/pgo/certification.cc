@@ -157,11 +157,12 @@ void SolveByLevenbergMarquardt(const IsotropicGraph& graph, int threads,
 // The same by the Riemannian trust region (src/pgo/riemannian_trust_region.h)
 // on `problem`, whose preconditioner serves every rank; X's translations
 // leave as T(V).
-void SolveByTrustRegion(const LiftedProblem& problem, Eigen::MatrixXd* x,
-                        CertificationResult* result) {
+void SolveByTrustRegion(const LiftedProblem& problem, double gradient_tolerance,
+                        Eigen::MatrixXd* x, CertificationResult* result) {
   Eigen::MatrixXd v = problem.RotationsOf(*x);
-  const TrustRegionSummary summary =
-      MinimizeTrustRegion(problem, TrustRegionOptions(), &v);
+  TrustRegionOptions options;
+  options.gradient_tolerance = gradient_tolerance;
+  const TrustRegionSummary summary = MinimizeTrustRegion(problem, options, &v);
   result->iterations += summary.iterations;
   result->cg_iterations += summary.cg_iterations;
   result->factorizations = problem.factorizations();
@@ -585,10 +586,11 @@ CertificationResult Certify(const IsotropicGraph& graph,
                             const CertifyOptions& options) {
   const int d = graph.dim;
   if (options.initial_rank < d || options.max_rank < options.initial_rank ||
-      options.max_rank > kMaxStiefelRank || !(options.eta > 0)) {
+      options.max_rank > kMaxStiefelRank || !(options.eta > 0) ||
+      !(options.gradient_tolerance > 0)) {
     throw std::invalid_argument(
         "certify: need d <= initial rank <= max rank <= " +
-        std::to_string(kMaxStiefelRank) + " and eta > 0");
+        std::to_string(kMaxStiefelRank) + ", eta > 0 and gradient tolerance > 0");
   }
   const SparseMatrix m = DataMatrix(graph);
   auto stage = std::chrono::steady_clock::now();
@@ -602,7 +604,7 @@ CertificationResult Certify(const IsotropicGraph& graph,
   while (true) {
     stage = std::chrono::steady_clock::now();
     if (options.solver == StaircaseSolver::kTrustRegion) {
-      SolveByTrustRegion(problem, &x, &result);
+      SolveByTrustRegion(problem, options.gradient_tolerance, &x, &result);
     } else {
       SolveByLevenbergMarquardt(graph, options.threads, &x, &result);
     }
@@ -712,6 +714,8 @@ void StorePoses(const IsotropicGraph& isotropic, const IsotropicPoses& poses,
 VertexCertificate CertifyVertices(const IsotropicGraph& graph,
                                   const CertifyOptions& options) {
   VertexCertificate result;
+  // The chordal start's CHOLMOD factorization runs on the BLAS's threads.
+  SetBlasThreads(options.threads);
   const auto start = std::chrono::steady_clock::now();
   const IsotropicPoses chordal = ChordalStart(graph);
   result.chordal_seconds = SecondsSince(start);

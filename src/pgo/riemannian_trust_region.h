@@ -120,7 +120,7 @@ class LiftedProblem {
 struct TrustRegionOptions {
   // Stop when ||grad f||_F <= gradient_tolerance * max(1, ||grad f(V_0)||_F)
   // (the certificate's Lambda is exact only at a critical point).
-  double gradient_tolerance = 1e-7;
+  double gradient_tolerance = 1e-6;
   // or when an accepted step changes f by less than this, relative.
   double function_tolerance = 1e-15;
   int max_iterations = 500;

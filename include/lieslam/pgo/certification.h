@@ -162,6 +162,13 @@ struct CertifyOptions {
   double max_seconds = 600.0;
   int threads = 1;
   StaircaseSolver solver = StaircaseSolver::kTrustRegion;
+  // The trust region stops each rank at ||grad f|| <= gradient_tolerance *
+  // max(1, ||grad f|| at the rank's start) (src/pgo/riemannian_trust_region.h).
+  // Measured on the eight benchmark graphs: 1e-6 gives F within 1e-13
+  // (relative) of the 1e-7 solve's, 1e-5 within 1.3e-11, and lambda_min(S)
+  // at -1e-13 or closer to zero for both; 1e-6 costs parking-garage, the
+  // slowest, 200 CG iterations against 236 (1e-7) and 181 (1e-5).
+  double gradient_tolerance = 1e-6;
   // OptimizeG2oCertified: also solve pgo's objective from pgo's own start
   // and compare the optima (a second full solve).
   bool solve_from_pgo_start = false;
