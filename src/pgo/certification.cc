@@ -3,7 +3,6 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
-#include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -234,7 +233,11 @@ MinimumEigenpair MinimumEigen(const SparseMatrix& s, double eta) {
   // against 0.035 s).
   const Eigen::SimplicialLLT<SparseMatrix> factor(shifted);
   MinimumEigenpair pair;
-  const Eigen::Index ncv = std::min<Eigen::Index>(size, 20);
+  // Eight Lanczos vectors: 1 / (lambda + eta) separates the near-null
+  // eigenvalues well; 20 made this stage 45% slower (manhattan 0.019 s
+  // against 0.013 s), for the same lambda_min within the dense solver
+  // test's 1e-9.
+  const Eigen::Index ncv = std::min<Eigen::Index>(size, 8);
   if (factor.info() == Eigen::Success) {
     pair.certified = true;
     FactorSolve op(factor, size);
@@ -679,9 +682,10 @@ IsotropicPoses ChordalStart(const IsotropicGraph& graph) {
   }
   SparseMatrix laplacian(d * (n - 1), d * (n - 1));
   laplacian.setFromTriplets(entries.begin(), entries.end());
-  Eigen::CholmodSupernodalLLT<SparseMatrix> factor;
-  factor.cholmod().print = 0;  // the failure is reported below
-  factor.compute(laplacian);
+  // Eigen's simplicial factor: CHOLMOD's supernodal one took 2.4 times as
+  // long on the 2D benchmark graphs (manhattan 0.017 s against 0.007 s) and
+  // no less on the 3D ones.
+  const Eigen::SimplicialLLT<SparseMatrix> factor(laplacian);
   if (factor.info() != Eigen::Success) {
     throw std::runtime_error(graph.path + ": certify: the chordal relaxation's "
                              "connection Laplacian is not positive definite");
