@@ -40,6 +40,66 @@ void PolarRows(Eigen::Block<Eigen::MatrixXd> a) {
   a = polar;
 }
 
+// Proj_V(Z) in place for blocks of D rows, column by column over all poses
+// (the storage order: a pose's block is D rows of each of r columns), first
+// the products Z_i V_i^T, then Z_i -= sym(Z_i V_i^T) V_i. The per-pose
+// small-matrix form spent a third of the staircase on parking-garage.
+template <int D>
+void ProjectBlocks(const Eigen::MatrixXd& v, Eigen::MatrixXd* z) {
+  const Eigen::Index rows = v.rows(), n = rows / D;
+  std::vector<double> products(static_cast<size_t>(n) * D * D, 0.0);
+  for (Eigen::Index c = 0; c < v.cols(); ++c) {
+    const double* vc = v.col(c).data();
+    const double* zc = z->col(c).data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double* p = products.data() + D * D * i;
+      for (int a = 0; a < D; ++a) {
+        for (int b = 0; b < D; ++b) p[D * a + b] += zc[D * i + a] * vc[D * i + b];
+      }
+    }
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double* p = products.data() + D * D * i;
+    for (int a = 0; a < D; ++a) {
+      for (int b = a + 1; b < D; ++b) {
+        p[D * a + b] = p[D * b + a] = 0.5 * (p[D * a + b] + p[D * b + a]);
+      }
+    }
+  }
+  for (Eigen::Index c = 0; c < v.cols(); ++c) {
+    const double* vc = v.col(c).data();
+    double* zc = z->col(c).data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double* p = products.data() + D * D * i;
+      double update[D];
+      for (int a = 0; a < D; ++a) {
+        update[a] = 0.0;
+        for (int b = 0; b < D; ++b) update[a] += p[D * a + b] * vc[D * i + b];
+      }
+      for (int a = 0; a < D; ++a) zc[D * i + a] -= update[a];
+    }
+  }
+}
+
+// *product -= blockdiag(Lambda) Z for Lambda stacked D x (D n), column by
+// column as ProjectBlocks.
+template <int D>
+void SubtractBlockProducts(const Eigen::MatrixXd& lambda, const Eigen::MatrixXd& z,
+                           Eigen::MatrixXd* product) {
+  const Eigen::Index n = z.rows() / D;
+  for (Eigen::Index c = 0; c < z.cols(); ++c) {
+    const double* zc = z.col(c).data();
+    double* pc = product->col(c).data();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      for (int a = 0; a < D; ++a) {
+        double sum = 0.0;
+        for (int b = 0; b < D; ++b) sum += lambda(a, D * i + b) * zc[D * i + b];
+        pc[D * i + a] -= sum;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 // The sparse data matrix M with F(X) = tr(X M X^T) (header comment). Per
@@ -190,11 +250,10 @@ LiftedProblem::Matrix LiftedProblem::Multipliers(const Matrix& v,
 }
 
 void LiftedProblem::Project(const Matrix& v, Matrix* z) const {
-  const int d = dim_;
-  for (int i = 0; i < num_poses_; ++i) {
-    const Square product = z->middleRows(d * i, d) * v.middleRows(d * i, d).transpose();
-    const Square symmetric = 0.5 * (product + product.transpose());
-    z->middleRows(d * i, d) -= symmetric * v.middleRows(d * i, d);
+  if (dim_ == 2) {
+    ProjectBlocks<2>(v, z);
+  } else {
+    ProjectBlocks<3>(v, z);
   }
 }
 
@@ -217,9 +276,10 @@ LiftedProblem::Matrix LiftedProblem::HessianProduct(const Matrix& v,
     t.bottomRows(num_poses_ - 1) = factors_->laplacian.solve(bz.bottomRows(num_poses_ - 1));
     product -= coupling_.transpose() * t;
   }
-  for (int i = 0; i < num_poses_; ++i) {
-    const Block lambda_z = multipliers.middleCols(d * i, d) * z.middleRows(d * i, d);
-    product.middleRows(d * i, d) -= lambda_z;
+  if (d == 2) {
+    SubtractBlockProducts<2>(multipliers, z, &product);
+  } else {
+    SubtractBlockProducts<3>(multipliers, z, &product);
   }
   product *= 2.0;
   Project(v, &product);
