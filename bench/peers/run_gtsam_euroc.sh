@@ -22,26 +22,16 @@
 #   RUNS               runs per case (default 3)
 set -euo pipefail
 
-root=$(cd "$(dirname "$0")/../.." && pwd)
-if [[ -z "${LIESLAM_PEERS_DIR:-}" ]]; then
-  if [[ -d /work/peers ]]; then LIESLAM_PEERS_DIR=/work/peers
-  else LIESLAM_PEERS_DIR="$HOME/peers"; fi
-fi
-peers=$LIESLAM_PEERS_DIR
+source "$(dirname "$0")/peers.sh"
 gtsam_prefix=${GTSAM_PREFIX:-$peers/gtsam-build/install}
 euroc=${LIESLAM_EUROC:-$root/../shared/data/euroc}
 lieslam_bin=${LIESLAM_BIN:-$root/build/lieslam}
 runs=${RUNS:-3}
 
-if [[ ! -f "$gtsam_prefix/lib/cmake/GTSAM/GTSAMConfig.cmake" ]]; then
-  echo "no installed GTSAM under $gtsam_prefix (set GTSAM_PREFIX): install" \
-       "GTSAM 4.3a there first (Release, no Boost features, system Eigen)" >&2
-  exit 1
-fi
-if [[ ! -d "$euroc" ]]; then
-  echo "no EuRoC data at $euroc (set LIESLAM_EUROC)" >&2
-  exit 1
-fi
+require -f "$gtsam_prefix/lib/cmake/GTSAM/GTSAMConfig.cmake" \
+  "no installed GTSAM under $gtsam_prefix (set GTSAM_PREFIX): install GTSAM 4.3a\
+ there first (Release, no Boost features, system Eigen)"
+require -d "$euroc" "no EuRoC data at $euroc (set LIESLAM_EUROC)"
 
 # The driver, built outside the repository; nice and two jobs so a build
 # never takes the machine from someone else's.

@@ -39,34 +39,22 @@
 #                      $LIESLAM_PEERS_DIR/sesync-build/bin/SE-Sync)
 #   SESYNC_DIGITS      the 17-digit driver (default
 #                      $LIESLAM_PEERS_DIR/sesync-digits/build/SE-Sync-digits)
-#   LIESLAM_BINARY     lieslam's command-line tool (default
-#                      /work/main/build/lieslam, the main checkout's build)
+#   LIESLAM_BINARY     lieslam's command-line tool (default build/lieslam)
 #   LIESLAM_DATA       the shared data folder, holding g2o/*.g2o (default
 #                      ../shared/data beside the project root)
 #   RUNS               rounds per file (default 5)
 set -euo pipefail
 
-root=$(cd "$(dirname "$0")/../.." && pwd)
-if [[ -z "${LIESLAM_PEERS_DIR:-}" ]]; then
-  if [[ -d /work/peers ]]; then LIESLAM_PEERS_DIR=/work/peers
-  else LIESLAM_PEERS_DIR="$HOME/peers"; fi
-fi
-peers=$LIESLAM_PEERS_DIR
+source "$(dirname "$0")/peers.sh"
 sesync_bin=${SESYNC_BINARY:-$peers/sesync-build/bin/SE-Sync}
 sesync_digits=${SESYNC_DIGITS:-$peers/sesync-digits/build/SE-Sync-digits}
-lieslam_bin=${LIESLAM_BINARY:-/work/main/build/lieslam}
+lieslam_bin=${LIESLAM_BINARY:-$root/build/lieslam}
 data=${LIESLAM_DATA:-$root/../shared/data}
 runs=${RUNS:-5}
 
-if [[ ! -x "$sesync_bin" ]]; then
-  echo "no SE-Sync driver at $sesync_bin (set SESYNC_BINARY): build SE-Sync" \
-       "there first (Release, C++/examples' SE-Sync target)" >&2
-  exit 1
-fi
-if [[ ! -x "$lieslam_bin" ]]; then
-  echo "no lieslam at $lieslam_bin (set LIESLAM_BINARY)" >&2
-  exit 1
-fi
+require -x "$sesync_bin" "no SE-Sync driver at $sesync_bin (set SESYNC_BINARY):\
+ build SE-Sync there first (Release, C++/examples' SE-Sync target)"
+require -x "$lieslam_bin" "no lieslam at $lieslam_bin (set LIESLAM_BINARY)"
 files=("$data"/g2o/*.g2o)
 if [[ ! -f "${files[0]}" ]]; then
   echo "no g2o files under $data/g2o (set LIESLAM_DATA)" >&2
