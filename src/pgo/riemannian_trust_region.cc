@@ -3,14 +3,15 @@
 #include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCholesky>
-
-#include "lieslam/lie/stiefel_manifold.h"
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
+
+#include "lieslam/lie/stiefel_manifold.h"
 
 namespace lieslam {
 namespace {
@@ -338,7 +339,6 @@ TrustRegionSummary MinimizeTrustRegion(const LiftedProblem& problem,
   TrustRegionSummary summary;
   Matrix euclidean_gradient;
   double f = problem.Evaluate(*v, &euclidean_gradient);
-  summary.initial_objective = f;
   Matrix gradient = problem.Gradient(*v, euclidean_gradient);
   double gradient_norm = gradient.norm();
   const double gradient_stop =
@@ -347,7 +347,6 @@ TrustRegionSummary MinimizeTrustRegion(const LiftedProblem& problem,
   double radius = -1.0, initial_radius = -1.0;
   for (;;) {
     summary.gradient_norm = gradient_norm;
-    summary.objective = f;
     if (gradient_norm <= gradient_stop) {
       summary.converged = true;
       break;
@@ -424,7 +423,6 @@ TrustRegionSummary MinimizeTrustRegion(const LiftedProblem& problem,
       gradient_norm = gradient.norm();
       if (std::abs(change) <= options.function_tolerance * std::abs(f)) {
         summary.gradient_norm = gradient_norm;
-        summary.objective = f;
         summary.converged = true;
         break;
       }

@@ -133,9 +133,9 @@ struct TrustRegionOptions {
 struct TrustRegionSummary {
   int iterations = 0;     // outer steps
   int cg_iterations = 0;  // Hessian-vector products
-  double initial_objective = 0.0;
-  double objective = 0.0;
-  double gradient_norm = 0.0;
+  double gradient_norm = 0.0;  // ||grad f|| at the end
+  // Stopped by the gradient or the function tolerance, not the iteration
+  // limit or a collapsed radius.
   bool converged = false;
 };
 

@@ -203,6 +203,31 @@ TEST(RiemannianTrustRegion, TranslationsAreOptimalAndLiftingRoundTrips) {
   }
 }
 
+TEST(RiemannianTrustRegion, ConvergesFromARandomPointToTheGradientTolerance) {
+  for (int dim : {2, 3}) {
+    const IsotropicGraph graph = Graph(dim, 12, 0.3, 0.1, 4);
+    const LiftedProblem problem(graph, DataMatrix(graph));
+    std::mt19937 rng(8);
+    Matrix v = RandomRotations(dim, 12, kRank, &rng);
+    const double start = problem.Gradient(v, [&] {
+      Matrix g;
+      problem.Evaluate(v, &g);
+      return g;
+    }()).norm();
+    TrustRegionOptions options;
+    const TrustRegionSummary summary = MinimizeTrustRegion(problem, options, &v);
+    EXPECT_TRUE(summary.converged) << dim << "D";
+    EXPECT_LE(summary.gradient_norm, options.gradient_tolerance * start) << dim << "D";
+    EXPECT_NEAR(summary.gradient_norm, RiemannianGradient(problem, v).norm(), 1e-12);
+    // Every block stays on the Stiefel manifold (polar retraction: to
+    // rounding).
+    for (int i = 0; i < 12; ++i) {
+      const Matrix block = v.middleRows(dim * i, dim);
+      EXPECT_LT((block * block.transpose() - Matrix::Identity(dim, dim)).norm(), 1e-13);
+    }
+  }
+}
+
 TEST(RiemannianTrustRegion, ReachesLevenbergMarquardtsOptimumInFewerSteps) {
   for (int dim : {2, 3}) {
     const IsotropicGraph graph = Graph(dim, 30, 0.3, 0.1, 9);
