@@ -43,26 +43,7 @@ files=("${dataset_files[@]}" "${fixes_files[@]}")
 fixes_of() { local f; for f in "${fixes_files[@]}"; do [[ $f != "$1/"* ]] || echo "$f"; done; }
 fixes_but() { local f; for f in "${fixes_files[@]}"; do [[ $f == "$1/"* ]] || echo "$f"; done; }
 
-work=$(mktemp -d)
-trap 'chmod -R u+w "$work" 2> /dev/null; rm -rf "$work"' EXIT
-
-passed=0
-failed=0
-check() {  # check DESCRIPTION COMMAND...: one passed or failed check
-  local what=$1; shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $what" >&2
-  fi
-}
-run() {  # run ARGS...: the script's status, stdout and stderr in $status, $out, $err
-  status=0
-  bash "$script" "$@" > "$work/out" 2> "$work/err" || status=$?
-  out=$(cat "$work/out")
-  err=$(cat "$work/err")
-}
+source "$(dirname "${BASH_SOURCE[0]}")/script_checks.sh"
 # only_these DIR NAME...: DIR/euroc holds exactly the files NAME... (no
 # temporary file or folder left, nothing else).
 only_these() {
@@ -79,7 +60,6 @@ match() {  # match DIR NAME...: DIR/euroc/NAME identical to the reference for ea
     cmp -s "$data/$name" "$dir/euroc/$name" || { echo "different: $dir/euroc/$name" >&2; return 1; }
   done
 }
-has_line() { grep -qxF -- "$2" <<< "$1"; }
 each_seq() {  # each_seq TEXT FORMAT: a line FORMAT % sequence for every sequence
   local seq
   for seq in "${seqs[@]}"; do
@@ -87,7 +67,6 @@ each_seq() {  # each_seq TEXT FORMAT: a line FORMAT % sequence for every sequenc
     has_line "$1" "$(printf "$2" "$seq")" || { echo "no line for $seq" >&2; return 1; }
   done
 }
-one_line() { [ -n "$1" ] && [ "$(wc -l <<< "$1")" -eq 1 ]; }
 sha() { sha256sum < "$1" | cut -d' ' -f1; }
 copy_source() {  # copy_source DIR: DIR/euroc, a writable copy of the reference files
   local name
@@ -290,5 +269,4 @@ if command -v curl > /dev/null && command -v zip > /dev/null && command -v unzip
   check "failed download: nothing left" [ -z "$(find "$work/d11" -mindepth 2)" ]
 fi
 
-echo "get_datasets_euroc_test: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish get_datasets_euroc_test

@@ -29,26 +29,7 @@ else
   only=(--only g2o)
 fi
 
-work=$(mktemp -d)
-trap 'chmod -R u+w "$work" 2> /dev/null; rm -rf "$work"' EXIT
-
-passed=0
-failed=0
-check() {  # check DESCRIPTION COMMAND...: one passed or failed check
-  local what=$1; shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $what" >&2
-  fi
-}
-run() {  # run ARGS...: the script's status, stdout and stderr in $status, $out, $err
-  status=0
-  bash "$script" "$@" > "$work/out" 2> "$work/err" || status=$?
-  out=$(cat "$work/out")
-  err=$(cat "$work/err")
-}
+source "$(dirname "${BASH_SOURCE[0]}")/script_checks.sh"
 # no_stray DIR: DIR holds only the expected files (no temporary file left).
 no_stray() {
   local f rel
@@ -63,7 +44,6 @@ all_match() {  # all_match DIR: every expected file is in DIR, identical to the 
     cmp -s "$data/$name" "$1/$name" || { echo "missing or different: $1/$name" >&2; return 1; }
   done
 }
-has_line() { grep -qxF -- "$2" <<< "$1"; }
 each_line() {  # each_line TEXT FORMAT: a line FORMAT % name for every expected file
   local name
   for name in "${files[@]}"; do
@@ -71,7 +51,6 @@ each_line() {  # each_line TEXT FORMAT: a line FORMAT % name for every expected 
     has_line "$1" "$(printf "$2" "$name")" || { echo "no line for $name" >&2; return 1; }
   done
 }
-one_line() { [ -n "$1" ] && [ "$(wc -l <<< "$1")" -eq 1 ]; }
 
 # 1. A fake source folder, a copy of the reference files.
 fake=$work/fake
@@ -180,5 +159,4 @@ if command -v curl > /dev/null; then
   check "downloaded mismatch: no g2o/MIT.g2o" [ ! -e "$work/dest8/g2o/MIT.g2o" ]
 fi
 
-echo "get_datasets_test: $passed passed, $failed failed"
-[ "$failed" -eq 0 ]
+finish get_datasets_test
