@@ -36,17 +36,15 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// X = [t_1 Y_1 ... t_n Y_n] (r x (d + 1) n) of poses lifted as [t_i; 0]
-// and [R_i; 0].
-Eigen::MatrixXd Lift(const IsotropicPoses& poses, int dim, int rank) {
+// V (d n x r, src/pgo/riemannian_trust_region.h's rows) of rotations lifted
+// as Y_i = [R_i; 0].
+Eigen::MatrixXd LiftedRotations(const IsotropicPoses& poses, int dim, int rank) {
   const int n = static_cast<int>(poses.rotations.size());
-  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(rank, (dim + 1) * n);
+  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(dim * n, rank);
   for (int i = 0; i < n; ++i) {
-    const int c = TranslationColumn(i, dim);
-    x.block(0, c, dim, 1) = poses.translations[i].head(dim);
-    x.block(0, c + 1, dim, dim) = poses.rotations[i].topLeftCorner(dim, dim);
+    v.block(dim * i, 0, dim, dim) = poses.rotations[i].topLeftCorner(dim, dim).transpose();
   }
-  return x;
+  return v;
 }
 
 // X's blocks in Ceres's parameter layout: t_i (r each) and Y_i (r x d
@@ -308,47 +306,9 @@ Eigen::Matrix3d NearestRotation(const Eigen::MatrixXd& a) {
   return svd.matrixU() * sign * svd.matrixV().transpose();
 }
 
-// With the rotations fixed, F's translations: the normal equations
-// L T = B of the translation terms, L the tau-weighted graph Laplacian and
-// B_j += tau R_i t_ij, B_i -= tau R_i t_ij per edge i -> j, solved by sparse
-// Cholesky with t_1 = 0 (L's null vector is the common shift; the graph is
-// connected, so L without pose 1's row and column is positive definite).
-void SolveTranslations(const IsotropicGraph& graph, IsotropicPoses* poses) {
-  const int d = graph.dim;
-  const int n = static_cast<int>(poses->rotations.size());
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(4 * graph.edges.size());
-  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(n, d);
-  // Pose k > 0 is unknown k - 1.
-  auto add = [&](int p, int q, double value) {
-    if (p > 0 && q > 0) entries.emplace_back(p - 1, q - 1, value);
-  };
-  for (const IsotropicEdge& e : graph.edges) {
-    add(e.i, e.i, e.tau);
-    add(e.j, e.j, e.tau);
-    add(e.i, e.j, -e.tau);
-    add(e.j, e.i, -e.tau);
-    const Eigen::VectorXd rotated = poses->rotations[e.i].topLeftCorner(d, d) *
-                                    e.translation.head(d);
-    b.row(e.j) += e.tau * rotated.transpose();
-    b.row(e.i) -= e.tau * rotated.transpose();
-  }
-  poses->translations.assign(n, Eigen::Vector3d::Zero());
-  if (n == 1) return;
-  SparseMatrix laplacian(n - 1, n - 1);
-  laplacian.setFromTriplets(entries.begin(), entries.end());
-  const Eigen::SimplicialLLT<SparseMatrix> factor(laplacian);
-  if (factor.info() != Eigen::Success) {
-    throw std::runtime_error(graph.path + ": certify: the translation "
-                             "Laplacian is not positive definite");
-  }
-  const Eigen::MatrixXd t = factor.solve(b.bottomRows(n - 1));
-  for (int k = 1; k < n; ++k) poses->translations[k].head(d) = t.row(k - 1).transpose();
-}
-
 // The rounded rotations of X and, with them fixed, F's translations.
-IsotropicPoses Round(const IsotropicGraph& graph, const Eigen::MatrixXd& x) {
-  const int d = graph.dim, r = static_cast<int>(x.rows());
+IsotropicPoses Round(const LiftedProblem& problem, const Eigen::MatrixXd& x) {
+  const int d = problem.dim(), r = static_cast<int>(x.rows());
   const int n = static_cast<int>(x.cols()) / (d + 1);
   Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(r, r);
   for (int i = 0; i < n; ++i) {
@@ -371,7 +331,11 @@ IsotropicPoses Round(const IsotropicGraph& graph, const Eigen::MatrixXd& x) {
     if (2 * positive < n) blocks[i].row(d - 1) *= -1.0;
     poses.rotations[i] = NearestRotation(blocks[i]);
   }
-  SolveTranslations(graph, &poses);
+  // T(V) of the rotations at rank d.
+  const Eigen::MatrixXd t =
+      problem.OptimalTranslations(LiftedRotations(poses, d, d));
+  poses.translations.assign(n, Eigen::Vector3d::Zero());
+  for (int i = 0; i < n; ++i) poses.translations[i].head(d) = t.row(i).transpose();
   return poses;
 }
 
@@ -602,7 +566,10 @@ CertificationResult Certify(const IsotropicGraph& graph,
   const LiftedProblem problem(graph, m);
   CertificationResult result;
   result.staircase_seconds = SecondsSince(stage);
-  Eigen::MatrixXd x = Lift(start, d, options.initial_rank);
+  // Both solvers start from the best translations for the start's
+  // rotations.
+  Eigen::MatrixXd x =
+      problem.LiftedOf(LiftedRotations(start, d, options.initial_rank));
   const auto begin = std::chrono::steady_clock::now();
   while (true) {
     stage = std::chrono::steady_clock::now();
@@ -636,7 +603,7 @@ CertificationResult Certify(const IsotropicGraph& graph,
     ++result.rank_increases;
   }
   stage = std::chrono::steady_clock::now();
-  result.rounded = Round(graph, x);
+  result.rounded = Round(problem, x);
   result.f_rounded = IsotropicObjective(graph, result.rounded);
   result.relative_gap =
       (result.f_rounded - result.f_sdp) / GapScale(graph, result.f_sdp);
@@ -653,10 +620,8 @@ IsotropicPoses ChordalStart(const IsotropicGraph& graph) {
   const int n = static_cast<int>(graph.vertex_of_pose.size());
   IsotropicPoses poses;
   poses.rotations.assign(n, Eigen::Matrix3d::Identity());
-  if (n == 1) {
-    SolveTranslations(graph, &poses);
-    return poses;
-  }
+  poses.translations.assign(n, Eigen::Vector3d::Zero());
+  if (n == 1) return poses;
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(4 * d * d * graph.edges.size());
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(d * (n - 1), d);
@@ -694,7 +659,6 @@ IsotropicPoses ChordalStart(const IsotropicGraph& graph) {
   for (int i = 1; i < n; ++i) {
     poses.rotations[i] = NearestRotation(w.middleRows(d * (i - 1), d).transpose());
   }
-  SolveTranslations(graph, &poses);
   return poses;
 }
 

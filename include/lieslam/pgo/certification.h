@@ -37,8 +37,8 @@
 //
 // Rounding: the top d rows of U^T Y (Y Y^T = U Sigma^2 U^T), flipped if fewer
 // than half its blocks have positive determinant, each block projected onto
-// SO(d), then the translations solved with the rotations fixed (a sparse
-// Cholesky factorization of the tau-Laplacian).
+// SO(d), then the translations solved with the rotations fixed (the
+// trust region's factor of the tau-Laplacian).
 #ifndef LIESLAM_PGO_CERTIFICATION_H_
 #define LIESLAM_PGO_CERTIFICATION_H_
 
@@ -205,7 +205,8 @@ struct CertificationResult {
   double rounding_seconds = 0.0;
 };
 
-// The staircase from `start` (d x d rotations, lifted as [R_i; 0]). Throws
+// The staircase from `start`'s rotations (d x d, lifted as [R_i; 0]; its
+// translations are not used: the best ones for those rotations are). Throws
 // std::invalid_argument for bad options.
 CertificationResult Certify(const IsotropicGraph& graph,
                             const IsotropicPoses& start,
@@ -214,8 +215,9 @@ CertificationResult Certify(const IsotropicGraph& graph,
 // SE-Sync's chordal initialization in the isotropic weights: the rotations
 // minimizing sum kappa ||R_j - R_i R_ij||_F^2 over d x d matrices (R_1 = I;
 // a sparse Cholesky solve of the connection Laplacian), each projected onto
-// SO(d), then F's translations for them. Throws std::runtime_error when the
-// Laplacian is singular (a graph whose rotations the edges do not fix).
+// SO(d); translations zero (Certify eliminates them: each rank starts from
+// the best translations for its rotations). Throws std::runtime_error when
+// the Laplacian is singular (a graph whose rotations the edges do not fix).
 IsotropicPoses ChordalStart(const IsotropicGraph& graph);
 
 // Writes `poses` into the pose vertices of `graph` (g2o's layouts).
