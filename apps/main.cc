@@ -8,10 +8,13 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "apps/command.h"
@@ -135,9 +138,48 @@ int RunCommand(const Command& command, int argc, char** argv) {
 // start, so the program re-executes itself once with the tunable added to
 // GLIBC_TUNABLES; LIESLAM_MALLOC_TUNED marks the second start, and if the
 // re-execution fails the program simply runs as it is.
-void ReexecuteWithHugePageMalloc(char** argv) {
+//
+// The re-execution itself costs one more program start, about 6 ms (the
+// shared libraries are mapped and relocated twice), which the page faults of
+// a small input never repay: it is skipped when every argument that names
+// something names a regular file and together they hold less than
+// kHugePageMallocFromInputBytes. Measured whole-process, with and without it
+// (docs/PERFORMANCE.md, "Process start"): MIT (121 KB) and smallGrid3D
+// (101 KB) are 6 ms faster without, intel (308 KB) 13 ms faster with.
+constexpr std::uintmax_t kHugePageMallocFromInputBytes = 200 * 1000;
+
+// Whether the arguments (positional, or a flag's value after '=') name only
+// regular files, at least one, of fewer than kHugePageMallocFromInputBytes
+// bytes in all. A folder (a recording) or no file (a command that makes its
+// own data, such as simulate or montecarlo) counts as large.
+bool NamesOnlySmallFiles(int argc, char** argv) {
+  std::uintmax_t bytes = 0;
+  bool any_file = false;
+  for (int i = 2; i < argc; ++i) {
+    const char* argument = argv[i];
+    if (argument[0] == '-') {
+      argument = std::strchr(argument, '=');
+      if (argument == nullptr) continue;
+      ++argument;
+    }
+    std::error_code error;
+    const std::filesystem::file_status status =
+        std::filesystem::status(argument, error);
+    if (error) continue;
+    if (std::filesystem::is_directory(status)) return false;
+    if (!std::filesystem::is_regular_file(status)) continue;
+    const std::uintmax_t size = std::filesystem::file_size(argument, error);
+    if (error) continue;
+    bytes += size;
+    any_file = true;
+  }
+  return any_file && bytes < kHugePageMallocFromInputBytes;
+}
+
+void ReexecuteWithHugePageMalloc(int argc, char** argv) {
   constexpr const char* kMarker = "LIESLAM_MALLOC_TUNED";
   if (std::getenv(kMarker) != nullptr) return;
+  if (NamesOnlySmallFiles(argc, argv)) return;
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   std::string value = "glibc.malloc.hugetlb=1";
   if (tunables != nullptr && *tunables != '\0') {
@@ -157,7 +199,7 @@ void ReexecuteWithHugePageMalloc(char** argv) {
 int main(int argc, char** argv) {
   using lieslam::app::Command;
   using lieslam::app::Commands;
-  lieslam::app::ReexecuteWithHugePageMalloc(argv);
+  lieslam::app::ReexecuteWithHugePageMalloc(argc, argv);
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 ||
       std::strcmp(argv[1], "-h") == 0 || std::strcmp(argv[1], "help") == 0) {
     lieslam::app::PrintUsage();

@@ -335,6 +335,14 @@ const Strategy kStrategies[] = {
      }},
     {"cholmod postordering",
      [](PoseGraphOptions* o) { o->settings.use_postordering = true; }},
+    {"eigen simplicial",
+     [](PoseGraphOptions* o) {
+       o->settings.sparse_library = ceres::EIGEN_SPARSE;
+     }},
+    {"cholmod supernodal",
+     [](PoseGraphOptions* o) {
+       o->settings.sparse_library = ceres::SUITE_SPARSE;
+     }},
     {"metis block ordering",
      [](PoseGraphOptions* o) { o->settings.metis_ordering = true; }},
     {"cgnr jacobi",

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "lieslam/io/g2o_lie.h"
@@ -91,6 +92,8 @@ struct PoseGraph::Impl {
   std::vector<double> thresholds;
   std::unique_ptr<ceres::Problem> problem;
   std::vector<bool> constant;
+  // CholeskyFactorMultiplyAdds of the normal equations, once needed.
+  std::optional<double> factor_multiply_adds;
 
   double* Block(int index) { return parameters.data() + offset[index]; }
   ceres::LossFunction* EdgeLoss(size_t e) const {
@@ -100,12 +103,9 @@ struct PoseGraph::Impl {
 
 namespace {
 
-// METIS nested-dissection order of the vertices' blocks (src/pgo/metis_ordering.h)
-// as a Ceres ordering of one group per block, or null (Ceres's own ordering)
-// if METIS fails. blocks[i] is vertex i's parameter block.
-std::shared_ptr<ceres::ParameterBlockOrdering> MetisBlockOrdering(
-    const G2oGraph& graph, const std::map<int, int>& index_of_id,
-    const std::vector<double*>& blocks, const ceres::Problem& problem) {
+// The pairs of vertex indices that share an edge.
+std::vector<std::pair<int, int>> BlockCouplings(
+    const G2oGraph& graph, const std::map<int, int>& index_of_id) {
   std::vector<std::pair<int, int>> couplings;
   for (const G2oEdge& e : graph.edges) {
     for (size_t a = 0; a < e.vertices.size(); ++a) {
@@ -115,8 +115,17 @@ std::shared_ptr<ceres::ParameterBlockOrdering> MetisBlockOrdering(
       }
     }
   }
-  const std::vector<int> order =
-      MetisOrdering(static_cast<int>(blocks.size()), couplings);
+  return couplings;
+}
+
+// METIS nested-dissection order of the vertices' blocks (src/pgo/metis_ordering.h)
+// as a Ceres ordering of one group per block, or null (Ceres's own ordering)
+// if METIS fails. blocks[i] is vertex i's parameter block.
+std::shared_ptr<ceres::ParameterBlockOrdering> MetisBlockOrdering(
+    const G2oGraph& graph, const std::map<int, int>& index_of_id,
+    const std::vector<double*>& blocks, const ceres::Problem& problem) {
+  const std::vector<int> order = MetisOrdering(
+      static_cast<int>(blocks.size()), BlockCouplings(graph, index_of_id));
   if (order.empty()) return nullptr;
   auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
   for (size_t rank = 0; rank < order.size(); ++rank) {
@@ -466,6 +475,9 @@ ceres::Solver::Options PoseGraph::SolverOptions(
   solver_options.initial_trust_region_radius =
       settings.initial_trust_region_radius;
   SetTrustRegionStrategy(options_.solve.solver, &solver_options);
+  if (settings.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY) {
+    solver_options.sparse_linear_algebra_library_type = SparseLibrary();
+  }
   if (settings.metis_ordering &&
       settings.linear_solver == ceres::SPARSE_NORMAL_CHOLESKY) {
     Impl& m = *impl_;
@@ -481,6 +493,25 @@ ceres::Solver::Options PoseGraph::SolverOptions(
   // 2-core machine are several times slower than one).
   SetBlasThreads(options_.solve.threads);
   return solver_options;
+}
+
+ceres::SparseLinearAlgebraLibraryType PoseGraph::SparseLibrary() const {
+  const PoseGraphSolverSettings& settings = options_.settings;
+  if (settings.sparse_library) return *settings.sparse_library;
+  if (settings.use_postordering) return ceres::SUITE_SPARSE;
+  Impl& m = *impl_;
+  if (!m.factor_multiply_adds) {
+    std::vector<int> block_sizes;
+    block_sizes.reserve(graph_.vertices.size());
+    for (const G2oVertex& v : graph_.vertices) {
+      block_sizes.push_back(TangentDimension(v.type));
+    }
+    m.factor_multiply_adds = CholeskyFactorMultiplyAdds(
+        block_sizes, BlockCouplings(graph_, m.index_of_id));
+  }
+  return *m.factor_multiply_adds >= kSupernodalFromMultiplyAdds
+             ? ceres::SUITE_SPARSE
+             : ceres::EIGEN_SPARSE;
 }
 
 PoseGraphSummary PoseGraph::Optimize() {

@@ -1,5 +1,8 @@
 #include "lieslam/solver/solve.h"
 
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
 #include <stdexcept>
 
 namespace lieslam {
@@ -69,6 +72,44 @@ SolveReport ReportFromSummary(const ceres::Solver::Summary& summary) {
 std::string TerminationWithMessage(const SolveReport& report) {
   if (report.message.empty()) return report.termination;
   return report.termination + ": " + report.message;
+}
+
+double CholeskyFactorMultiplyAdds(
+    const std::vector<int>& block_sizes,
+    const std::vector<std::pair<int, int>>& couplings) {
+  const int n = static_cast<int>(block_sizes.size());
+  if (n == 0) return 0.0;
+  // The block graph's Laplacian plus the identity: positive definite, with
+  // the normal equations' block pattern. Eigen's simplicial factor stores
+  // every structural nonzero, so its pattern is the symbolic one.
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(n + 4 * couplings.size());
+  for (int i = 0; i < n; ++i) entries.emplace_back(i, i, 1.0);
+  for (const auto& [a, b] : couplings) {
+    if (a == b) continue;
+    entries.emplace_back(a, a, 1.0);
+    entries.emplace_back(b, b, 1.0);
+    entries.emplace_back(a, b, -1.0);
+    entries.emplace_back(b, a, -1.0);
+  }
+  Eigen::SparseMatrix<double> laplacian(n, n);
+  laplacian.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>, Eigen::Lower,
+                             Eigen::AMDOrdering<int>>
+      factor(laplacian);
+  if (factor.info() != Eigen::Success) return 0.0;
+  const Eigen::SparseMatrix<double> lower = factor.matrixL();
+  // Row r of the permuted factor is block permuted_to_block[r].
+  const Eigen::VectorXi permuted_to_block = factor.permutationPinv().indices();
+  double multiply_adds = 0.0;
+  for (int j = 0; j < n; ++j) {
+    double rows = 0.0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(lower, j); it; ++it) {
+      rows += block_sizes[permuted_to_block[it.row()]];
+    }
+    multiply_adds += block_sizes[permuted_to_block[j]] * rows * rows;
+  }
+  return multiply_adds;
 }
 
 ceres::Solver::Options BatchSlamSolverOptions(const SolveOptions& solve,

@@ -385,9 +385,11 @@ INSTANTIATE_TEST_SUITE_P(TwoAndThreeD, IsotropicPgo, ::testing::Values(2, 3),
 
 struct Reference {
   const char* file;
-  // SE-Sync's printed F and its direct F (docs/THEORY.md section 8).
+  // SE-Sync's printed F and its direct F at its defaults, and its printed F
+  // run to convergence (docs/THEORY.md section 8).
   double printed;
   double direct;
+  double converged;
 };
 
 class BenchmarkCertification : public ::testing::TestWithParam<Reference> {};
@@ -415,34 +417,51 @@ TEST_P(BenchmarkCertification, CertifiesAtRankFiveWithSeSyncsValue) {
   // The certified bound is below SE-Sync's direct value: nothing attains
   // less than the global minimum.
   EXPECT_LE(result.f_sdp, reference.direct * (1 + 1e-12));
-  // SE-Sync stops its rank-5 solve at a gradient tolerance; its values lie
-  // above the certified optimum by 4e-9 to 1e-8 relative on these graphs,
-  // except parking-garage (weakest constraints), 1.0e-6 (measured
-  // 1.015e-6 in both forms). 2e-6 bounds that with a margin; the
-  // comparison above shows on which side.
-  const double tolerance =
-      std::string(reference.file) == "parking-garage" ? 2e-6 : 1e-6;
-  EXPECT_NEAR(SeSyncPrintedObjective(graph, result.rounded), reference.printed,
-              tolerance * reference.printed);
-  if (std::isfinite(reference.direct)) {
-    EXPECT_NEAR(result.f_rounded, reference.direct, tolerance * reference.direct);
+  const double printed = SeSyncPrintedObjective(graph, result.rounded);
+  // SE-Sync run to convergence (gradient norm 1e-9) certifies suboptimality
+  // bounds of at most 1.5e-10 relative on these graphs, and this solve stops
+  // at a gradient of 1e-6 relative to its start, whose effect on F is
+  // quadratic in it: 1e-8 leaves room for both.
+  EXPECT_NEAR(printed, reference.converged, 1e-8 * reference.converged);
+  // SE-Sync's defaults stop its rank-5 solve at an absolute gradient norm of
+  // 1e-2: 4e-9 to 1e-8 relative above the optimum on these graphs, within the
+  // 1e-6 asked of lieslam, except on parking-garage (the weakest rotation
+  // weights), where the default's value is no minimum: our rounded poses
+  // attain less by more than 1e-6 (docs/THEORY.md section 8, erratum).
+  const bool default_stops_early =
+      std::string(reference.file) == "parking-garage";
+  if (default_stops_early) {
+    EXPECT_GT(reference.printed, printed * (1 + 1e-6));
+    EXPECT_GT(reference.direct, result.f_rounded * (1 + 1e-6));
+  } else {
+    EXPECT_NEAR(printed, reference.printed, 1e-6 * reference.printed);
+    if (std::isfinite(reference.direct)) {
+      EXPECT_NEAR(result.f_rounded, reference.direct,
+                  1e-6 * reference.direct);
+    }
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     SeSyncValues, BenchmarkCertification,
     ::testing::Values(
-        Reference{"sphere2500", 1687.005678356551, 1687.0058277527221},
-        Reference{"parking-garage", 1.2624854166292798, 1.2625255126741555},
-        Reference{"smallGrid3D", 1025.3980207479692, 1025.3980521559952},
-        Reference{"intel", 52.348227593278679, 52.348227593744078},
-        Reference{"MIT", 61.154116091934966, 61.154116091797036},
+        Reference{"sphere2500", 1687.005678356551, 1687.0058277527221,
+                  1687.0056711262039},
+        Reference{"parking-garage", 1.2624854166292798, 1.2625255126741555,
+                  1.2624841351113973},
+        Reference{"smallGrid3D", 1025.3980207479692, 1025.3980521559952,
+                  1025.3980207410877},
+        Reference{"intel", 52.348227593278679, 52.348227593744078,
+                  52.348227286001816},
+        Reference{"MIT", 61.154116091934966, 61.154116091797036,
+                  61.154115524781446},
         Reference{"manhattan", 6431.3913895298829,
-                  std::numeric_limits<double>::infinity()},
+                  std::numeric_limits<double>::infinity(), 6431.3913872069206},
         Reference{"cubicle", 717.13404327799537,
-                  std::numeric_limits<double>::infinity()},
+                  std::numeric_limits<double>::infinity(), 717.13403923867668},
         Reference{"tinyGrid3D", 18.51938687307435,
-                  std::numeric_limits<double>::infinity()}),
+                  std::numeric_limits<double>::infinity(),
+                  18.519386832583422}),
     [](const ::testing::TestParamInfo<Reference>& info) {
       std::string name = info.param.file;
       for (char& c : name) {

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <ceres/autodiff_cost_function.h>
@@ -93,6 +94,35 @@ TEST(ReportFromSummary, CopiesCostsIterationsAndTermination) {
   EXPECT_EQ(TerminationWithMessage(report), "CONVERGENCE: " + report.message);
   EXPECT_EQ(ConvergenceStatus(true, report.termination),
             "converged: yes (CONVERGENCE)");
+}
+
+// A chain factors without fill (every block column holds itself and its
+// successor); a complete graph factors dense whatever the ordering. Both
+// counts are exact, so the comparison is too.
+TEST(CholeskyFactorMultiplyAdds, CountsAChainWithoutFillAndACliqueDense) {
+  const int n = 10;
+  const int b = 6;
+  std::vector<std::pair<int, int>> chain;
+  for (int i = 0; i + 1 < n; ++i) chain.emplace_back(i, i + 1);
+  EXPECT_EQ(CholeskyFactorMultiplyAdds(std::vector<int>(n, b), chain),
+            (n - 1) * b * (2.0 * b) * (2.0 * b) + b * b * b);
+
+  std::vector<std::pair<int, int>> clique;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) clique.emplace_back(j, i);
+  }
+  double dense = 0.0;
+  for (int rows = 1; rows <= n; ++rows) dense += b * (rows * b) * (rows * b);
+  EXPECT_EQ(CholeskyFactorMultiplyAdds(std::vector<int>(n, b), clique), dense);
+  EXPECT_EQ(CholeskyFactorMultiplyAdds({}, {}), 0.0);
+}
+
+// Mixed block sizes count each block column by its own size: a 2-block and a
+// 3-block joined are eliminated in either order at 2 (2+3)^2 + 3 3^2 or
+// 3 (3+2)^2 + 2 2^2; AMD's tie order is its own, so either is right.
+TEST(CholeskyFactorMultiplyAdds, WeighsEachBlockBySize) {
+  const double count = CholeskyFactorMultiplyAdds({2, 3}, {{0, 1}});
+  EXPECT_TRUE(count == 2.0 * 25 + 27 || count == 3.0 * 25 + 8) << count;
 }
 
 TEST(MultiStart, KeepsTheLowestFiniteFinalCostAndTheFirstOfEqualOnes) {

@@ -65,6 +65,11 @@ struct PoseGraphSolverSettings {
   // ordering. Off: no faster on the bundled graphs once CHOLMOD runs on
   // OpenBLAS (docs/notebook/2026-12-13-factorization-blas.md, "Factorization").
   bool metis_ordering = false;
+  // The sparse Cholesky of SPARSE_NORMAL_CHOLESKY; unset: CHOLMOD's
+  // supernodal one from kSupernodalFromMultiplyAdds estimated multiply-adds
+  // (lieslam/solver/solve.h), Eigen's simplicial one below (CHOLMOD's
+  // always with use_postordering, an option of CHOLMOD's ordering).
+  std::optional<ceres::SparseLinearAlgebraLibraryType> sparse_library;
 };
 
 // The frame of a vertex's marginal covariance: kTangent, the tangent of the
@@ -197,6 +202,8 @@ class PoseGraph {
   // The solve's settings for `problem` (one of this graph's).
   ceres::Solver::Options SolverOptions(int max_iterations,
                                        const ceres::Problem& problem) const;
+  // settings.sparse_library, or the one the factor's estimated size picks.
+  ceres::SparseLinearAlgebraLibraryType SparseLibrary() const;
   // The squared whitened residual of every edge at the current estimate.
   std::vector<double> EdgeChi2() const;
   // A problem over the edges with a positive weight, each scaled by it.

@@ -10,6 +10,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lieslam {
@@ -100,6 +101,27 @@ std::string TerminationWithMessage(const SolveReport& report);
 // length"). The gyro-velocity problems use the same threshold unmeasured;
 // Starry Night (under 15,000 parameters) is far below it.
 constexpr int kSupernodalFromParameters = 150000;
+
+// Estimated multiply-adds of one sparse Cholesky factorization of normal
+// equations whose parameter blocks (of sizes block_sizes) are coupled by the
+// index pairs `couplings` (blocks sharing a residual): with the factor L of
+// the block pattern under an AMD ordering, the sum over scalar columns of the
+// squared column count, b_j (sum_{i in column j of L} b_i)^2 per block
+// column j.
+double CholeskyFactorMultiplyAdds(
+    const std::vector<int>& block_sizes,
+    const std::vector<std::pair<int, int>>& couplings);
+
+// From this many estimated multiply-adds (CholeskyFactorMultiplyAdds) a pose
+// graph's normal equations go to CHOLMOD's supernodal factorization, below
+// it to Eigen's simplicial one: the supernodal one runs its dense fronts on
+// BLAS-3, which pays only when they are wide. Measured (`lieslam bench-pgo
+// --bench_mode=strategies`, one pgo solve, median of 5, simplicial against
+// supernodal): smallGrid3D (4.6e6 multiply-adds) 16 vs 21 ms, manhattan
+// (7.3e6) 71 vs 75 ms, parking-garage (2.4e7) 155 vs 216 ms, sphere2500
+// (5.7e8) 857 vs 391 ms; the threshold lies between the last two
+// (docs/PERFORMANCE.md, "Sparse factorization of pose graphs").
+constexpr double kSupernodalFromMultiplyAdds = 1e8;
 
 // The Ceres options of the batch SLAM solves (IMU and gyro-velocity) of a
 // problem with `num_parameters` parameters: trust region of options.solver,
