@@ -31,10 +31,11 @@ DEFINE_string(fixes, "",
 DEFINE_double(gravity, 9.81,
               "slam on a recorded folder: gravity magnitude [m/s^2], along "
               "the world -z axis");
-DEFINE_double(imu_noise_scale, 1.0,
-              "slam on a recorded folder: factor on sensor.yaml's four noise "
+DEFINE_string(imu_noise_scale, "1",
+              "slam on a recorded folder: factors on sensor.yaml's noise "
               "densities (the datasheet's are often optimistic on a vibrating "
-              "vehicle)");
+              "vehicle): S on all four, or G,A,GW,AW on the gyro and "
+              "accelerometer white noise and their random walks");
 DEFINE_bool(baselines, true,
             "slam on a recorded folder: also evaluate the forward filter and "
             "dead reckoning against the ground truth");
@@ -114,6 +115,10 @@ struct RecordedInput {
 };
 
 RecordedInput LoadRecordingFromFlags() {
+  imu::RecordingOptions recording_options;
+  recording_options.gravity = FLAGS_gravity;
+  recording_options.noise_scale = AsUsageErrors(
+      [] { return imu::ParseImuNoiseScale(FLAGS_imu_noise_scale); });
   RecordedInput input;
   input.recording = imu::ReadAslFolder(FLAGS_data);
   const imu::Recording& recording = input.recording;
@@ -126,9 +131,6 @@ RecordedInput LoadRecordingFromFlags() {
         "--fixes: a recorded folder needs at least one fix file (lieslam fixes "
         "draws them from the ground truth)");
   }
-  imu::RecordingOptions recording_options;
-  recording_options.gravity = FLAGS_gravity;
-  recording_options.noise_scale = FLAGS_imu_noise_scale;
   input.data = imu::DatasetFromRecording(recording, fixes, recording_options);
   std::printf("recording %s: %zu IMU samples, median period %.6f s; ground "
               "truth: %s%s%s\n",

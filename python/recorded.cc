@@ -124,11 +124,26 @@ py::dict EvaluationDict(const imu::RecordedEvaluation& e) {
   return d;
 }
 
+// A number (one factor on all four densities) or four numbers (gyro, accel,
+// gyro walk, accel walk), checked as the command line's --imu_noise_scale.
+imu::ImuNoiseScale NoiseScaleOf(const py::object& scale) {
+  if (py::isinstance<py::float_>(scale) || py::isinstance<py::int_>(scale)) {
+    return imu::ParseImuNoiseScale(py::str(scale).cast<std::string>());
+  }
+  const std::vector<double> factors = scale.cast<std::vector<double>>();
+  std::string text;
+  for (const double factor : factors) {
+    text += (text.empty() ? "" : ",") + py::str(py::float_(factor)).cast<std::string>();
+  }
+  return imu::ParseImuNoiseScale(text);
+}
+
 py::dict SolveRecordingFolder(const std::string& folder,
                               const std::vector<std::string>& fixes,
                               const std::string& keyframes,
                               const std::string& solver, int max_iterations,
-                              double imu_noise_scale, double gravity,
+                              const py::object& imu_noise_scale,
+                              double gravity,
                               bool baselines, int threads) {
   imu::RecordedSolveOptions options;
   options.solve = SolveOptionsOf(solver, max_iterations, threads);
@@ -136,7 +151,7 @@ py::dict SolveRecordingFolder(const std::string& folder,
   options.baselines = baselines;
   imu::RecordingOptions recording_options;
   recording_options.gravity = gravity;
-  recording_options.noise_scale = imu_noise_scale;
+  recording_options.noise_scale = NoiseScaleOf(imu_noise_scale);
   const imu::Recording recording = imu::ReadAslFolder(folder);
   std::vector<imu::FixFile> files;
   for (const std::string& path : fixes) files.push_back(imu::ReadFixFile(path));
@@ -187,10 +202,12 @@ void BindRecorded(py::module_& m) {
   m.def("solve_recording", &SolveRecordingFolder, py::arg("folder"),
         py::arg("fixes"), py::kw_only(), py::arg("keyframes") = "measurements",
         py::arg("solver") = "lm", py::arg("max_iterations") = 100,
-        py::arg("imu_noise_scale") = 1.0, py::arg("gravity") = 9.81,
+        py::arg("imu_noise_scale") = py::float_(1.0), py::arg("gravity") = 9.81,
         py::arg("baselines") = true, py::arg("threads") = 1,
         "Solves the folder with the fix files on keyframes (as `lieslam slam "
-        "--data=DIR --fixes=...`): keyframe stamps, states (n, 16), sigmas "
+        "--data=DIR --fixes=...`; imu_noise_scale is one factor on the four "
+        "noise densities or four, as --imu_noise_scale): keyframe stamps, "
+        "states (n, 16), sigmas "
         "(n, 15), the start and, with a ground truth, the evaluations of the "
         "smoother, the forward filter and dead reckoning (RMSE, max, 3-sigma "
         "shares, NEES, errors and sigmas per keyframe).");

@@ -16,6 +16,9 @@
 //   gtsam_euroc SEQ_DIR FIXES_CSV [--gap=START,END] [--gap_keyframes=fill|none]
 //               [--yaw_step_deg=10] [--bias_prior=SIGMA_ACC,SIGMA_GYRO]
 //               [--no_marginals] [--label=NAME] [--verbose]
+//               [--noise_scales=G,A,GW,AW] [--bias_int=COV]
+//               [--integration_cov=COV] [--gravity=G] [--static_seconds=S]
+//               [--states_csv=OUT] [--init_csv=IN]
 // SEQ_DIR holds mav0/imu0/{data.csv,sensor.yaml} and
 // mav0/state_groundtruth_estimate0/data.csv. Prints one line of key=value
 // fields: errors at the keyframes against the ground truth interpolated to
@@ -28,6 +31,16 @@
 // outage; by default 10 Hz keyframes without fixes fill an outage
 // (--gap_keyframes=fill), with --gap_keyframes=none one IMU factor spans it
 // and the positions inside are predicted from the keyframe before it.
+//
+// For comparing noise models: --noise_scales multiplies sensor.yaml's gyro
+// and accelerometer white-noise densities and random walks; --bias_int is
+// GTSAM's biasAccOmegaInt (default 1e-5), which CombinedImuFactor adds as
+// white noise of that spectral density to the rotation and velocity
+// increments, so that the default runs gyro white noise about 18.7 times and
+// accelerometer white noise about 1.9 times the datasheet's on EuRoC;
+// --states_csv writes the keyframe estimates (t_ns, position, quaternion
+// w x y z, velocity, gyro and accelerometer bias) and --init_csv starts the
+// solve from such a file.
 
 #include <gtsam/inference/Symbol.h>
 #include <gtsam/navigation/CombinedImuFactor.h>
@@ -251,6 +264,13 @@ struct Options {
   std::optional<std::pair<double, double>> bias_prior;  // acc, gyro sigmas
   bool marginals = true;
   bool verbose = false;
+  std::string states_csv;   // write keyframe estimates here
+  std::string init_csv;     // start from these states (t_ns,p,q wxyz,v,bg,ba)
+  double bias_int = kBiasIntegrationCovariance;
+  double integration_cov = kIntegrationCovariance;
+  double gravity = kGravity;
+  double static_seconds = kStaticSeconds;
+  double scale[4] = {1, 1, 1, 1};  // gyro, accel, gyro walk, accel walk
 };
 
 std::pair<double, double> ParsePair(const std::string& text) {
@@ -282,6 +302,23 @@ Options ParseOptions(int argc, char** argv) {
       o.yaw_step_deg = std::stod(*v);
     } else if (auto v = value("--bias_prior")) {
       o.bias_prior = ParsePair(*v);
+    } else if (auto v = value("--states_csv")) {
+      o.states_csv = *v;
+    } else if (auto v = value("--init_csv")) {
+      o.init_csv = *v;
+    } else if (auto v = value("--bias_int")) {
+      o.bias_int = std::stod(*v);
+    } else if (auto v = value("--integration_cov")) {
+      o.integration_cov = std::stod(*v);
+    } else if (auto v = value("--gravity")) {
+      o.gravity = std::stod(*v);
+    } else if (auto v = value("--noise_scales")) {
+      if (std::sscanf(v->c_str(), "%lf,%lf,%lf,%lf", &o.scale[0], &o.scale[1],
+                      &o.scale[2], &o.scale[3]) != 4) {
+        throw std::invalid_argument("--noise_scales=G,A,GW,AW");
+      }
+    } else if (auto v = value("--static_seconds")) {
+      o.static_seconds = std::stod(*v);
     } else if (auto v = value("--label")) {
       o.label = *v;
     } else if (arg == "--no_marginals") {
@@ -394,7 +431,11 @@ int Run(const Options& o) {
   const Clock::time_point program_start = Clock::now();
   const std::string mav = o.seq_dir + "/mav0/";
   const std::vector<ImuSample> imu = ReadImu(mav + "imu0/data.csv");
-  const Densities noise = ReadDensities(mav + "imu0/sensor.yaml");
+  Densities noise = ReadDensities(mav + "imu0/sensor.yaml");
+  noise.gyro_noise *= o.scale[0];
+  noise.accel_noise *= o.scale[1];
+  noise.gyro_walk *= o.scale[2];
+  noise.accel_walk *= o.scale[3];
   const std::vector<TruthRow> truth =
       ReadTruth(mav + "state_groundtruth_estimate0/data.csv");
   const std::vector<Fix> fixes = ReadFixes(o.fixes_path);
@@ -410,7 +451,7 @@ int Run(const Options& o) {
   gtsam::Vector3 accel_mean = gtsam::Vector3::Zero();
   int static_count = 0;
   const int64_t static_end =
-      imu.front().t_ns + static_cast<int64_t>(kStaticSeconds * 1e9);
+      imu.front().t_ns + static_cast<int64_t>(o.static_seconds * 1e9);
   for (const ImuSample& s : imu) {
     if (s.t_ns >= static_end) break;
     gyro_mean += s.gyro;
@@ -445,14 +486,14 @@ int Run(const Options& o) {
 
   // The graph.
   const Clock::time_point build_start = Clock::now();
-  auto params = gtsam::PreintegrationCombinedParams::MakeSharedU(kGravity);
+  auto params = gtsam::PreintegrationCombinedParams::MakeSharedU(o.gravity);
   params->setGyroscopeCovariance(std::pow(noise.gyro_noise, 2) * gtsam::I_3x3);
   params->setAccelerometerCovariance(std::pow(noise.accel_noise, 2) *
                                      gtsam::I_3x3);
   params->setBiasOmegaCovariance(std::pow(noise.gyro_walk, 2) * gtsam::I_3x3);
   params->setBiasAccCovariance(std::pow(noise.accel_walk, 2) * gtsam::I_3x3);
-  params->setIntegrationCovariance(kIntegrationCovariance * gtsam::I_3x3);
-  params->setBiasAccOmegaInit(kBiasIntegrationCovariance * gtsam::I_6x6);
+  params->setIntegrationCovariance(o.integration_cov * gtsam::I_3x3);
+  params->setBiasAccOmegaInit(o.bias_int * gtsam::I_6x6);
 
   gtsam::NonlinearFactorGraph graph;
   for (size_t k = 0; k + 1 < n; ++k) {
@@ -508,7 +549,36 @@ int Run(const Options& o) {
       best_yaw = yaw;
     }
   }
-  const gtsam::Values initial = initial_values(best_yaw);
+  gtsam::Values initial = initial_values(best_yaw);
+  if (!o.init_csv.empty()) {
+    // Rows t_ns,px,py,pz,qw,qx,qy,qz,vx,vy,vz,bgx,bgy,bgz,bax,bay,baz in
+    // GTSAM's conventions, at the keyframe times (matched by nearest time).
+    std::vector<std::pair<int64_t, std::vector<double>>> rows;
+    ReadCsv(o.init_csv, 16, [&](int64_t t, const std::vector<double>& r) {
+      rows.push_back({t, r});
+    });
+    size_t matched = 0;
+    for (size_t k = 0; k < n; ++k) {
+      const std::vector<double>* best = nullptr;
+      int64_t best_d = std::numeric_limits<int64_t>::max();
+      for (const auto& row : rows) {
+        const int64_t d = std::llabs(row.first - kf[k].t_ns);
+        if (d < best_d) { best_d = d; best = &row.second; }
+      }
+      if (!best || best_d > 1000000) continue;
+      const auto& r = *best;
+      initial.update(X(k), gtsam::Pose3(gtsam::Rot3::Quaternion(r[3], r[4], r[5], r[6]),
+                                        gtsam::Point3(r[0], r[1], r[2])));
+      initial.update(V(k), gtsam::Vector3(r[7], r[8], r[9]));
+      initial.update(B(k), gtsam::imuBias::ConstantBias(
+                               gtsam::Vector3(r[13], r[14], r[15]),
+                               gtsam::Vector3(r[10], r[11], r[12])));
+      ++matched;
+    }
+    best_cost = graph.error(initial);
+    std::fprintf(stderr, "init_csv: matched %zu of %zu keyframes, cost %.6g\n",
+                 matched, n, best_cost);
+  }
   const double yaw_time = SecondsSince(yaw_start);
 
   const Clock::time_point optimize_start = Clock::now();
@@ -517,6 +587,26 @@ int Run(const Options& o) {
   const gtsam::Values result = optimizer.optimize();
   const double optimize_time = SecondsSince(optimize_start);
   const double final_cost = graph.error(result);
+  if (!o.states_csv.empty()) {
+    std::FILE* f = std::fopen(o.states_csv.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + o.states_csv);
+    std::fprintf(f, "#t_ns,px,py,pz,qw,qx,qy,qz,vx,vy,vz,bgx,bgy,bgz,bax,bay,baz\n");
+    for (size_t k = 0; k < n; ++k) {
+      const gtsam::Pose3 pose = result.at<gtsam::Pose3>(X(k));
+      const gtsam::Vector3 v = result.at<gtsam::Vector3>(V(k));
+      const auto b = result.at<gtsam::imuBias::ConstantBias>(B(k));
+      const gtsam::Quaternion q = pose.rotation().toQuaternion();
+      std::fprintf(f,
+                   "%lld,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f,%.9f,%.9f,%.9f,"
+                   "%.9e,%.9e,%.9e,%.9e,%.9e,%.9e\n",
+                   static_cast<long long>(kf[k].t_ns), pose.x(), pose.y(),
+                   pose.z(), q.w(), q.x(), q.y(), q.z(), v.x(), v.y(), v.z(),
+                   b.gyroscope().x(), b.gyroscope().y(), b.gyroscope().z(),
+                   b.accelerometer().x(), b.accelerometer().y(),
+                   b.accelerometer().z());
+    }
+    std::fclose(f);
+  }
 
   // Scores at the keyframes against the ground truth.
   const int64_t truth_start = truth.front().t_ns;

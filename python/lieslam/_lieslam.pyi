@@ -1,6 +1,6 @@
 # Type stubs of the extension module (python/*.cc) for editors and mypy. Arrays are float64 numpy arrays: storage and tangent
 # vectors of the groups' sizes, N x size for the batch functions.
-from typing import Any, Dict, List, Optional, Tuple, Union, overload
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -435,5 +435,6 @@ def draw_fixes(folder: str, output: str, *, kind: str = ..., rate_hz: float = ..
                lever_arm: Optional[Array] = ...) -> int: ...
 def solve_recording(folder: str, fixes: List[str], *, keyframes: str = ...,
                     solver: str = ..., max_iterations: int = ...,
-                    imu_noise_scale: float = ..., gravity: float = ...,
+                    imu_noise_scale: Union[float, Sequence[float]] = ...,
+                    gravity: float = ...,
                     baselines: bool = ..., threads: int = ...) -> Dict[str, Any]: ...

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -83,6 +85,38 @@ ExtendedPoseBiasd StateOf(const GroundTruthSample& s) {
 
 }  // namespace
 
+ImuNoiseScale ParseImuNoiseScale(const std::string& text) {
+  const std::string message =
+      "--imu_noise_scale must be S or G,A,GW,AW (positive factors on the gyro "
+      "and accelerometer noise densities and their random walks), got '" +
+      text + "'";
+  std::vector<double> factors;
+  size_t begin = 0;
+  while (true) {
+    const size_t comma = text.find(',', begin);
+    const std::string field = text.substr(
+        begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(field, &used);
+    } catch (const std::exception&) {
+      throw std::invalid_argument(message);
+    }
+    if (used != field.size() || !(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument(message);
+    }
+    factors.push_back(value);
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  if (factors.size() == 1) {
+    return {factors[0], factors[0], factors[0], factors[0]};
+  }
+  if (factors.size() != 4) throw std::invalid_argument(message);
+  return {factors[0], factors[1], factors[2], factors[3]};
+}
+
 Dataset DatasetFromRecording(const Recording& recording,
                              const std::vector<FixFile>& fixes,
                              const RecordingOptions& options) {
@@ -128,14 +162,18 @@ Dataset DatasetFromRecording(const Recording& recording,
 
   Dataset data;
   data.gravity = Eigen::Vector3d(0.0, 0.0, -options.gravity);
-  if (!(options.noise_scale > 0.0) || !std::isfinite(options.noise_scale)) {
-    throw std::invalid_argument("--imu_noise_scale must be positive");
+  const ImuNoiseScale& scale = options.noise_scale;
+  for (const double factor :
+       {scale.gyro, scale.accel, scale.gyro_walk, scale.accel_walk}) {
+    if (!(factor > 0.0) || !std::isfinite(factor)) {
+      throw std::invalid_argument("--imu_noise_scale must be positive");
+    }
   }
   ImuNoiseDensity noise = recording.sensor.noise;
-  noise.gyro_density *= options.noise_scale;
-  noise.accel_density *= options.noise_scale;
-  noise.gyro_random_walk *= options.noise_scale;
-  noise.accel_random_walk *= options.noise_scale;
+  noise.gyro_density *= scale.gyro;
+  noise.accel_density *= scale.accel;
+  noise.gyro_random_walk *= scale.gyro_walk;
+  noise.accel_random_walk *= scale.accel_walk;
   data.noise_density = noise;
   // The per-sample model at the median period: s = density / sqrt(T) for
   // every term (lieslam/models/imu_noise_density.h).

@@ -111,6 +111,28 @@ TEST(RecordedCommand, RefusesBadInput) {
                 "fixes.csv:2: fix at 999000000000 ns is outside the IMU's span");
 }
 
+// A bad noise scale is a usage error (exit 2), found before any file is read.
+TEST(RecordedCommand, RefusesABadNoiseScale) {
+  const std::string dir = testing::MakeTestDirectory();
+  const std::string seq = WriteStillFolder(dir);
+  ASSERT_EQ(RunLieslam("fixes " + seq + " --output=" + dir + "/fixes.csv", dir)
+                .exit_status,
+            0);
+  for (const std::string scale : {"0", "1,2", "1,2,3,-4", "x"}) {
+    const auto result =
+        RunLieslam("slam --data=" + seq + " --fixes=" + dir +
+                       "/fixes.csv --imu_noise_scale=" + scale +
+                       " --output=" + dir + "/out.tum",
+                   dir);
+    EXPECT_EQ(result.exit_status, 2) << scale << result.out;
+    EXPECT_NE(result.err.find("--imu_noise_scale must be S or G,A,GW,AW"),
+              std::string::npos)
+        << result.err;
+    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
+    EXPECT_FALSE(testing::FileExists(dir + "/out.tum"));
+  }
+}
+
 TEST(RecordedCommand, SolvesAnEurocSequenceWithinTheFixSigma) {
   LIESLAM_SKIP_WITHOUT_DATA("euroc/V2_01_easy/fixes/position_10hz_sigma0.02.csv");
   const std::string dir = testing::MakeTestDirectory();

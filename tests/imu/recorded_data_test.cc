@@ -11,6 +11,7 @@
 #include <functional>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -215,6 +216,56 @@ TEST(Recording, FixBetweenSamplesSplitsThatSample) {
   EXPECT_DOUBLE_EQ(data.inputs[11].dt, 0.0025);
   EXPECT_EQ(data.inputs[11].gyro, r.samples[20].gyro);
   EXPECT_EQ(data.inputs[10].gyro, r.samples[20].gyro);
+}
+
+TEST(ImuNoiseScale, TakesOneFactorOrFourAndRefusesTheRest) {
+  const ImuNoiseScale all = ParseImuNoiseScale("10");
+  EXPECT_EQ(all.gyro, 10.0);
+  EXPECT_EQ(all.accel, 10.0);
+  EXPECT_EQ(all.gyro_walk, 10.0);
+  EXPECT_EQ(all.accel_walk, 10.0);
+  const ImuNoiseScale each = ParseImuNoiseScale("18.66,1.871,1,0.5");
+  EXPECT_EQ(each.gyro, 18.66);
+  EXPECT_EQ(each.accel, 1.871);
+  EXPECT_EQ(each.gyro_walk, 1.0);
+  EXPECT_EQ(each.accel_walk, 0.5);
+  for (const char* bad : {"", "0", "-1", "nan", "inf", "1,2", "1,2,3",
+                          "1,2,3,4,5", "1,,3,4", "2x", "1,2,3,0"}) {
+    std::string message = "(no error)";
+    try {
+      ParseImuNoiseScale(bad);
+    } catch (const std::invalid_argument& e) {
+      message = e.what();
+    }
+    EXPECT_EQ(message,
+              std::string("--imu_noise_scale must be S or G,A,GW,AW (positive "
+                          "factors on the gyro and accelerometer noise "
+                          "densities and their random walks), got '") +
+                  bad + "'")
+        << bad;
+  }
+}
+
+// Each factor scales its own density of the sensor's model.
+TEST(Recording, ScalesEachNoiseDensityByItsOwnFactor) {
+  const Recording r = SyntheticRecording(0.0, Eigen::Vector3d::Zero());
+  FixFile fixes;
+  fixes.name = "f.csv";
+  StampedFix f;
+  f.stamp = r.samples[10].stamp;
+  fixes.fixes.push_back(f);
+  f.stamp = r.samples[40].stamp;
+  fixes.fixes.push_back(f);
+  RecordingOptions options;
+  options.noise_scale = ParseImuNoiseScale("2,3,5,7");
+  const Dataset data = DatasetFromRecording(r, {fixes}, options);
+  const ImuNoiseDensity& sensor = r.sensor.noise;
+  EXPECT_DOUBLE_EQ(data.noise_density->gyro_density, 2 * sensor.gyro_density);
+  EXPECT_DOUBLE_EQ(data.noise_density->accel_density, 3 * sensor.accel_density);
+  EXPECT_DOUBLE_EQ(data.noise_density->gyro_random_walk,
+                   5 * sensor.gyro_random_walk);
+  EXPECT_DOUBLE_EQ(data.noise_density->accel_random_walk,
+                   7 * sensor.accel_random_walk);
 }
 
 TEST(Recording, RefusesAFixOutsideTheImuSpan) {

@@ -70,6 +70,21 @@ def test_solve_matches_the_command_line(tmp_path):
     assert result["smoother"]["position_rmse"] < 0.02
 
 
+def test_noise_scale_takes_one_factor_or_four(tmp_path):
+    folder = still_folder(tmp_path)
+    fixes = str(tmp_path / "fixes.csv")
+    lieslam.draw_fixes(folder, fixes)
+    one = lieslam.solve_recording(folder, [fixes], imu_noise_scale=10,
+                                  baselines=False)
+    four = lieslam.solve_recording(folder, [fixes],
+                                   imu_noise_scale=(10, 10, 10, 10),
+                                   baselines=False)
+    assert one["final_cost"] == four["final_cost"]
+    for bad in ((1, 2), (1, 2, 3, 0), -1.0):
+        with pytest.raises(ValueError, match="--imu_noise_scale must be S or"):
+            lieslam.solve_recording(folder, [fixes], imu_noise_scale=bad)
+
+
 def test_bad_input_raises_with_the_message(tmp_path):
     folder = still_folder(tmp_path)
     yaml = tmp_path / "seq" / "mav0" / "imu0" / "sensor.yaml"

@@ -43,11 +43,24 @@
 
 namespace lieslam::imu {
 
+// Factors on sensor.yaml's four densities: a datasheet's are measured on a
+// bench, and a vehicle's vibration adds to them, mostly to the white noise
+// (docs/RESULTS.md, "Recorded IMU data").
+struct ImuNoiseScale {
+  double gyro = 1.0;        // gyroscope white noise density
+  double accel = 1.0;       // accelerometer white noise density
+  double gyro_walk = 1.0;   // gyroscope bias random walk
+  double accel_walk = 1.0;  // accelerometer bias random walk
+};
+
+// "S" (one factor on all four) or "G,A,GW,AW" (gyro, accel, gyro walk, accel
+// walk), each finite and positive; throws std::invalid_argument naming
+// --imu_noise_scale otherwise.
+ImuNoiseScale ParseImuNoiseScale(const std::string& text);
+
 struct RecordingOptions {
   double gravity = 9.81;  // m/s^2, along the world -z axis
-  // Factor on all four of sensor.yaml's densities: a datasheet's are measured
-  // on a bench, and a vehicle's vibration adds to them.
-  double noise_scale = 1.0;
+  ImuNoiseScale noise_scale;
 };
 
 // Throws InputError (a fix outside the IMU's span) or std::invalid_argument.
