@@ -24,6 +24,7 @@
 #include "lieslam/io/g2o_lie.h"
 #include "lieslam/io/input_error.h"
 #include "lieslam/lie/stiefel_manifold.h"
+#include "lieslam/pgo/chordal_initialization.h"
 #include "lieslam/solver/blas.h"
 #include "lieslam/solver/multi_start.h"
 #include "lieslam/solver/timing.h"
@@ -286,24 +287,6 @@ Eigen::MatrixXd Escape(const SparseMatrix& m, const Eigen::MatrixXd& x,
   }
   throw std::runtime_error("certify: no descent along the negative-curvature "
                            "direction (lambda_min is at rounding level)");
-}
-
-// The rotation of SO(d) nearest to the d x d block a in the Frobenius norm
-// (U diag(1, .., det(U V^T)) V^T of a = U S V^T), in a 3 x 3 (identity
-// outside d x d).
-Eigen::Matrix3d NearestRotation(const Eigen::MatrixXd& a) {
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  if (a.rows() == 2) {
-    // a = [p -q; q p] + [u v; v -u]: the rotation part's angle.
-    rotation.topLeftCorner<2, 2>() =
-        Eigen::Rotation2Dd(std::atan2(a(1, 0) - a(0, 1), a(0, 0) + a(1, 1))).matrix();
-    return rotation;
-  }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(Eigen::Matrix3d(a),
-                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d sign = Eigen::Matrix3d::Identity();
-  sign(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() > 0 ? 1 : -1;
-  return svd.matrixU() * sign * svd.matrixV().transpose();
 }
 
 // The rounded rotations of X and, with them fixed, F's translations.
@@ -682,8 +665,6 @@ void StorePoses(const IsotropicGraph& isotropic, const IsotropicPoses& poses,
 VertexCertificate CertifyVertices(const IsotropicGraph& graph,
                                   const CertifyOptions& options) {
   VertexCertificate result;
-  // The chordal start's CHOLMOD factorization runs on the BLAS's threads.
-  SetBlasThreads(options.threads);
   const auto start = std::chrono::steady_clock::now();
   const IsotropicPoses chordal = ChordalStart(graph);
   result.chordal_seconds = SecondsSince(start);

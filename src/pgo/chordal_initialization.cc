@@ -175,16 +175,9 @@ struct Spatial {
   }
   static Block Unknown(const Square& r) { return r.transpose(); }
   static Square Map(const Square& z) { return z.transpose(); }
-  // The closest rotation in Frobenius norm to M = X^T = U S V^T is
-  // U diag(1, 1, det(U V^T)) V^T.
+  // The closest rotation in Frobenius norm to M = X^T.
   static Square Project(const Block& x) {
-    const Eigen::JacobiSVD<Square> svd(
-        Square(x.transpose()), Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Square d = Square::Identity();
-    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0
-                  ? -1.0
-                  : 1.0;
-    return svd.matrixU() * d * svd.matrixV().transpose();
+    return NearestRotation(x.transpose());
   }
 };
 
@@ -345,6 +338,22 @@ void InitializeChordal(const std::vector<bool>& constant,
   InitializePoses<Planar>(constant, index_of_id, semantics, graph, notes);
   InitializePoses<Spatial>(constant, index_of_id, semantics, graph, notes);
   InitializeLandmarks(constant, index_of_id, graph);
+}
+
+Eigen::Matrix3d NearestRotation(const Eigen::MatrixXd& a) {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  if (a.rows() == 2) {
+    rotation.topLeftCorner<2, 2>() =
+        Eigen::Rotation2Dd(std::atan2(a(1, 0) - a(0, 1), a(0, 0) + a(1, 1)))
+            .matrix();
+    return rotation;
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(
+      Eigen::Matrix3d(a), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d sign = Eigen::Matrix3d::Identity();
+  sign(2, 2) =
+      (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return svd.matrixU() * sign * svd.matrixV().transpose();
 }
 
 }  // namespace lieslam

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <string>
 #include <utility>
@@ -133,6 +135,31 @@ std::vector<bool> HoldFirst(const G2oGraph& graph) {
 
 // The gauge pose 0 keeps its (wrong) estimate G; every other pose becomes
 // G T_0^{-1} T_k exactly: the truth up to the gauge.
+// The nearest rotation of a scaled, perturbed rotation is that rotation when
+// the perturbation is symmetric (it only stretches); a reflection maps to
+// the nearest proper rotation; in 2D the angle of the rotation part.
+TEST(NearestRotation, ProjectsOntoSO2AndSO3) {
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(2.9, Eigen::Vector3d(1, -2, 0.5).normalized())
+          .toRotationMatrix();
+  Eigen::Matrix3d stretch;
+  stretch << 1.3, 0.1, -0.2, 0.1, 0.8, 0.05, -0.2, 0.05, 1.1;
+  // Closed form within a few ulps of SVD round-off.
+  EXPECT_LT((NearestRotation(r * stretch) - r).norm(), 1e-12);
+  const Eigen::Matrix3d reflected = r * Eigen::Vector3d(1, 1, -1).asDiagonal();
+  const Eigen::Matrix3d proper = NearestRotation(reflected);
+  EXPECT_NEAR(proper.determinant(), 1.0, 1e-12);
+  EXPECT_LT((proper.transpose() * proper - Eigen::Matrix3d::Identity()).norm(),
+            1e-12);
+
+  const Eigen::Matrix2d r2 = Eigen::Rotation2Dd(-2.5).toRotationMatrix();
+  Eigen::Matrix2d symmetric_traceless;
+  symmetric_traceless << 0.3, 0.2, 0.2, -0.3;
+  const Eigen::Matrix3d planar = NearestRotation(1.7 * r2 + symmetric_traceless);
+  EXPECT_LT((planar.topLeftCorner<2, 2>() - r2).norm(), 1e-12);
+  EXPECT_EQ(planar(2, 2), 1.0);
+}
+
 TEST(ChordalInitialization, Exact3dRecoversPosesUpToTheGauge) {
   G2oGraph graph = Graph3(0.0);
   const SE3d gauge = SE3FromG2o(graph.vertices[0].estimate);

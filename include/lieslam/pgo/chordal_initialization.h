@@ -34,6 +34,8 @@
 #ifndef LIESLAM_PGO_CHORDAL_INITIALIZATION_H_
 #define LIESLAM_PGO_CHORDAL_INITIALIZATION_H_
 
+#include <Eigen/Core>
+
 #include <string>
 #include <vector>
 
@@ -50,6 +52,13 @@ namespace lieslam {
 void InitializeChordal(const std::vector<bool>& constant,
                        InformationSemantics semantics, G2oGraph* graph,
                        std::vector<std::string>* notes);
+
+// The rotation of SO(d) nearest in the Frobenius norm to the d x d matrix a
+// (d = 2 or 3), the projection of every chordal relaxation: U diag(1, ..,
+// det(U V^T)) V^T of a = U S V^T; in 2D, with a = [p -q; q p] + [u v; v -u],
+// the rotation of angle atan2(q, p). Returned in a 3 x 3, the identity
+// outside the d x d block.
+Eigen::Matrix3d NearestRotation(const Eigen::MatrixXd& a);
 
 }  // namespace lieslam
 
