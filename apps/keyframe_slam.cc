@@ -31,12 +31,10 @@ std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
   keyframes.approach = options.approach;
   keyframes.mode = options.mode;
   keyframes.schedule = imu::ParseKeyframeSchedule(FLAGS_keyframes);
-  if (init != InitStrategy::kDeadReckoning &&
-      init != InitStrategy::kIncremental && init != InitStrategy::kTruth) {
+  if (init == InitStrategy::kCompare) {
     throw std::invalid_argument(
-        std::string("--keyframes starts from dead_reckoning, incremental or "
-                    "truth, not --init=") +
-        InitStrategyName(init));
+        "--keyframes starts from dead_reckoning, incremental, filter or "
+        "truth, not --init=compare");
   }
   keyframes.start = init;
   keyframes.incremental = options.incremental;

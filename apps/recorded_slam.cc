@@ -146,9 +146,12 @@ RecordedInput LoadRecordingFromFlags() {
   return input;
 }
 
-// The keyframe options of --keyframes and --preintegration (usage errors).
+// The keyframe options of --keyframes, --preintegration and --init (usage
+// errors).
 void KeyframeFlagsInto(imu::KeyframeOptions* keyframes) {
   AsUsageErrors([&] {
+    keyframes->start =
+        InitStrategyFromFlag(InitStrategy::kDeadReckoning, imu::kRecordedStarts);
     if (!FLAGS_keyframes.empty()) {
       keyframes->schedule = imu::ParseKeyframeSchedule(FLAGS_keyframes);
     }
@@ -209,9 +212,10 @@ int RunRecordedSlam(const imu::InitializationOptions& options,
   const double total = result.start_time + result.smoother.build_time +
                        result.smoother.init_time + report.wall_time +
                        result.smoother.marginals_time;
-  std::printf("time: start %.3f s, build %.3f s, solve %.3f s, marginals "
-              "%.3f s, total %.3f s\n",
-              result.start_time, result.smoother.build_time, report.wall_time,
+  std::printf("time: start %.3f s, build %.3f s, init %.3f s, solve %.3f s, "
+              "marginals %.3f s, total %.3f s\n",
+              result.start_time, result.smoother.build_time,
+              result.smoother.init_time, report.wall_time,
               result.smoother.marginals_time, total);
   if (result.smoother_evaluation.evaluated > 0) {
     std::printf("against the ground truth at %d of %zu keyframes:\n",

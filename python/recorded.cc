@@ -19,6 +19,7 @@
 #include "lieslam/imu/asl_folder.h"
 #include "lieslam/imu/fix_file.h"
 #include "lieslam/imu/recording.h"
+#include "lieslam/solver/init_strategy.h"
 #include "lieslam/solver/solve.h"
 #include "python/bindings.h"
 
@@ -143,11 +144,12 @@ py::dict SolveRecordingFolder(const std::string& folder,
                               const std::string& keyframes,
                               const std::string& solver, int max_iterations,
                               const py::object& imu_noise_scale,
-                              double gravity,
+                              double gravity, const std::string& init,
                               bool baselines, int threads) {
   imu::RecordedSolveOptions options;
   options.solve = SolveOptionsOf(solver, max_iterations, threads);
   options.keyframes.schedule = imu::ParseKeyframeSchedule(keyframes);
+  options.keyframes.start = ParseInitStrategy(init, imu::kRecordedStarts);
   options.baselines = baselines;
   imu::RecordingOptions recording_options;
   recording_options.gravity = gravity;
@@ -203,10 +205,12 @@ void BindRecorded(py::module_& m) {
         py::arg("fixes"), py::kw_only(), py::arg("keyframes") = "measurements",
         py::arg("solver") = "lm", py::arg("max_iterations") = 100,
         py::arg("imu_noise_scale") = py::float_(1.0), py::arg("gravity") = 9.81,
-        py::arg("baselines") = true, py::arg("threads") = 1,
+        py::arg("init") = "dead_reckoning", py::arg("baselines") = true,
+        py::arg("threads") = 1,
         "Solves the folder with the fix files on keyframes (as `lieslam slam "
         "--data=DIR --fixes=...`; imu_noise_scale is one factor on the four "
-        "noise densities or four, as --imu_noise_scale): keyframe stamps, "
+        "noise densities or four, as --imu_noise_scale; init dead_reckoning, "
+        "incremental or filter, as --init): keyframe stamps, "
         "states (n, 16), sigmas "
         "(n, 15), the start and, with a ground truth, the evaluations of the "
         "smoother, the forward filter and dead reckoning (RMSE, max, 3-sigma "

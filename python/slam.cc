@@ -155,7 +155,8 @@ ImuSlamResult SolveImu(const imu::Dataset& data, const std::string& source,
 }
 
 // As `lieslam slam --keyframes`: the start (dead reckoning through the
-// preintegrations, incremental windows of keyframes, or the truth), then the
+// preintegrations, incremental windows of keyframes, the forward filter, or
+// the truth), then the
 // solve with its re-integration rounds (imu::SolveKeyframes).
 ImuKeyframeSlamResult SolveImuKeyframes(
     const imu::Dataset& data, const std::string& source, int approach,
@@ -175,12 +176,10 @@ ImuKeyframeSlamResult SolveImuKeyframes(
   const SolveOptions solve = SolveOptionsOf(solver, max_iterations, threads);
   options.threads = threads;
   options.start = ParseInitStrategy(init, imu::kImuStarts);
-  if (options.start != InitStrategy::kDeadReckoning &&
-      options.start != InitStrategy::kIncremental &&
-      options.start != InitStrategy::kTruth) {
+  if (options.start == InitStrategy::kCompare) {
     throw std::invalid_argument(
-        "keyframes start from 'dead_reckoning', 'incremental' or 'truth', "
-        "not init='" + init + "'");
+        "keyframes start from 'dead_reckoning', 'incremental', 'filter' or "
+        "'truth', not init='compare'");
   }
   options.incremental = IncrementalOptionsOf(window_length, window_lag);
   imu::RejectUnmeasuredLandmarks(data, source);
@@ -822,8 +821,8 @@ void BindSlam(py::module_& m) {
         "(lm | dogleg | gauss_newton), init (dead_reckoning | incremental | "
         "filter | truth | compare), max_iterations, threads, window_length, "
         "window_lag. IMU data on keyframes: keyframes (every:N | dt:SECONDS "
-        "| measurements, as `lieslam slam --keyframes`; init must be "
-        "dead_reckoning) and preintegration (left | right | forster; None: "
+        "| measurements, as `lieslam slam --keyframes`; init any but "
+        "compare) and preintegration (left | right | forster; None: "
         "the approach's error). Returns an ImuSlamResult, an "
         "ImuKeyframeSlamResult (with keyframes) or a GyroVelocitySlamResult; "
         "raises lieslam.InputError for bad data, ValueError for a bad "

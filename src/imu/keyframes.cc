@@ -19,6 +19,7 @@
 #include "lieslam/factors/pose_fix_factor.h"
 #include "lieslam/factors/position_fix_factor.h"
 #include "lieslam/factors/prior_factor.h"
+#include "lieslam/filter/imu_slam_filter.h"
 #include "lieslam/lie/pose_axes.h"
 #include "lieslam/solver/marginals.h"
 #include "lieslam/solver/timing.h"
@@ -626,6 +627,9 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
   const auto init_start = std::chrono::steady_clock::now();
   if (options.start == InitStrategy::kIncremental) {
     result.windows = problem.InitializeIncrementally(options.incremental, solve);
+  } else if (options.start == InitStrategy::kFilter) {
+    problem.SetEstimate(
+        EstimateAt(filter::RunImuSlamFilter(data), result.keyframes));
   } else if (options.start == InitStrategy::kTruth) {
     if (!data.has_truth() ||
         static_cast<int>(data.true_states.size()) != data.num_states() ||
@@ -640,8 +644,8 @@ KeyframeSolution SolveKeyframes(const Dataset& data,
     problem.SetEstimate(truth);
   } else if (options.start != InitStrategy::kDeadReckoning) {
     throw std::invalid_argument(
-        std::string("keyframes start from dead_reckoning, incremental or "
-                    "truth, not ") +
+        std::string("keyframes start from dead_reckoning, incremental, "
+                    "filter or truth, not ") +
         InitStrategyName(options.start));
   }
   result.init_time = SecondsSince(init_start);

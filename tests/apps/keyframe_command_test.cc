@@ -94,10 +94,10 @@ TEST(KeyframeCommand, BadScheduleIsAUsageErrorAndWritesNothing) {
       RunLieslam("slam --preintegration=forster --output=" + out, dir);
   EXPECT_EQ(stray.exit_status, 2);
   ExpectOneLineError(stray, "--preintegration needs --keyframes");
-  const testing::CommandResult filter =
-      RunLieslam("slam --keyframes=every:10 --init=filter", dir);
-  EXPECT_EQ(filter.exit_status, 2);
-  ExpectOneLineError(filter, "not --init=filter");
+  const testing::CommandResult compare =
+      RunLieslam("slam --keyframes=every:10 --init=compare", dir);
+  EXPECT_EQ(compare.exit_status, 2);
+  ExpectOneLineError(compare, "not --init=compare");
 }
 
 TEST(KeyframeCommand, BadSamplesAndNoiseNameTheFileAndLine) {

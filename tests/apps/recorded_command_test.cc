@@ -2,8 +2,9 @@
 // `lieslam fixes`: a small folder written here (a still IMU, a ground truth,
 // fixes drawn by the command) solves and writes its outputs; each bad input
 // of the recorded-data readers gives its one-line FILE:LINE message, exit 1
-// and no output file; and, with the shared EuRoC data, a whole sequence
-// solves to within the fixes' sigma.
+// and no output file; every start reaches one minimum; and, with the shared
+// EuRoC data, a whole sequence solves to within the fixes' sigma.
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <string>
@@ -126,6 +127,47 @@ TEST(RecordedCommand, RefusesABadNoiseScale) {
                    dir);
     EXPECT_EQ(result.exit_status, 2) << scale << result.out;
     EXPECT_NE(result.err.find("--imu_noise_scale must be S or G,A,GW,AW"),
+              std::string::npos)
+        << result.err;
+    EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;
+    EXPECT_FALSE(testing::FileExists(dir + "/out.tum"));
+  }
+}
+
+// The number after "final cost " in a solve's output (NaN without one).
+double FinalCost(const std::string& out) {
+  const size_t at = out.find("final cost ");
+  return at == std::string::npos ? std::nan("")
+                                 : std::atof(out.c_str() + at + 11);
+}
+
+// Every start the smoother takes reaches the one minimum; a start it does
+// not take is a usage error before any file is written.
+TEST(RecordedCommand, StartsFromDeadReckoningTheFilterOrWindows) {
+  const std::string dir = testing::MakeTestDirectory();
+  const std::string seq = WriteStillFolder(dir);
+  ASSERT_EQ(RunLieslam("fixes " + seq + " --output=" + dir + "/fixes.csv", dir)
+                .exit_status,
+            0);
+  const std::string solve = "slam --data=" + seq + " --fixes=" + dir + "/fixes.csv";
+  const auto dead_reckoning = RunLieslam(solve, dir);
+  ASSERT_EQ(dead_reckoning.exit_status, 0) << dead_reckoning.err;
+  EXPECT_NE(dead_reckoning.out.find("init dead_reckoning"), std::string::npos);
+  const double cost = FinalCost(dead_reckoning.out);
+  ASSERT_GT(cost, 0.0) << dead_reckoning.out;
+  for (const std::string init : {"filter", "incremental"}) {
+    const auto result = RunLieslam(solve + " --init=" + init, dir);
+    ASSERT_EQ(result.exit_status, 0) << init << result.err;
+    EXPECT_NE(result.out.find("init " + init), std::string::npos) << result.out;
+    // Both converge (function tolerance 1e-12) on one well-posed problem.
+    EXPECT_NEAR(FinalCost(result.out), cost, 1e-9 * cost) << init;
+  }
+  for (const std::string init : {"truth", "compare", "x"}) {
+    const auto result =
+        RunLieslam(solve + " --init=" + init + " --output=" + dir + "/out.tum", dir);
+    EXPECT_EQ(result.exit_status, 2) << init << result.out;
+    EXPECT_NE(result.err.find("--init must be dead_reckoning, incremental or "
+                              "filter, got '" + init + "'"),
               std::string::npos)
         << result.err;
     EXPECT_EQ(result.err.find('\n'), result.err.size() - 1) << result.err;

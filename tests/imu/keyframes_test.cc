@@ -208,9 +208,9 @@ namespace lieslam::imu {
 namespace {
 
 // The incremental start (windows of keyframes, lag 1, older landmarks held)
-// reaches the optimum the truth start reaches, in fewer iterations than
-// dead reckoning needs.
-TEST(KeyframeSlam, IncrementalStartReachesTheTruthOptimum) {
+// and the forward filter's states reach the optimum the truth start reaches;
+// the incremental start in fewer iterations than dead reckoning needs.
+TEST(KeyframeSlam, EveryStartReachesTheTruthOptimum) {
   ContinuousSimulationOptions scenario;
   scenario.duration = 20.0;
   scenario.substeps = 10;
@@ -220,22 +220,25 @@ TEST(KeyframeSlam, IncrementalStartReachesTheTruthOptimum) {
   KeyframeOptions options;
   options.schedule = ParseKeyframeSchedule("dt:0.1");
   options.incremental.window_lag = 1;
-  double costs[3];
-  int iterations[3];
-  int i = 0;
-  for (InitStrategy start : {InitStrategy::kTruth, InitStrategy::kIncremental,
-                             InitStrategy::kDeadReckoning}) {
-    options.start = start;
+  const InitStrategy starts[] = {InitStrategy::kTruth, InitStrategy::kIncremental,
+                                 InitStrategy::kDeadReckoning,
+                                 InitStrategy::kFilter};
+  double costs[4];
+  int iterations[4];
+  for (int i = 0; i < 4; ++i) {
+    options.start = starts[i];
     const KeyframeSolution s = SolveKeyframes(data, options, solve);
-    ASSERT_TRUE(s.solution.report.converged) << InitStrategyName(start);
+    ASSERT_TRUE(s.solution.report.converged) << InitStrategyName(starts[i]);
     costs[i] = s.solution.report.final_cost;
     iterations[i] = s.solution.report.iterations;
     // 1 s windows [0, 1), ..., [19, 20) and the last keyframe at 20 s.
-    if (start == InitStrategy::kIncremental) EXPECT_EQ(s.windows, 21);
-    ++i;
+    if (starts[i] == InitStrategy::kIncremental) {
+      EXPECT_EQ(s.windows, 21);
+    }
   }
-  EXPECT_NEAR(costs[1], costs[0], 1e-9 * costs[0]);
-  EXPECT_NEAR(costs[2], costs[0], 1e-9 * costs[0]);
+  for (int i = 1; i < 4; ++i) {
+    EXPECT_NEAR(costs[i], costs[0], 1e-9 * costs[0]) << InitStrategyName(starts[i]);
+  }
   EXPECT_LE(iterations[1], iterations[2]);
 }
 

@@ -426,8 +426,8 @@ def test_bad_keyframe_options_raise():
         lieslam.slam(data, keyframes="every:10", preintegration="euler")
     with pytest.raises(ValueError, match="preintegration needs keyframes"):
         lieslam.slam(data, preintegration="left")
-    with pytest.raises(ValueError, match="not init='filter'"):
-        lieslam.slam(data, keyframes="every:10", init="filter")
+    with pytest.raises(ValueError, match="not init='compare'"):
+        lieslam.slam(data, keyframes="every:10", init="compare")
     with pytest.raises(ValueError, match="approach must be 1..6"):
         lieslam.slam(data, keyframes="every:10", approach=0)
     gyro_velocity = lieslam.simulate_gyro_velocity(duration=1)
@@ -463,17 +463,17 @@ def test_ctrl_c_interrupts_the_keyframe_solve(tmp_path):
     assert process.returncode == -signal.SIGINT
 
 
-def test_keyframe_slam_incremental_start_reaches_the_truth_optimum():
+def test_keyframe_slam_every_start_reaches_the_truth_optimum():
     data = lieslam.simulate_continuous(duration=6, substeps=10)
     costs = {}
-    for init in ("truth", "incremental", "dead_reckoning"):
+    for init in ("truth", "incremental", "dead_reckoning", "filter"):
         result = lieslam.slam(data, keyframes="dt:0.1", init=init, window_lag=1,
                               solver="gauss_newton")
         assert result.converged and result.start == init
         costs[init] = result.final_cost
     assert lieslam.slam(data, keyframes="dt:0.1", init="incremental",
                         window_lag=1).starts[0].windows == 7
-    for init in ("incremental", "dead_reckoning"):
+    for init in ("incremental", "dead_reckoning", "filter"):
         assert abs(costs[init] - costs["truth"]) <= 1e-9 * costs["truth"]
 
 

@@ -85,6 +85,21 @@ def test_noise_scale_takes_one_factor_or_four(tmp_path):
             lieslam.solve_recording(folder, [fixes], imu_noise_scale=bad)
 
 
+def test_every_start_reaches_one_minimum(tmp_path):
+    folder = still_folder(tmp_path)
+    fixes = str(tmp_path / "fixes.csv")
+    lieslam.draw_fixes(folder, fixes)
+    costs = [lieslam.solve_recording(folder, [fixes], init=init,
+                                     baselines=False)["final_cost"]
+             for init in ("dead_reckoning", "filter", "incremental")]
+    # Each converges (function tolerance 1e-12) on one well-posed problem.
+    assert costs[1] == pytest.approx(costs[0], rel=1e-9)
+    assert costs[2] == pytest.approx(costs[0], rel=1e-9)
+    with pytest.raises(ValueError,
+                       match="--init must be dead_reckoning, incremental or filter"):
+        lieslam.solve_recording(folder, [fixes], init="truth")
+
+
 def test_bad_input_raises_with_the_message(tmp_path):
     folder = still_folder(tmp_path)
     yaml = tmp_path / "seq" / "mav0" / "imu0" / "sensor.yaml"

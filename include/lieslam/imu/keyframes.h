@@ -105,7 +105,10 @@ struct KeyframeOptions {
   // The start: dead reckoning through the preintegrations, the incremental
   // batch over windows of keyframes (lieslam/solver/incremental_
   // initialization.h; each window warm-started by dead reckoning from the
-  // previous solution), or the ground truth at the keyframes.
+  // previous solution), the forward filter's states at the keyframes
+  // (filter::RunImuSlamFilter over every sample, on the per-sample noise
+  // model; it uses the landmark measurements and position fixes, not pose
+  // fixes), or the ground truth at the keyframes.
   InitStrategy start = InitStrategy::kDeadReckoning;
   IncrementalOptions incremental;
   // Also the marginal sigmas of every keyframe at the solution

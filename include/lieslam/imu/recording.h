@@ -32,6 +32,7 @@
 #define LIESLAM_IMU_RECORDING_H_
 
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -135,10 +136,19 @@ RecordedEvaluation EvaluateAgainstTruth(const GroundTruth& truth,
                                         const std::vector<ExtendedPoseBiasd>& states,
                                         const std::vector<Matrix15>& covariances);
 
+// The starts of a recording's smoother (--init): the prior of
+// StartFromData carried through the data by dead reckoning, incremental
+// windows or the forward filter (KeyframeOptions::start). A recording has no
+// ground truth at every sample to start from.
+constexpr std::initializer_list<InitStrategy> kRecordedStarts = {
+    InitStrategy::kDeadReckoning, InitStrategy::kIncremental,
+    InitStrategy::kFilter};
+
 struct RecordedSolveOptions {
   // The smoother: keyframes at the fixes by default; its start is the dead
   // reckoning reset at the fixes (KeyframeProblem::DeadReckoning) from the
-  // prior of StartFromData; marginals on.
+  // prior of StartFromData unless keyframes.start says otherwise (one of
+  // kRecordedStarts); marginals on.
   KeyframeOptions keyframes = [] {
     KeyframeOptions o;
     o.schedule.kind = KeyframeSchedule::Kind::kMeasurements;

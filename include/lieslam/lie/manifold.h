@@ -96,13 +96,15 @@ class PerturbationManifold final : public ceres::Manifold {
   }
 
   // Writes J_amb = J_tan * MinusJacobian(x) to `ambient` (row-major,
-  // kRows x kAmbient), the block a cost function returns to Ceres.
+  // kRows x kAmbient), the block a cost function returns to Ceres. The
+  // product is coefficient-based: at 15 x 15 x 16 Eigen's GEMM path spends
+  // more on packing than on arithmetic.
   template <int kRows, class Derived>
   static void TangentToAmbient(const Group& x,
                                const Eigen::MatrixBase<Derived>& tangent,
                                double* ambient) {
     Eigen::Map<RowMajorMatrix<double, kRows, kAmbient>>(ambient).noalias() =
-        tangent * MinusJacobianAt(x);
+        tangent.lazyProduct(MinusJacobianAt(x));
   }
 };
 
