@@ -127,5 +127,35 @@ TYPED_TEST(ManifoldTest, TangentJacobiansReachCeresExactly) {
   }
 }
 
+// TangentToAmbient's block product against J_tan times the whole Minus
+// Jacobian, for a single row and several, in every angle regime. Both sum the
+// same few products in a different order: equal to rounding (1e-15 relative
+// per term; 1e-13 of the operands' scale leaves a wide margin).
+template <class M, int kRows>
+void CheckBlockProduct(const typename M::GroupType& x, std::mt19937& rng) {
+  using G = typename M::GroupType;
+  std::normal_distribution<double> normal;
+  Eigen::Matrix<double, kRows, G::kDof> tangent;
+  for (int i = 0; i < tangent.size(); ++i) tangent(i) = normal(rng);
+  RowMajorMatrix<double, kRows, G::kNumParameters> ambient;
+  M::template TangentToAmbient<kRows>(x, tangent, ambient.data());
+  const Eigen::Matrix<double, kRows, G::kNumParameters> dense =
+      tangent * M::MinusJacobianAt(x);
+  const double scale = tangent.norm() * M::MinusJacobianAt(x).norm();
+  EXPECT_LE((ambient - dense).norm(), 1e-13 * scale);
+}
+
+TYPED_TEST(ManifoldTest, BlockProductEqualsTheDenseProduct) {
+  using M = TypeParam;
+  using G = typename M::GroupType;
+  std::mt19937 rng(23);
+  for (AngleRegime regime : testing::kAllRegimes) {
+    SCOPED_TRACE(testing::AngleRegimeName(regime));
+    const G x = RandomElement<G>(rng, regime, 5.0);
+    CheckBlockProduct<M, 1>(x, rng);
+    CheckBlockProduct<M, 7>(x, rng);
+  }
+}
+
 }  // namespace
 }  // namespace lieslam

@@ -96,15 +96,22 @@ class PerturbationManifold final : public ceres::Manifold {
   }
 
   // Writes J_amb = J_tan * MinusJacobian(x) to `ambient` (row-major,
-  // kRows x kAmbient), the block a cost function returns to Ceres. The
-  // product is coefficient-based: at 15 x 15 x 16 Eigen's GEMM path spends
-  // more on packing than on arithmetic.
+  // kRows x kAmbient), the block a cost function returns to Ceres, through
+  // the group's Times{Right,Left}MinusJacobian (SEK3 skips the Minus
+  // Jacobian's zero blocks). `tangent` is evaluated once first: the group
+  // reads it block by block, and each block of a product expression would
+  // compute the whole product again.
   template <int kRows, class Derived>
   static void TangentToAmbient(const Group& x,
                                const Eigen::MatrixBase<Derived>& tangent,
                                double* ambient) {
-    Eigen::Map<RowMajorMatrix<double, kRows, kAmbient>>(ambient).noalias() =
-        tangent.lazyProduct(MinusJacobianAt(x));
+    const Eigen::Matrix<double, kRows, kTangent> evaluated = tangent;
+    Eigen::Map<RowMajorMatrix<double, kRows, kAmbient>> out(ambient);
+    if constexpr (kSide == Perturbation::kRight) {
+      x.TimesRightMinusJacobian(evaluated, out);
+    } else {
+      x.TimesLeftMinusJacobian(evaluated, out);
+    }
   }
 };
 

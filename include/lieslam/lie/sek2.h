@@ -284,6 +284,22 @@ class SEK2 {
     return jac;
   }
 
+  // out = tangent * RightMinusJacobian() and tangent * LeftMinusJacobian()
+  // (rows x kNumParameters), as SEK3 offers them; at 2D's sizes (at most
+  // 3 x 4) the plain product.
+  template <int kRows>
+  void TimesRightMinusJacobian(
+      const Eigen::Matrix<Scalar, kRows, kDof>& tangent,
+      Eigen::Map<RowMajorMatrix<Scalar, kRows, kNumParameters>> out) const {
+    out.noalias() = tangent.lazyProduct(RightMinusJacobian());
+  }
+  template <int kRows>
+  void TimesLeftMinusJacobian(
+      const Eigen::Matrix<Scalar, kRows, kDof>& tangent,
+      Eigen::Map<RowMajorMatrix<Scalar, kRows, kNumParameters>> out) const {
+    out.noalias() = tangent.lazyProduct(LeftMinusJacobian());
+  }
+
   // d Log(X^{-1} Y)/dY at Y = X: phi row (-s, c); rho rows R^T.
   MinusJacobianType RightMinusJacobian() const {
     MinusJacobianType jac = MinusJacobianType::Zero();

@@ -398,6 +398,54 @@ class SEK3 {
     return jac;
   }
 
+  // out = tangent * RightMinusJacobian() (rows x kNumParameters) from the
+  // Minus Jacobian's blocks, without its zeros: the quaternion columns are the
+  // rotation columns times its 3 x 4 block, vector i's are its own times C^T,
+  // the biases' are copied. Every factor on the group hands Ceres its
+  // Jacobians through this product (PerturbationManifold::TangentToAmbient),
+  // at 15 rows about 450 multiply-adds against the whole product's 3600.
+  template <int kRows>
+  void TimesRightMinusJacobian(
+      const Eigen::Matrix<Scalar, kRows, kDof>& tangent,
+      Eigen::Map<RowMajorMatrix<Scalar, kRows, kNumParameters>> out) const {
+    out.template leftCols<4>() = tangent.template leftCols<3>().lazyProduct(
+        QuaternionMinusJacobian(Scalar(-1)));
+    if constexpr (K > 0) {
+      const Matrix3Type Ct = rotation().transpose();
+      for (int i = 0; i < K; ++i) {
+        out.template middleCols<3>(4 + 3 * i) =
+            tangent.template middleCols<3>(VectorOffset(i)).lazyProduct(Ct);
+      }
+    }
+    if constexpr (B > 0) {
+      out.template rightCols<3 * B>() = tangent.template rightCols<3 * B>();
+    }
+  }
+
+  // Same for LeftMinusJacobian(): vector i's rows add t_i^ M to the
+  // quaternion columns, so those are (rotation columns + sum_i vector i's
+  // columns t_i^) M; vector i's and the biases' columns are copied.
+  template <int kRows>
+  void TimesLeftMinusJacobian(
+      const Eigen::Matrix<Scalar, kRows, kDof>& tangent,
+      Eigen::Map<RowMajorMatrix<Scalar, kRows, kNumParameters>> out) const {
+    Eigen::Matrix<Scalar, kRows, 3> rotation_columns =
+        tangent.template leftCols<3>();
+    if constexpr (K > 0) {
+      for (int i = 0; i < K; ++i) {
+        rotation_columns += tangent.template middleCols<3>(VectorOffset(i))
+                                .lazyProduct(rotation::Skew<Scalar>(vector(i)));
+        out.template middleCols<3>(4 + 3 * i) =
+            tangent.template middleCols<3>(VectorOffset(i));
+      }
+    }
+    out.template leftCols<4>() =
+        rotation_columns.lazyProduct(QuaternionMinusJacobian(Scalar(1)));
+    if constexpr (B > 0) {
+      out.template rightCols<3 * B>() = tangent.template rightCols<3 * B>();
+    }
+  }
+
  private:
   // (1/2) [[w I + sign v^], [-v^T]]: sign +1 for q (x) dq, -1 for dq (x) q.
   Eigen::Matrix<Scalar, 4, 3> QuaternionPlusJacobian(const Scalar& sign) const {
