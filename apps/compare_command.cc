@@ -14,6 +14,7 @@
 #include "apps/keyframe_slam.h"
 #include "apps/recorded_slam.h"
 #include "lieslam/imu/batch_slam.h"
+#include "lieslam/imu/initialization.h"
 #include "lieslam/imu/keyframes.h"
 
 namespace lieslam::app {
@@ -25,19 +26,23 @@ int RunCompareCommand(int /*argc*/, char** /*argv*/) {
   if (IsRecordingFolder()) return RunRecordedCompare(SolveOptionsFromFlags());
   imu::InitializationOptions init_options = InitializationOptionsFromFlags();
   if (FlagGiven("preintegration")) {
-    throw std::invalid_argument(
+    throw UsageError(
         "compare runs each approach's own preintegrated error and Forster's; "
         "--preintegration is for slam");
   }
+  const InitStrategy init = AsUsageErrors([] {
+    return InitStrategyFromFlag(InitStrategy::kDeadReckoning,
+                                imu::kImuSingleStarts);
+  });
   const std::optional<imu::KeyframeOptions> keyframes =
-      KeyframeOptionsFromFlags(init_options);
+      AsUsageErrors([&] { return KeyframeOptionsFromFlags(init_options, init); });
   const imu::Dataset data = LoadOrSimulate();
   const SolveOptions options = SolveOptionsFromFlags();
   std::printf("compare: %d states, %d landmarks, %zu measurements, solver %s, "
-              "seed %llu",
+              "seed %llu, init %s",
               data.num_states(), data.num_landmarks, data.measurements.size(),
               FLAGS_solver.c_str(),
-              static_cast<unsigned long long>(FLAGS_seed));
+              static_cast<unsigned long long>(FLAGS_seed), InitStrategyName(init));
   if (keyframes) {
     std::printf(", keyframes %s (%zu states)",
                 imu::KeyframeScheduleName(keyframes->schedule).c_str(),
@@ -63,7 +68,11 @@ int RunCompareCommand(int /*argc*/, char** /*argv*/) {
       solution = s.solution;
       error_name = PreintegratedErrorName(s.error);
     } else {
-      solution = imu::RunApproach(approach, mode, data, options);
+      imu::InitializationOptions o = init_options;
+      o.approach = approach;
+      o.mode = mode;
+      StartRun run;
+      solution = imu::SolveFrom(init, data, o, &run);
     }
     const SolveReport& r = solution.report;
     const Accuracy& e = solution.accuracy;

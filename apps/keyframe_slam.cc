@@ -31,12 +31,7 @@ std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
   keyframes.approach = options.approach;
   keyframes.mode = options.mode;
   keyframes.schedule = imu::ParseKeyframeSchedule(FLAGS_keyframes);
-  if (init == InitStrategy::kCompare) {
-    throw std::invalid_argument(
-        "--keyframes starts from dead_reckoning, incremental, filter or "
-        "truth, not --init=compare");
-  }
-  keyframes.start = init;
+  keyframes.start = ParseInitStrategy(InitStrategyName(init), imu::kImuSingleStarts);
   keyframes.incremental = options.incremental;
   if (!FLAGS_preintegration.empty()) {
     keyframes.error = ParsePreintegratedError(FLAGS_preintegration);

@@ -21,8 +21,8 @@ namespace lieslam::app {
 // The keyframe options when --keyframes is given (approach, mode and the
 // incremental windows from `options`, the start `init`), else empty. Throws
 // std::invalid_argument for a malformed --keyframes or --preintegration,
-// --preintegration without --keyframes, or a start keyframes do not have
-// (filter, compare).
+// --preintegration without --keyframes, or a start of several solves
+// (compare).
 std::optional<imu::KeyframeOptions> KeyframeOptionsFromFlags(
     const imu::InitializationOptions& options,
     InitStrategy init = InitStrategy::kDeadReckoning);

@@ -19,6 +19,7 @@
 #include "lieslam/factors/pose_fix_factor.h"
 #include "lieslam/imu/asl_folder.h"
 #include "lieslam/imu/fix_file.h"
+#include "lieslam/imu/initialization.h"
 #include "lieslam/imu/recording.h"
 #include "lieslam/io/atomic_file.h"
 #include "lieslam/io/csv.h"
@@ -151,7 +152,8 @@ RecordedInput LoadRecordingFromFlags() {
 void KeyframeFlagsInto(imu::KeyframeOptions* keyframes) {
   AsUsageErrors([&] {
     keyframes->start =
-        InitStrategyFromFlag(InitStrategy::kDeadReckoning, imu::kRecordedStarts);
+        InitStrategyFromFlag(InitStrategy::kDeadReckoning,
+                             imu::kTruthFreeStrategies);
     if (!FLAGS_keyframes.empty()) {
       keyframes->schedule = imu::ParseKeyframeSchedule(FLAGS_keyframes);
     }
@@ -268,9 +270,9 @@ int RunRecordedCompare(const SolveOptions& options) {
   solve.keyframes.marginals = false;
   KeyframeFlagsInto(&solve.keyframes);
   const RecordedInput input = LoadRecordingFromFlags();
-  std::printf("compare on keyframes %s, solver %s\n",
+  std::printf("compare on keyframes %s, solver %s, init %s\n",
               imu::KeyframeScheduleName(solve.keyframes.schedule).c_str(),
-              FLAGS_solver.c_str());
+              FLAGS_solver.c_str(), InitStrategyName(solve.keyframes.start));
   std::printf("%2s %-6s %-7s %18s %9s %5s %9s %9s %9s %9s %9s\n", "A", "jac",
               "error", "final cost", "d cost", "iters", "att[deg]", "vel",
               "pos", "bg", "ba");

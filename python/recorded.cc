@@ -18,6 +18,7 @@
 
 #include "lieslam/imu/asl_folder.h"
 #include "lieslam/imu/fix_file.h"
+#include "lieslam/imu/initialization.h"
 #include "lieslam/imu/recording.h"
 #include "lieslam/solver/init_strategy.h"
 #include "lieslam/solver/solve.h"
@@ -149,7 +150,7 @@ py::dict SolveRecordingFolder(const std::string& folder,
   imu::RecordedSolveOptions options;
   options.solve = SolveOptionsOf(solver, max_iterations, threads);
   options.keyframes.schedule = imu::ParseKeyframeSchedule(keyframes);
-  options.keyframes.start = ParseInitStrategy(init, imu::kRecordedStarts);
+  options.keyframes.start = ParseInitStrategy(init, imu::kTruthFreeStrategies);
   options.baselines = baselines;
   imu::RecordingOptions recording_options;
   recording_options.gravity = gravity;

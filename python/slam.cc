@@ -175,12 +175,7 @@ ImuKeyframeSlamResult SolveImuKeyframes(
   if (preintegration) options.error = ParsePreintegratedError(*preintegration);
   const SolveOptions solve = SolveOptionsOf(solver, max_iterations, threads);
   options.threads = threads;
-  options.start = ParseInitStrategy(init, imu::kImuStarts);
-  if (options.start == InitStrategy::kCompare) {
-    throw std::invalid_argument(
-        "keyframes start from 'dead_reckoning', 'incremental', 'filter' or "
-        "'truth', not init='compare'");
-  }
+  options.start = ParseInitStrategy(init, imu::kImuSingleStarts);
   options.incremental = IncrementalOptionsOf(window_length, window_lag);
   imu::RejectUnmeasuredLandmarks(data, source);
   imu::KeyframeSolution solved =

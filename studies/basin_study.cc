@@ -165,7 +165,7 @@ std::string BasinCsv(const std::vector<BasinSolve>& solves) {
               Format("%.17g", RelativeCostDifference(s.costs[i], s.truth_cost)) +
               "," + Format("%.6f", s.init_times[i]);
     }
-    text += std::string(",") + InitStrategyName(kTruthFreeStrategies[s.kept]) +
+    text += std::string(",") + InitStrategyName(kTruthFreeStrategies.begin()[s.kept]) +
             "\n";
   }
   return text;

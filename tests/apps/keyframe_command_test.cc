@@ -60,18 +60,35 @@ TEST(KeyframeCommand, WritesTheKeyframesMarginalSigmas) {
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 2 + 31) << text.substr(0, 200);
 }
 
-TEST(KeyframeCommand, IncrementalStartAndCompare) {
+// The incremental and filter starts on keyframes, and compare from a start
+// of its own, per sample and on keyframes; compare refuses a start it does
+// not take as slam does (usage error, one line).
+TEST(KeyframeCommand, IncrementalAndFilterStartsAndCompare) {
   const std::string dir = MakeTestDirectory();
-  const testing::CommandResult slam = RunLieslam(
-      "slam --simulator=continuous --duration=3 --substeps=10 "
-      "--keyframes=every:10 --init=incremental --window_lag=1", dir);
-  EXPECT_EQ(slam.exit_status, 0) << slam.err;
-  EXPECT_NE(slam.out.find("init incremental"), std::string::npos);
-  const testing::CommandResult compare = RunLieslam(
-      "compare --simulator=continuous --duration=3 --substeps=10 "
-      "--keyframes=every:10 --solver=gauss_newton", dir);
-  EXPECT_EQ(compare.exit_status, 0) << compare.err;
-  EXPECT_NE(compare.out.find("forster"), std::string::npos);
+  const std::string scenario = "--simulator=continuous --duration=3 --substeps=10 ";
+  for (const std::string init : {"incremental", "filter"}) {
+    const testing::CommandResult slam = RunLieslam(
+        "slam " + scenario + "--keyframes=every:10 --init=" + init +
+            " --window_lag=1",
+        dir);
+    EXPECT_EQ(slam.exit_status, 0) << slam.err;
+    EXPECT_NE(slam.out.find("init " + init), std::string::npos) << slam.out;
+  }
+  for (const std::string keyframes : {"--keyframes=every:10 ", ""}) {
+    const testing::CommandResult compare = RunLieslam(
+        "compare " + scenario + keyframes + "--solver=gauss_newton --init=filter",
+        dir);
+    EXPECT_EQ(compare.exit_status, 0) << compare.err;
+    EXPECT_NE(compare.out.find("init filter"), std::string::npos) << compare.out;
+    EXPECT_NE(compare.out.find(keyframes.empty() ? "sample" : "forster"),
+              std::string::npos);
+  }
+  const testing::CommandResult bad =
+      RunLieslam("compare " + scenario + "--init=compare", dir);
+  EXPECT_EQ(bad.exit_status, 2);
+  ExpectOneLineError(bad,
+                     "--init must be dead_reckoning, incremental, filter or "
+                     "truth, got 'compare'");
 }
 
 TEST(KeyframeCommand, BadScheduleIsAUsageErrorAndWritesNothing) {
@@ -97,7 +114,9 @@ TEST(KeyframeCommand, BadScheduleIsAUsageErrorAndWritesNothing) {
   const testing::CommandResult compare =
       RunLieslam("slam --keyframes=every:10 --init=compare", dir);
   EXPECT_EQ(compare.exit_status, 2);
-  ExpectOneLineError(compare, "not --init=compare");
+  ExpectOneLineError(compare,
+                     "--init must be dead_reckoning, incremental, filter or "
+                     "truth, got 'compare'");
 }
 
 TEST(KeyframeCommand, BadSamplesAndNoiseNameTheFileAndLine) {

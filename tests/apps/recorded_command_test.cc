@@ -162,6 +162,10 @@ TEST(RecordedCommand, StartsFromDeadReckoningTheFilterOrWindows) {
     // Both converge (function tolerance 1e-12) on one well-posed problem.
     EXPECT_NEAR(FinalCost(result.out), cost, 1e-9 * cost) << init;
   }
+  const auto compare = RunLieslam(
+      "compare --data=" + seq + " --fixes=" + dir + "/fixes.csv --init=filter", dir);
+  ASSERT_EQ(compare.exit_status, 0) << compare.err;
+  EXPECT_NE(compare.out.find("init filter"), std::string::npos) << compare.out;
   for (const std::string init : {"truth", "compare", "x"}) {
     const auto result =
         RunLieslam(solve + " --init=" + init + " --output=" + dir + "/out.tum", dir);

@@ -3,6 +3,7 @@
 // follows the preintegrated model, the left- and right-invariant errors
 // reaching one optimum, and re-integration.
 #include <cmath>
+#include <iterator>
 #include <random>
 #include <stdexcept>
 
@@ -223,9 +224,9 @@ TEST(KeyframeSlam, EveryStartReachesTheTruthOptimum) {
   const InitStrategy starts[] = {InitStrategy::kTruth, InitStrategy::kIncremental,
                                  InitStrategy::kDeadReckoning,
                                  InitStrategy::kFilter};
-  double costs[4];
-  int iterations[4];
-  for (int i = 0; i < 4; ++i) {
+  double costs[std::size(starts)];
+  int iterations[std::size(starts)];
+  for (size_t i = 0; i < std::size(starts); ++i) {
     options.start = starts[i];
     const KeyframeSolution s = SolveKeyframes(data, options, solve);
     ASSERT_TRUE(s.solution.report.converged) << InitStrategyName(starts[i]);
@@ -236,7 +237,7 @@ TEST(KeyframeSlam, EveryStartReachesTheTruthOptimum) {
       EXPECT_EQ(s.windows, 21);
     }
   }
-  for (int i = 1; i < 4; ++i) {
+  for (size_t i = 1; i < std::size(starts); ++i) {
     EXPECT_NEAR(costs[i], costs[0], 1e-9 * costs[0]) << InitStrategyName(starts[i]);
   }
   EXPECT_LE(iterations[1], iterations[2]);

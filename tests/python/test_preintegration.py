@@ -426,7 +426,8 @@ def test_bad_keyframe_options_raise():
         lieslam.slam(data, keyframes="every:10", preintegration="euler")
     with pytest.raises(ValueError, match="preintegration needs keyframes"):
         lieslam.slam(data, preintegration="left")
-    with pytest.raises(ValueError, match="not init='compare'"):
+    with pytest.raises(ValueError, match="--init must be dead_reckoning, "
+                       "incremental, filter or truth, got 'compare'"):
         lieslam.slam(data, keyframes="every:10", init="compare")
     with pytest.raises(ValueError, match="approach must be 1..6"):
         lieslam.slam(data, keyframes="every:10", approach=0)

@@ -25,11 +25,17 @@ constexpr std::initializer_list<InitStrategy> kImuStarts = {
     InitStrategy::kDeadReckoning, InitStrategy::kIncremental,
     InitStrategy::kFilter, InitStrategy::kTruth, InitStrategy::kCompare};
 
+// The starts of one solve: every start but compare, which solves from each.
+constexpr std::initializer_list<InitStrategy> kImuSingleStarts = {
+    InitStrategy::kDeadReckoning, InitStrategy::kIncremental,
+    InitStrategy::kFilter, InitStrategy::kTruth};
+
 // The truth-free strategies, in the order compare runs them (ties keep the
-// first).
-constexpr InitStrategy kTruthFreeStrategies[] = {InitStrategy::kDeadReckoning,
-                                                 InitStrategy::kIncremental,
-                                                 InitStrategy::kFilter};
+// first); also the starts of a recording, which has no ground truth at every
+// sample.
+constexpr std::initializer_list<InitStrategy> kTruthFreeStrategies = {
+    InitStrategy::kDeadReckoning, InitStrategy::kIncremental,
+    InitStrategy::kFilter};
 
 struct InitializationOptions {
   int approach = 1;

@@ -32,7 +32,6 @@
 #define LIESLAM_IMU_RECORDING_H_
 
 #include <cstdint>
-#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -136,19 +135,12 @@ RecordedEvaluation EvaluateAgainstTruth(const GroundTruth& truth,
                                         const std::vector<ExtendedPoseBiasd>& states,
                                         const std::vector<Matrix15>& covariances);
 
-// The starts of a recording's smoother (--init): the prior of
-// StartFromData carried through the data by dead reckoning, incremental
-// windows or the forward filter (KeyframeOptions::start). A recording has no
-// ground truth at every sample to start from.
-constexpr std::initializer_list<InitStrategy> kRecordedStarts = {
-    InitStrategy::kDeadReckoning, InitStrategy::kIncremental,
-    InitStrategy::kFilter};
-
 struct RecordedSolveOptions {
   // The smoother: keyframes at the fixes by default; its start is the dead
   // reckoning reset at the fixes (KeyframeProblem::DeadReckoning) from the
   // prior of StartFromData unless keyframes.start says otherwise (one of
-  // kRecordedStarts); marginals on.
+  // kTruthFreeStrategies: from that prior by incremental windows or the
+  // forward filter); marginals on.
   KeyframeOptions keyframes = [] {
     KeyframeOptions o;
     o.schedule.kind = KeyframeSchedule::Kind::kMeasurements;
