@@ -156,8 +156,8 @@ ImuSlamResult SolveImu(const imu::Dataset& data, const std::string& source,
 
 // As `lieslam slam --keyframes`: the start (dead reckoning through the
 // preintegrations, incremental windows of keyframes, the forward filter, or
-// the truth), then the
-// solve with its re-integration rounds (imu::SolveKeyframes).
+// the truth), then the solve with its re-integration rounds
+// (imu::SolveKeyframes).
 ImuKeyframeSlamResult SolveImuKeyframes(
     const imu::Dataset& data, const std::string& source, int approach,
     const std::string& jacobians, const std::string& keyframes,

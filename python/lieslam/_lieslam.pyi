@@ -436,5 +436,5 @@ def draw_fixes(folder: str, output: str, *, kind: str = ..., rate_hz: float = ..
 def solve_recording(folder: str, fixes: List[str], *, keyframes: str = ...,
                     solver: str = ..., max_iterations: int = ...,
                     imu_noise_scale: Union[float, Sequence[float]] = ...,
-                    gravity: float = ...,
+                    gravity: float = ..., init: str = ...,
                     baselines: bool = ..., threads: int = ...) -> Dict[str, Any]: ...

@@ -13,6 +13,7 @@
 
 #include "lieslam/filter/imu_slam_filter.h"
 #include "lieslam/imu/keyframes.h"
+#include "lieslam/io/csv.h"
 #include "lieslam/io/input_error.h"
 #include "lieslam/lie/pose_axes.h"
 #include "lieslam/lie/rotation_math.h"
@@ -91,11 +92,7 @@ ImuNoiseScale ParseImuNoiseScale(const std::string& text) {
       "and accelerometer noise densities and their random walks), got '" +
       text + "'";
   std::vector<double> factors;
-  size_t begin = 0;
-  while (true) {
-    const size_t comma = text.find(',', begin);
-    const std::string field = text.substr(
-        begin, comma == std::string::npos ? std::string::npos : comma - begin);
+  for (const std::string& field : SplitFields(text)) {
     size_t used = 0;
     double value = 0.0;
     try {
@@ -107,8 +104,6 @@ ImuNoiseScale ParseImuNoiseScale(const std::string& text) {
       throw std::invalid_argument(message);
     }
     factors.push_back(value);
-    if (comma == std::string::npos) break;
-    begin = comma + 1;
   }
   if (factors.size() == 1) {
     return {factors[0], factors[0], factors[0], factors[0]};

@@ -67,6 +67,9 @@ class CsvTable {
 
 // `text` without leading and trailing spaces, tabs and carriage returns.
 std::string TrimmedField(const std::string& text);
+// The comma-separated fields of one line, each trimmed; empty fields are
+// kept ("1,,2" has three), so that a reader can refuse them.
+std::vector<std::string> SplitFields(const std::string& line);
 
 // Writes a double so that it reads back bit for bit (%.17g).
 std::string CsvDouble(double value);
